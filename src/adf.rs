@@ -1,0 +1,282 @@
+//! Approximate deconvolution filters φ_n (5.37) and the kernel interface.
+//!
+//! [`Adf<F, D, N>`] is the order-`N` approximate deconvolution filter of filter `F` in `D`
+//! dimensions, φ_N = Σ_{k ≤ N} M̃_k h^{2k}/(2k)! Δᵏ w. It is a zero-sized type: its closed form
+//! (value, d/dq and (d/dq)/q, each "envelope × qᵐ × polynomial" per piece) is an associated
+//! const built at compile time, so evaluation is a Horner loop over constants. `Adf<F, D, 0>`
+//! is the filter w itself ([`Smoothing`]).
+//!
+//! [`Scaled`] binds a kernel to a validated smoothing length h and evaluates it in physical
+//! units: W(r) = h^{−ν} f(r/h), dW/dr and ∇W.
+
+use crate::dim::Dim;
+use crate::error::Error;
+use crate::filter::Filter;
+use crate::moments::{Moments, Table, factorial_2k};
+use crate::radial::Radial;
+use crate::real::{Real, powu};
+use core::marker::PhantomData;
+use nalgebra::SVector;
+
+/// A radially symmetric kernel in `D` dimensions, as a function of q = r/h.
+///
+/// The physical kernel is h^{−D} f(q); `f` includes the normalisation, so ∫ f dᴰq = 1 for the
+/// filters of this crate (the ADFs integrate to M₀/Θ₀·Θ₀ = 1 as well).
+pub trait Kernel<const D: usize>: Copy + Default + Send + Sync + 'static {
+    /// Support radius in units of h: `f(q) = 0` for `q ≥ SUPPORT`.
+    const SUPPORT: f64;
+    /// f(q) for q ≥ 0.
+    fn f<T: Real>(q: T) -> T;
+    /// f'(q).
+    fn df<T: Real>(q: T) -> T;
+    /// f'(q)/q, evaluated without a division where the closed form allows (q > 0; the
+    /// gradient is (f'(q)/q) · r/h^{D+2}).
+    fn df_over_q<T: Real>(q: T) -> T;
+}
+
+/// The order-`N` approximate deconvolution filter of `F` in `D` dimensions.
+///
+/// Using an order the filter cannot support does not compile:
+///
+/// ```compile_fail,E0080
+/// use sphi::{Adf, WendlandC4};
+/// // Wendland C4 admits n ≤ 2: Δ³w is not a function.
+/// let _ = Adf::<WendlandC4, 2, 3>::phi(0.5_f64);
+/// ```
+///
+/// ```
+/// use sphi::{Adf, WendlandC4};
+/// type Phi = Adf<WendlandC4, 2, 2>;
+/// // φ_n is sharper and taller than w, changes sign, and still integrates to one.
+/// assert!(Phi::phi(0.0_f64) > sphi::Smoothing::<WendlandC4, 2>::phi(0.0));
+/// assert!(Phi::phi(1.2_f64) < 0.0);
+/// assert!((Phi::MOMENTS[0] * Phi::THETA[0] - 1.0).abs() < 1e-14);
+/// ```
+pub struct Adf<F, const D: usize, const N: usize>(PhantomData<fn() -> F>);
+
+/// The filter w itself: φ₀ = w.
+pub type Smoothing<F, const D: usize> = Adf<F, D, 0>;
+
+impl<F, const D: usize, const N: usize> Clone for Adf<F, D, N> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<F, const D: usize, const N: usize> Copy for Adf<F, D, N> {}
+impl<F, const D: usize, const N: usize> Default for Adf<F, D, N> {
+    fn default() -> Self {
+        Adf(PhantomData)
+    }
+}
+impl<F: Filter, const D: usize, const N: usize> core::fmt::Debug for Adf<F, D, N> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(f, "Adf<{}, {}, {}>", F::NAME, D, N)
+    }
+}
+
+/// Closed forms of one ADF: value, d/dq and (d/dq)/q, normalised.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AdfTable {
+    /// φ_n(q).
+    pub value: Radial,
+    /// dφ_n/dq.
+    pub deriv: Radial,
+    /// (dφ_n/dq)/q.
+    pub deriv_over_q: Radial,
+}
+
+/// φ_n = α Σ_{k ≤ n} M̃_k/(2k)! Δᵏ w as a closed form.
+pub const fn build_adf(w: Radial, d: usize, n: usize, mt: &Table, norm: f64) -> AdfTable {
+    let mut lap = w;
+    let mut phi = w.scale(mt[0]);
+    let mut k = 1;
+    while k <= n {
+        lap = lap.laplacian(d);
+        assert!(
+            !lap.singular,
+            "the Laplacian of the filter is singular at this order"
+        );
+        phi = phi.add(&lap.scale(mt[k] / factorial_2k(k)));
+        k += 1;
+    }
+    let value = phi.scale(norm);
+    let deriv = value.deriv();
+    AdfTable {
+        value,
+        deriv,
+        deriv_over_q: deriv.div_q(),
+    }
+}
+
+impl<F: Filter, const D: usize, const N: usize> Adf<F, D, N> {
+    /// Rejects unsupported dimensions and inadmissible orders at build time.
+    const CHECK: () = {
+        let () = Dim::<D>::CHECK;
+        assert!(
+            N <= F::MAX_ORDER,
+            "deconvolution order N exceeds the filter's maximum admissible order \
+             (Filter::MAX_ORDER): the N-th Laplacian of the filter is not a function"
+        );
+    };
+
+    /// Deconvolution order n.
+    pub const ORDER: usize = N;
+    /// The filter's maximum admissible order.
+    pub const MAX_ORDER: usize = F::MAX_ORDER;
+    /// Support radius in units of h.
+    pub const SUPPORT: f64 = F::SUPPORT;
+    /// Θ_k (shared with [`Moments`]).
+    pub const THETA: Table = Moments::<F, D>::THETA;
+
+    /// The closed forms, built at compile time.
+    pub const TABLE: AdfTable = {
+        let () = Self::CHECK;
+        build_adf(
+            F::PROFILE.radial(),
+            D,
+            N,
+            &Moments::<F, D>::MT,
+            Moments::<F, D>::NORM,
+        )
+    };
+
+    /// Moments L_k^{(n)} = ∫₀^R q^{2k+ν−1} φ_n dq (by parts; equal to [`Moments::L`] for k ≤ n).
+    pub const MOMENTS: Table = {
+        let () = Self::CHECK;
+        Moments::<F, D>::adf_moments(N)
+    };
+
+    /// φ_n(q), q = r/h ≥ 0 (dimensionless: the physical value is h^{−D} φ_n(q)).
+    #[inline]
+    pub fn phi<T: Real>(q: T) -> T {
+        Self::TABLE.value.value(q)
+    }
+
+    /// dφ_n/dq.
+    #[inline]
+    pub fn dphi<T: Real>(q: T) -> T {
+        Self::TABLE.deriv.value(q)
+    }
+
+    /// (dφ_n/dq)/q for q > 0.
+    #[inline]
+    pub fn dphi_over_q<T: Real>(q: T) -> T {
+        Self::TABLE.deriv_over_q.value(q)
+    }
+
+    /// Binds the kernel to a smoothing length `h`, rejecting invalid values.
+    pub fn scaled<T: Real>(h: T) -> Result<Scaled<Self, T>, Error> {
+        Scaled::new(h)
+    }
+}
+
+impl<F: Filter, const D: usize, const N: usize> Kernel<D> for Adf<F, D, N> {
+    const SUPPORT: f64 = F::SUPPORT;
+    #[inline]
+    fn f<T: Real>(q: T) -> T {
+        Self::phi(q)
+    }
+    #[inline]
+    fn df<T: Real>(q: T) -> T {
+        Self::dphi(q)
+    }
+    #[inline]
+    fn df_over_q<T: Real>(q: T) -> T {
+        Self::dphi_over_q(q)
+    }
+}
+
+/// A kernel bound to a smoothing length h: values in physical units.
+///
+/// ```
+/// use sphi::{Adf, WendlandC6};
+/// use nalgebra::Vector2;
+/// let k = Adf::<WendlandC6, 2, 1>::scaled(0.1_f32).unwrap();
+/// let g = k.gradient(&Vector2::new(0.05, 0.0));
+/// assert!(g.x < 0.0 && g.y == 0.0);           // points back towards the centre
+/// assert_eq!(k.value(0.2), 0.0);               // exactly zero at the support radius 2h
+/// assert!(Adf::<WendlandC6, 2, 1>::scaled(-1.0_f32).is_err());
+/// ```
+#[derive(Debug)]
+pub struct Scaled<K, T> {
+    inv_h: T,
+    norm: T,
+    grad_norm: T,
+    support: T,
+    _k: PhantomData<fn() -> K>,
+}
+
+impl<K, T: Copy> Clone for Scaled<K, T> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<K, T: Copy> Copy for Scaled<K, T> {}
+
+impl<F: Filter, const D: usize, const N: usize, T: Real> Scaled<Adf<F, D, N>, T> {
+    /// Checked constructor: `h` must be finite and positive, and h^{−(D+2)} must be a finite,
+    /// non-zero `T` (otherwise values or gradients would overflow or vanish silently).
+    pub fn new(h: T) -> Result<Self, Error> {
+        let () = Adf::<F, D, N>::CHECK;
+        if !(h.is_finite() && h > T::zero()) {
+            return Err(Error::InvalidSmoothingLength { h: h.as_f64() });
+        }
+        let inv_h = h.recip();
+        let norm = powu(inv_h, D as u32);
+        let grad_norm = norm * inv_h * inv_h;
+        if !(grad_norm.is_normal() && norm.is_normal() && inv_h.is_normal()) {
+            return Err(Error::SmoothingLengthOutOfRange {
+                h: h.as_f64(),
+                dim: D,
+            });
+        }
+        Ok(Scaled {
+            inv_h,
+            norm,
+            grad_norm,
+            support: h * T::of(F::SUPPORT),
+            _k: PhantomData,
+        })
+    }
+
+    /// The smoothing length h.
+    pub fn h(&self) -> T {
+        self.inv_h.recip()
+    }
+
+    /// Support radius in physical units.
+    pub fn support_radius(&self) -> T {
+        self.support
+    }
+
+    /// W(r) = h^{−D} φ_n(|r|/h).
+    #[inline]
+    pub fn value(&self, r: T) -> T {
+        self.norm * Adf::<F, D, N>::phi(r.abs() * self.inv_h)
+    }
+
+    /// dW/dr at distance |r|.
+    #[inline]
+    pub fn dr(&self, r: T) -> T {
+        self.norm * self.inv_h * Adf::<F, D, N>::dphi(r.abs() * self.inv_h)
+    }
+
+    /// (W, dW/dr) at distance |r|.
+    #[inline]
+    pub fn value_dr(&self, r: T) -> (T, T) {
+        (self.value(r), self.dr(r))
+    }
+
+    /// ∇W at separation `r` (odd in `r`, radial, zero at `r = 0`).
+    #[inline]
+    pub fn gradient(&self, r: &SVector<T, D>) -> SVector<T, D> {
+        let r2 = r.iter().fold(T::zero(), |a, &x| a + x * x);
+        if r2 == T::zero() {
+            return SVector::from_element(T::zero());
+        }
+        let q = r2.sqrt() * self.inv_h;
+        // Beyond the support dphi_over_q is exactly 0, so the result is too.
+        let s = self.grad_norm * Adf::<F, D, N>::dphi_over_q(q);
+        r.map(|x| x * s)
+    }
+}

@@ -1,0 +1,635 @@
+//! Closed-form radial functions and the `const fn` algebra that turns a filter w into Δᵏw.
+//!
+//! Every filter here, every Laplacian of it and hence every approximate deconvolution filter
+//! φ_n = Σ M̃_k/(2k)! Δᵏw is, piece by piece in q, an exact expression
+//!
+//! ```text
+//! f(q) = E(q) · q^m · P(y),     y = q − c,  q²  or  q²/4
+//! ```
+//!
+//! with a fixed envelope E (1, (1 − q/R)^a, e^{−q²} or (1 − t)^a (1 + t)^{−b}, t = q²/4), an
+//! integer power m (negative only away from the origin) and a polynomial P evaluated by Horner's
+//! rule. Factoring the envelope out keeps round-off small where f is small (near the support
+//! edge, see DESIGN.md), and expanding each inner piece around its midpoint c keeps Horner's rule
+//! well conditioned. Polynomial filters are stored with integer (dyadic) coefficients so that
+//! the Laplacian is exact in `f64` and the q⁻¹ terms of a regular function cancel to an exact 0.
+
+use crate::poly::Poly;
+use crate::real::{Real, powu};
+
+/// Largest number of pieces (knot intervals) of a radial function.
+pub const MAX_PIECES: usize = 3;
+
+/// The variable a piece's polynomial is written in.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Var {
+    /// y = q − c: piecewise polynomials (splines, Wendland). `c = 0` on the piece at the origin.
+    Q {
+        /// Expansion centre c.
+        center: f64,
+    },
+    /// y = q²: the Gaussian.
+    S,
+    /// y = q²/4: the rational filter.
+    T,
+}
+
+/// The envelope factored out of a piece.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Env {
+    /// No envelope.
+    One,
+    /// (1 − q/r)^a: polynomial filters at their support edge r.
+    Edge {
+        /// Support edge.
+        r: f64,
+        /// Exponent.
+        a: u32,
+    },
+    /// e^{−q²}.
+    Gauss,
+    /// (1 − t)^a (1 + t)^{−b}, t = q²/4, with b ≥ a.
+    Rational {
+        /// Exponent of (1 − t).
+        a: u32,
+        /// Exponent of (1 + t)⁻¹.
+        b: u32,
+    },
+}
+
+/// One piece `[previous end, end)` of a radial function: `E(q) · q^qpow · P(y)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Piece {
+    /// Right end of the piece, in units of h.
+    pub end: f64,
+    /// Variable of `poly`.
+    pub var: Var,
+    /// Envelope.
+    pub env: Env,
+    /// Power of q multiplying the polynomial.
+    pub qpow: i32,
+    /// The polynomial.
+    pub poly: Poly,
+}
+
+/// A radial function of q = r/h, zero from the end of its last piece on.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Radial {
+    /// Pieces in increasing q; entries at `count..` are unused.
+    pub pieces: [Piece; MAX_PIECES],
+    /// Number of pieces in use (at least 1).
+    pub count: usize,
+    /// Set when an operation produced a non-function (a q⁻¹ singularity at the origin or a
+    /// layer at the support edge): the Laplacian of a function that is not smooth enough.
+    pub singular: bool,
+}
+
+const EMPTY: Piece = Piece {
+    end: 0.0,
+    var: Var::S,
+    env: Env::One,
+    qpow: 0,
+    poly: Poly::ZERO,
+};
+
+/// Relative size below which a q⁻ᵏ coefficient of the origin piece counts as round-off.
+const ORIGIN_TOL: f64 = 1e-11;
+
+impl Piece {
+    /// Expansion centre of a `Var::Q` piece (0 otherwise).
+    const fn center(&self) -> f64 {
+        match self.var {
+            Var::Q { center } => center,
+            _ => 0.0,
+        }
+    }
+
+    /// q itself as a polynomial in z = q − c.
+    const fn q_as_poly(&self) -> Poly {
+        Poly::linear(self.center(), 1.0)
+    }
+
+    /// Removes exact (and round-off) low-order zeros of the origin piece, raising `qpow`.
+    const fn normalize_origin(mut self) -> (Piece, bool) {
+        let is_origin = matches!(self.var, Var::Q { center } if center == 0.0);
+        if !is_origin {
+            return (self, false);
+        }
+        let scale = self.poly.max_abs();
+        while self.poly.len > 0 && self.qpow < 0 && self.poly.c[0].abs() <= ORIGIN_TOL * scale {
+            self.poly.c[0] = 0.0;
+            self.poly = self.poly.div_y();
+            self.qpow += 1;
+        }
+        while self.poly.len > 0 && self.poly.c[0] == 0.0 {
+            self.poly = self.poly.div_y();
+            self.qpow += 1;
+        }
+        if self.poly.len == 0 {
+            self.qpow = 0;
+        }
+        let singular = self.qpow < 0;
+        (self, singular)
+    }
+
+    /// `(qpow, P) → (qpow − 1, P₁)` with d/dq (q^qpow P) = q^{qpow−1} P₁ (`Var::Q` only).
+    const fn q_deriv(&self, qpow: i32, p: Poly) -> (i32, Poly) {
+        let qz = self.q_as_poly();
+        (qpow - 1, p.scale(qpow as f64).add(qz.mul(p.deriv())))
+    }
+
+    /// Δ(q^qpow P) = q^{qpow−2} [(qpow + ν − 2) P₁ + q P₁'] (`Var::Q` only).
+    const fn q_laplacian(&self, d: usize, qpow: i32, p: Poly) -> Poly {
+        let (_, p1) = self.q_deriv(qpow, p);
+        p1.scale((qpow + d as i32 - 2) as f64)
+            .add(self.q_as_poly().mul(p1.deriv()))
+    }
+
+    /// u = 1 − q/r as a polynomial in z.
+    const fn edge_poly(&self, r: f64) -> Poly {
+        Poly::linear(1.0 - self.center() / r, -1.0 / r)
+    }
+
+    /// Edge exponent and radius of a `Var::Q` piece (a = 0 for no envelope).
+    const fn edge(&self) -> (f64, u32) {
+        match self.env {
+            Env::One => (1.0, 0),
+            Env::Edge { r, a } => (r, a),
+            _ => panic!("a Var::Q piece carries an edge envelope or none"),
+        }
+    }
+
+    /// The radial Laplacian of this piece in `d` dimensions; the flag reports a singularity.
+    pub const fn laplacian(&self, d: usize) -> (Piece, bool) {
+        let mut out = *self;
+        let mut singular = false;
+        match self.var {
+            Var::Q { .. } => {
+                // Δ(u^a L) = u^{a−2} [u² ΔL − (2a/r) u L' − (ν−1)(a/r) u L/q + a(a−1)/r² L]
+                let (r, a) = self.edge();
+                let af = a as f64;
+                let lo = self.qpow;
+                let t2 = self.q_laplacian(d, lo, self.poly);
+                let (_, dp) = self.q_deriv(lo, self.poly);
+                let t1 = dp
+                    .scale(-2.0 * af / r)
+                    .add(self.poly.scale(-((d - 1) as f64) * af / r));
+                let t0 = self.poly.scale(af * (af - 1.0) / r / r);
+                let u = self.edge_poly(r);
+                let q = self.q_as_poly();
+                // Common power q^{lo−2}: multiply the q^{lo−1} term by q and the q^{lo} term by q².
+                let poly = if a >= 2 {
+                    out.env = Env::Edge { r, a: a - 2 };
+                    u.mul(u).mul(t2).add(u.mul(t1).mul(q)).add(t0.mul(q).mul(q))
+                } else if a == 1 {
+                    singular = true; // a kink at the edge: Δ has a layer there
+                    out.env = Env::Edge { r, a: 0 };
+                    u.mul(t2).add(t1.mul(q))
+                } else {
+                    if let Env::Edge { .. } = self.env {
+                        singular = true; // a jump at the edge
+                    }
+                    t2
+                };
+                out.qpow = lo - 2;
+                out.poly = poly;
+            }
+            Var::S => {
+                // Δ(e^{−s}P) = e^{−s} [4s(P'' − 2P' + P) + 2ν(P' − P)]
+                assert!(
+                    self.qpow == 0,
+                    "Laplacian of a Gaussian piece with a q factor"
+                );
+                let p = self.poly;
+                let p1 = p.deriv();
+                let p2 = p1.deriv();
+                let inner = p2.add(p1.scale(-2.0)).add(p);
+                out.poly = Poly::linear(0.0, 4.0)
+                    .mul(inner)
+                    .add(p1.add(p.scale(-1.0)).scale(2.0 * d as f64));
+            }
+            Var::T => {
+                // Δ = t ∂²_t + (ν/2) ∂_t on (1 − t)^a (1 + t)^{−b} P(t)
+                assert!(
+                    self.qpow == 0,
+                    "Laplacian of a rational piece with a q factor"
+                );
+                let (a, b) = match self.env {
+                    Env::Rational { a, b } => (a, b),
+                    _ => panic!("a Var::T piece carries a rational envelope"),
+                };
+                if a < 2 {
+                    singular = true;
+                }
+                let p1 = rational_dt(self.poly, a as f64, b as f64);
+                let p2 = rational_dt(p1, a as f64 - 1.0, b as f64 + 1.0);
+                let one_minus_t2 = Poly::from_slice(&[1.0, 0.0, -1.0]);
+                out.poly = Poly::linear(0.0, 1.0)
+                    .mul(p2)
+                    .add(one_minus_t2.mul(p1).scale(d as f64 / 2.0));
+                out.env = Env::Rational {
+                    a: a.saturating_sub(2),
+                    b: b + 2,
+                };
+            }
+        }
+        let (out, origin_singular) = out.normalize_origin();
+        (out, singular || origin_singular)
+    }
+
+    /// d/dq of this piece.
+    pub const fn deriv(&self) -> Piece {
+        let mut out = *self;
+        match self.var {
+            Var::Q { .. } => {
+                let (r, a) = self.edge();
+                let (lo, dp) = self.q_deriv(self.qpow, self.poly);
+                out.qpow = lo;
+                out.poly = if a >= 1 {
+                    // u^{a−1} [u L' − (a/r) L], with L = q^lo P written at power lo − 1
+                    out.env = Env::Edge { r, a: a - 1 };
+                    let u = self.edge_poly(r);
+                    u.mul(dp)
+                        .add(self.q_as_poly().mul(self.poly).scale(-(a as f64) / r))
+                } else {
+                    dp
+                };
+            }
+            Var::S => {
+                assert!(
+                    self.qpow == 0,
+                    "derivative of a Gaussian piece with a q factor"
+                );
+                // d/dq = 2q d/ds
+                out.qpow = 1;
+                out.poly = self.poly.deriv().add(self.poly.scale(-1.0)).scale(2.0);
+            }
+            Var::T => {
+                assert!(
+                    self.qpow == 0,
+                    "derivative of a rational piece with a q factor"
+                );
+                let (a, b) = match self.env {
+                    Env::Rational { a, b } => (a, b),
+                    _ => panic!("a Var::T piece carries a rational envelope"),
+                };
+                // d/dq = (q/2) d/dt
+                let p1 = rational_dt(self.poly, a as f64, b as f64);
+                out.qpow = 1;
+                if a == 0 {
+                    out.poly = p1.div_one_minus_y().scale(0.5);
+                    out.env = Env::Rational { a: 0, b: b + 1 };
+                } else {
+                    out.poly = p1.scale(0.5);
+                    out.env = Env::Rational { a: a - 1, b: b + 1 };
+                }
+            }
+        }
+        out.normalize_origin().0
+    }
+
+    /// This piece divided by q.
+    pub const fn div_q(&self) -> Piece {
+        let mut out = *self;
+        out.qpow -= 1;
+        out.normalize_origin().0
+    }
+
+    /// `s · self`.
+    pub const fn scale(&self, s: f64) -> Piece {
+        let mut out = *self;
+        out.poly = out.poly.scale(s);
+        out
+    }
+
+    /// Rewrites the polynomial for a smaller envelope exponent / larger q power.
+    const fn lowered(&self, env: Env, qpow: i32) -> Poly {
+        let mut p = self.poly;
+        match (self.env, env) {
+            (Env::One, Env::One) | (Env::Gauss, Env::Gauss) => {}
+            (Env::One, Env::Edge { r, a }) => {
+                assert!(a == 0, "cannot lower an envelope below its exponent");
+                let _ = r;
+            }
+            (Env::Edge { r, a: a1 }, Env::Edge { a, .. }) => {
+                p = p.mul_pow(self.edge_poly(r), a1 - a);
+            }
+            (Env::Rational { a: a1, b: b1 }, Env::Rational { a, b }) => {
+                p = p.mul_pow(Poly::linear(1.0, -1.0), a1 - a);
+                p = p.mul_pow(Poly::linear(1.0, 1.0), b - b1);
+            }
+            _ => panic!("adding pieces with different envelopes"),
+        }
+        let dq = self.qpow - qpow;
+        assert!(dq >= 0, "cannot lower a q power");
+        if dq > 0 {
+            assert!(
+                matches!(self.var, Var::Q { .. }),
+                "q powers differ between Gaussian or rational pieces"
+            );
+            p = p.mul_pow(self.q_as_poly(), dq as u32);
+        }
+        p
+    }
+
+    /// `self + other` on the same interval and in the same variable.
+    pub const fn add(&self, other: &Piece) -> Piece {
+        assert!(
+            self.end == other.end,
+            "adding pieces on different intervals"
+        );
+        assert!(
+            self.center() == other.center(),
+            "adding pieces with different centres"
+        );
+        let env = match (self.env, other.env) {
+            (Env::One, Env::One) => Env::One,
+            (Env::Gauss, Env::Gauss) => Env::Gauss,
+            (Env::Edge { r, a: a1 }, Env::Edge { a: a2, .. }) => Env::Edge {
+                r,
+                a: if a1 < a2 { a1 } else { a2 },
+            },
+            (Env::One, Env::Edge { r, .. }) | (Env::Edge { r, .. }, Env::One) => {
+                Env::Edge { r, a: 0 }
+            }
+            (Env::Rational { a: a1, b: b1 }, Env::Rational { a: a2, b: b2 }) => Env::Rational {
+                a: if a1 < a2 { a1 } else { a2 },
+                b: if b1 > b2 { b1 } else { b2 },
+            },
+            _ => panic!("adding pieces with different envelopes"),
+        };
+        let qpow = if self.qpow < other.qpow {
+            self.qpow
+        } else {
+            other.qpow
+        };
+        let mut out = *self;
+        out.env = env;
+        out.qpow = qpow;
+        out.poly = self.lowered(env, qpow).add(other.lowered(env, qpow));
+        out.normalize_origin().0
+    }
+
+    /// Value at `q` in `f64`, in const context (the Gaussian envelope is not available there).
+    pub const fn eval_const(&self, q: f64) -> f64 {
+        let y = match self.var {
+            Var::Q { center } => q - center,
+            Var::S => q * q,
+            Var::T => q * q / 4.0,
+        };
+        let mut v = self.poly.eval(y);
+        match self.env {
+            Env::One => {}
+            Env::Edge { r, a } => v *= const_powu(1.0 - q / r, a),
+            Env::Gauss => panic!("the Gaussian envelope cannot be evaluated in const context"),
+            Env::Rational { a, b } => {
+                let t = q * q / 4.0;
+                v *= const_powu(1.0 - t, a) / const_powu(1.0 + t, b);
+            }
+        }
+        if self.qpow >= 0 {
+            v * const_powu(q, self.qpow as u32)
+        } else {
+            v / const_powu(q, (-self.qpow) as u32)
+        }
+    }
+
+    /// Value at `q` (inside this piece's interval).
+    #[inline(always)]
+    pub fn value<T: Real>(&self, q: T) -> T {
+        let y = match self.var {
+            Var::Q { center } => {
+                if center == 0.0 {
+                    q
+                } else {
+                    q - T::of(center)
+                }
+            }
+            Var::S => q * q,
+            Var::T => q * q * T::of(0.25),
+        };
+        let c = &self.poly.c;
+        let n = self.poly.len;
+        if n == 0 {
+            return T::zero();
+        }
+        let mut acc = T::of(c[n - 1]);
+        let mut i = n - 1;
+        while i > 0 {
+            i -= 1;
+            acc = acc * y + T::of(c[i]);
+        }
+        match self.env {
+            Env::One => {}
+            Env::Edge { r, a } => acc = acc * powu(T::one() - q * T::of(1.0 / r), a),
+            Env::Gauss => acc = acc * (-(q * q)).exp(),
+            Env::Rational { a, b } => {
+                let t = q * q * T::of(0.25);
+                let v = (T::one() + t).recip();
+                acc = acc * powu((T::one() - t) * v, a) * powu(v, b - a);
+            }
+        }
+        if self.qpow > 0 {
+            acc = acc * powu(q, self.qpow as u32);
+        } else if self.qpow < 0 {
+            acc = acc * powu(q.recip(), (-self.qpow) as u32);
+        }
+        acc
+    }
+}
+
+/// For F = (1 − t)^a (1 + t)^{−b} P: F_t = (1 − t)^{a−1} (1 + t)^{−b−1} P₁ with
+/// P₁ = (1 − t²) P' − [(a + b) + (a − b) t] P.
+const fn rational_dt(p: Poly, a: f64, b: f64) -> Poly {
+    let one_minus_t2 = Poly::from_slice(&[1.0, 0.0, -1.0]);
+    one_minus_t2
+        .mul(p.deriv())
+        .add(Poly::linear(a + b, a - b).mul(p).scale(-1.0))
+}
+
+/// `xⁿ` in const context.
+pub const fn const_powu(x: f64, n: u32) -> f64 {
+    let mut r = 1.0;
+    let mut i = 0;
+    while i < n {
+        r *= x;
+        i += 1;
+    }
+    r
+}
+
+impl Radial {
+    /// A function of one piece.
+    pub const fn single(piece: Piece) -> Radial {
+        let mut pieces = [EMPTY; MAX_PIECES];
+        pieces[0] = piece;
+        Radial {
+            pieces,
+            count: 1,
+            singular: false,
+        }
+    }
+
+    /// Appends a piece (for piecewise functions built left to right).
+    pub const fn push(mut self, piece: Piece) -> Radial {
+        assert!(self.count < MAX_PIECES, "too many pieces");
+        self.pieces[self.count] = piece;
+        self.count += 1;
+        self
+    }
+
+    /// An empty function, to be filled with [`Radial::push`].
+    pub const fn empty() -> Radial {
+        Radial {
+            pieces: [EMPTY; MAX_PIECES],
+            count: 0,
+            singular: false,
+        }
+    }
+
+    /// Support radius (end of the last piece).
+    pub const fn support(&self) -> f64 {
+        self.pieces[self.count - 1].end
+    }
+
+    /// Start of piece `i`.
+    pub const fn start(&self, i: usize) -> f64 {
+        if i == 0 { 0.0 } else { self.pieces[i - 1].end }
+    }
+
+    /// The radial Laplacian in `d` dimensions (away from knots; see [`Radial::singular`]).
+    pub const fn laplacian(&self, d: usize) -> Radial {
+        let mut out = *self;
+        let mut i = 0;
+        while i < self.count {
+            let (p, s) = self.pieces[i].laplacian(d);
+            out.pieces[i] = p;
+            // Only the origin piece can hold a q⁻ᵏ singularity, only the last an edge layer.
+            if s && (i == 0 || i + 1 == self.count) {
+                out.singular = true;
+            }
+            i += 1;
+        }
+        out
+    }
+
+    /// d/dq.
+    pub const fn deriv(&self) -> Radial {
+        let mut out = *self;
+        let mut i = 0;
+        while i < self.count {
+            out.pieces[i] = self.pieces[i].deriv();
+            i += 1;
+        }
+        out
+    }
+
+    /// f(q)/q.
+    pub const fn div_q(&self) -> Radial {
+        let mut out = *self;
+        let mut i = 0;
+        while i < self.count {
+            out.pieces[i] = self.pieces[i].div_q();
+            i += 1;
+        }
+        out
+    }
+
+    /// `s · self`.
+    pub const fn scale(&self, s: f64) -> Radial {
+        let mut out = *self;
+        let mut i = 0;
+        while i < self.count {
+            out.pieces[i] = self.pieces[i].scale(s);
+            i += 1;
+        }
+        out
+    }
+
+    /// `self + other` (same knots).
+    pub const fn add(&self, other: &Radial) -> Radial {
+        assert!(
+            self.count == other.count,
+            "adding functions with different knots"
+        );
+        let mut out = *self;
+        let mut i = 0;
+        while i < self.count {
+            out.pieces[i] = self.pieces[i].add(&other.pieces[i]);
+            i += 1;
+        }
+        out.singular = self.singular || other.singular;
+        out
+    }
+
+    /// Value at `q ≥ 0`: exactly zero from the support radius on; NaN propagates.
+    #[inline(always)]
+    pub fn value<T: Real>(&self, q: T) -> T {
+        let last = self.count - 1;
+        if q >= T::of(self.pieces[last].end) {
+            return T::zero();
+        }
+        let mut i = 0;
+        while i < last {
+            if q < T::of(self.pieces[i].end) {
+                return self.pieces[i].value(q);
+            }
+            i += 1;
+        }
+        self.pieces[last].value(q)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn q_piece(end: f64, env: Env, coeffs: &[f64]) -> Piece {
+        Piece {
+            end,
+            var: Var::Q { center: 0.0 },
+            env,
+            qpow: 0,
+            poly: Poly::from_slice(coeffs),
+        }
+    }
+
+    #[test]
+    fn laplacian_of_monomials() {
+        // Δ q⁴ = 4(4 + ν − 2) q² in ν dimensions.
+        for d in 1..=3 {
+            let (p, s) = q_piece(1.0, Env::One, &[0.0, 0.0, 0.0, 0.0, 1.0]).laplacian(d);
+            assert!(!s);
+            let v = p.eval_const(0.5);
+            let want = 4.0 * (2.0 + d as f64) * 0.25;
+            assert!((v - want).abs() < 1e-15, "{v} {want}");
+        }
+        // Δ q = (ν − 1)/q is singular at the origin for ν ≥ 2 only.
+        assert!(q_piece(1.0, Env::One, &[0.0, 1.0]).laplacian(2).1);
+        assert!(!q_piece(1.0, Env::One, &[0.0, 1.0]).laplacian(1).1);
+    }
+
+    #[test]
+    fn edge_envelope_laplacian_matches_expanded_polynomial() {
+        // (1 − q/2)⁴ (1 + 2q) against the same function expanded in monomials.
+        let f = q_piece(2.0, Env::Edge { r: 2.0, a: 4 }, &[1.0, 2.0]);
+        let mut expanded = Poly::from_slice(&[1.0, 2.0]);
+        expanded = expanded.mul_pow(Poly::linear(1.0, -0.5), 4);
+        let g = Piece {
+            poly: expanded,
+            env: Env::One,
+            ..f
+        };
+        for d in 1..=3 {
+            let (lf, _) = f.laplacian(d);
+            let (lg, _) = g.laplacian(d);
+            for &q in &[0.1, 0.7, 1.3, 1.9] {
+                let (a, b) = (lf.eval_const(q), lg.eval_const(q));
+                assert!(
+                    (a - b).abs() < 1e-12 * (1.0 + b.abs()),
+                    "d={d} q={q}: {a} {b}"
+                );
+            }
+        }
+    }
+}

@@ -1,0 +1,107 @@
+//! Helpers shared by the integration tests: an independent run-time quadrature, textbook filter
+//! formulas, and the list of every (filter, admissible order) from DESIGN.md's table.
+#![allow(dead_code)]
+
+use core::f64::consts::PI;
+
+/// Romberg integration of `f` on [a, b] (trapezoid refinement + Richardson extrapolation).
+///
+/// Deliberately a different algorithm from the crate's const Gauss–Legendre rule.
+pub fn romberg(f: &dyn Fn(f64) -> f64, a: f64, b: f64) -> f64 {
+    const LEVELS: usize = 18;
+    let mut r = [[0.0f64; LEVELS]; LEVELS];
+    let mut h = b - a;
+    r[0][0] = 0.5 * h * (f(a) + f(b));
+    let mut n = 1usize;
+    for i in 1..LEVELS {
+        h *= 0.5;
+        let mut s = 0.0;
+        for j in 0..n {
+            s += f(a + (2 * j + 1) as f64 * h);
+        }
+        n *= 2;
+        r[i][0] = 0.5 * r[i - 1][0] + h * s;
+        let mut p = 1.0;
+        for k in 1..=i {
+            p *= 4.0;
+            r[i][k] = r[i][k - 1] + (r[i][k - 1] - r[i - 1][k - 1]) / (p - 1.0);
+        }
+        let (new, old) = (r[i][i], r[i - 1][i - 1]);
+        if i > 4 && (new - old).abs() <= 1e-15 * new.abs().max(1e-300) {
+            return new;
+        }
+    }
+    r[LEVELS - 1][LEVELS - 1]
+}
+
+/// ∫₀^end f by Romberg on panels of width 1/4 (every knot of every filter is a panel edge).
+pub fn integrate(f: &dyn Fn(f64) -> f64, end: f64) -> f64 {
+    let panels = (end * 4.0).round() as usize;
+    (0..panels)
+        .map(|i| romberg(f, i as f64 / 4.0, (i + 1) as f64 / 4.0))
+        .sum()
+}
+
+/// |S^{ν−1}|, written out independently of the crate.
+pub fn sphere(d: usize) -> f64 {
+    [2.0, 2.0 * PI, 4.0 * PI][d - 1]
+}
+
+/// Textbook unnormalised profiles, written independently of the crate's closed forms.
+pub fn textbook(name: &str, q: f64) -> f64 {
+    let x = q / 2.0;
+    let pos = |v: f64| v.max(0.0);
+    match name {
+        "gaussian" => (-q * q).exp(),
+        "wendland-c2" => pos(1.0 - x).powi(4) * (1.0 + 4.0 * x),
+        "wendland-c4" => pos(1.0 - x).powi(6) * (1.0 + 6.0 * x + 35.0 / 3.0 * x * x),
+        "wendland-c6" => pos(1.0 - x).powi(8) * (1.0 + 8.0 * x + 25.0 * x * x + 32.0 * x * x * x),
+        "cubic-spline" => 0.25 * pos(2.0 - q).powi(3) - pos(1.0 - q).powi(3),
+        "quintic-spline" => {
+            pos(3.0 - q).powi(5) - 6.0 * pos(2.0 - q).powi(5) + 15.0 * pos(1.0 - q).powi(5)
+        }
+        _ => {
+            let p: i32 = name.strip_prefix("rational-").unwrap().parse().unwrap();
+            let t = q * q / 4.0;
+            if q >= 2.0 {
+                0.0
+            } else {
+                ((1.0 - t) / (1.0 + t)).powi(p)
+            }
+        }
+    }
+}
+
+/// Upper limit of integration for a filter's moments (the Gaussian's tail is e^{−100} at 10).
+pub fn extent(name: &str, support: f64) -> f64 {
+    if name == "gaussian" { 10.0 } else { support }
+}
+
+/// Calls `$m!(Filter, [orders...])` for every filter, with the admissible orders of DESIGN.md.
+#[macro_export]
+macro_rules! for_all_filters {
+    ($m:ident) => {
+        $m!(sphi::Gaussian, [0 1 2 3 4 5 6]);
+        $m!(sphi::WendlandC2, [0 1]);
+        $m!(sphi::WendlandC4, [0 1 2]);
+        $m!(sphi::WendlandC6, [0 1 2 3]);
+        $m!(sphi::CubicSpline, [0 1]);
+        $m!(sphi::QuinticSpline, [0 1 2]);
+        $m!(sphi::Rational<1>, [0]);
+        $m!(sphi::Rational<2>, [0 1]);
+        $m!(sphi::Rational<3>, [0 1]);
+        $m!(sphi::Rational<5>, [0 1 2]);
+        $m!(sphi::Rational<7>, [0 1 2 3]);
+        $m!(sphi::Rational<9>, [0 1 2 3 4]);
+        $m!(sphi::Rational<12>, [0 1 2 3 4 5 6]);
+        $m!(sphi::Rational<16>, [0 1 2 3 4 5 6 7 8]);
+    };
+}
+
+/// Expands `$f::<F, D, N>()` over D = 1, 2, 3 and the given orders.
+#[macro_export]
+macro_rules! each_dim_order {
+    ($f:ident, $filter:ty, [$($n:literal)*]) => {
+        $( $f::<$filter, 1, $n>(); $f::<$filter, 2, $n>(); $f::<$filter, 3, $n>(); )*
+    };
+}

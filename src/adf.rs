@@ -9,10 +9,11 @@
 //! [`Scaled`] binds a kernel to a validated smoothing length h and evaluates it in physical
 //! units: W(r) = h^{−ν} f(r/h), dW/dr and ∇W.
 
+use crate::dd::Dd;
 use crate::dim::Dim;
 use crate::error::Error;
-use crate::filter::Filter;
-use crate::moments::{Moments, Table, factorial_2k};
+use crate::filter::{Filter, Profile};
+use crate::moments::{DdTable, Moments, Table, factorial_2k};
 use crate::radial::Radial;
 use crate::real::{Real, powu};
 use core::marker::PhantomData;
@@ -86,19 +87,26 @@ pub struct AdfTable {
 }
 
 /// φ_n = α Σ_{k ≤ n} M̃_k/(2k)! Δᵏ w as a closed form.
-pub const fn build_adf(w: Radial, d: usize, n: usize, mt: &Table, norm: f64) -> AdfTable {
-    let mut lap = w;
-    let mut phi = w.scale(mt[0]);
+///
+/// The rational family is assembled in double-double and stored as Chebyshev series (see
+/// [`crate::radial::Var::UCheb`]); the other families are exact dyadic (or integer) algebra in
+/// `f64` and keep their factored monomial forms.
+pub(crate) const fn build_adf(w: Profile, d: usize, n: usize, mt: &DdTable, norm: Dd) -> AdfTable {
+    if let Profile::Rational { p } = w {
+        return crate::filter::rational_adf(p, d, n, mt, norm);
+    }
+    let mut phi = w.radial().scale(mt[0].to_f64());
     let mut k = 1;
     while k <= n {
-        lap = lap.laplacian(d);
+        let lap = w.laplacian_power(d, k);
         assert!(
             !lap.singular,
             "the Laplacian of the filter is singular at this order"
         );
-        phi = phi.add(&lap.scale(mt[k] / factorial_2k(k)));
+        phi = phi.add(&lap.scale(mt[k].div_f(factorial_2k(k)).to_f64()));
         k += 1;
     }
+    let norm = norm.to_f64();
     let value = phi.scale(norm);
     let deriv = value.deriv();
     AdfTable {
@@ -132,11 +140,11 @@ impl<F: Filter, const D: usize, const N: usize> Adf<F, D, N> {
     pub const TABLE: AdfTable = {
         let () = Self::CHECK;
         build_adf(
-            F::PROFILE.radial(),
+            F::PROFILE,
             D,
             N,
-            &Moments::<F, D>::MT,
-            Moments::<F, D>::NORM,
+            &Moments::<F, D>::MT_DD,
+            Moments::<F, D>::NORM_DD,
         )
     };
 

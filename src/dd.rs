@@ -117,6 +117,13 @@ impl Dd {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn chebyshev_conversion() {
+        // u² = ((1 + x)/2)² = ¼ + ½x + ¼x² = ⅜T₀ + ½T₁ + ⅛T₂
+        let p = DdPoly::from_i128(&[0, 0, 1], 3).to_chebyshev(0.0, 1.0);
+        assert_eq!(&p.c[..p.len], &[0.375, 0.5, 0.125]);
+    }
+
     use super::*;
 
     #[test]
@@ -135,5 +142,140 @@ mod tests {
         let p = a.mul(a); // 1 + 2ε + ε², the ε² survives in the low word
         assert_eq!(p.hi, 1.0 + 2.0 * f64::EPSILON);
         assert_eq!(p.lo, f64::EPSILON * f64::EPSILON);
+    }
+}
+
+/// A polynomial with double-double coefficients (only what the ADF assembly needs).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct DdPoly {
+    pub c: [Dd; crate::poly::CAP],
+    pub len: usize,
+}
+
+impl DdPoly {
+    pub const ZERO: DdPoly = DdPoly {
+        c: [Dd::ZERO; crate::poly::CAP],
+        len: 0,
+    };
+
+    /// Exact conversion of integer coefficients (|c| < 2¹⁰⁶).
+    pub const fn from_i128(c: &[i128], len: usize) -> DdPoly {
+        let mut p = DdPoly::ZERO;
+        let mut i = 0;
+        while i < len {
+            let hi = c[i] as f64;
+            let lo = (c[i] - hi as i128) as f64;
+            p.c[i] = Dd { hi, lo };
+            i += 1;
+        }
+        p.len = len;
+        p
+    }
+
+    pub const fn add(self, o: &DdPoly) -> DdPoly {
+        let mut p = self;
+        let n = if self.len > o.len { self.len } else { o.len };
+        let mut i = 0;
+        while i < n {
+            p.c[i] = self.c[i].add(o.c[i]);
+            i += 1;
+        }
+        p.len = n;
+        p
+    }
+
+    pub const fn scale(self, s: Dd) -> DdPoly {
+        let mut p = self;
+        let mut i = 0;
+        while i < p.len {
+            p.c[i] = p.c[i].mul(s);
+            i += 1;
+        }
+        p
+    }
+
+    /// `self · yᵏ`.
+    pub const fn shift(self, k: usize) -> DdPoly {
+        assert!(
+            self.len + k <= crate::poly::CAP,
+            "polynomial capacity exceeded"
+        );
+        let mut p = DdPoly::ZERO;
+        let mut i = 0;
+        while i < self.len {
+            p.c[i + k] = self.c[i];
+            i += 1;
+        }
+        p.len = self.len + k;
+        p
+    }
+
+    /// `self · (c0 + c1 y + c2 y²)` with small exact coefficients.
+    pub const fn mul_quadratic(self, c0: f64, c1: f64, c2: f64) -> DdPoly {
+        self.scale(Dd::new(c0))
+            .add(&self.shift(1).scale(Dd::new(c1)))
+            .add(&self.shift(2).scale(Dd::new(c2)))
+    }
+
+    pub const fn deriv(self) -> DdPoly {
+        let mut p = DdPoly::ZERO;
+        let mut i = 1;
+        while i < self.len {
+            p.c[i - 1] = self.c[i].mul_f(i as f64);
+            i += 1;
+        }
+        p.len = if self.len > 0 { self.len - 1 } else { 0 };
+        p
+    }
+
+    /// Chebyshev coefficients of `self(u)` on lo ≤ u ≤ hi, in x = (2u − lo − hi)/(hi − lo),
+    /// rounded to `f64`.
+    ///
+    /// Horner's rule run in the Chebyshev algebra: u·Σ a_j T_j = α Σ a_j T_j + β Σ a_j x T_j
+    /// (α, β the interval's centre and half-width), x T₀ = T₁, x T_j = ½(T_{j+1} + T_{j−1}).
+    /// Done in double-double, so the rounding happens once, after the cancellation between the
+    /// monomial coefficients.
+    pub const fn to_chebyshev(self, lo: f64, hi: f64) -> crate::poly::Poly {
+        let alpha = Dd::new(lo).add(Dd::new(hi)).mul_f(0.5);
+        let beta = Dd::new(hi).sub(Dd::new(lo)).mul_f(0.5);
+        let mut a = [Dd::ZERO; crate::poly::CAP];
+        let mut n = 0; // number of Chebyshev coefficients in use
+        let mut k = self.len;
+        while k > 0 {
+            k -= 1;
+            // a ← u·a
+            let mut xa = [Dd::ZERO; crate::poly::CAP];
+            let mut j = 0;
+            while j < n {
+                if j == 0 {
+                    xa[1] = xa[1].add(a[0]);
+                } else {
+                    xa[j + 1] = xa[j + 1].add(a[j].mul_f(0.5));
+                    xa[j - 1] = xa[j - 1].add(a[j].mul_f(0.5));
+                }
+                j += 1;
+            }
+            let m = if n > 0 { n + 1 } else { 0 };
+            assert!(m <= crate::poly::CAP, "polynomial capacity exceeded");
+            let mut j = 0;
+            while j < m {
+                a[j] = a[j].mul(alpha).add(xa[j].mul(beta));
+                j += 1;
+            }
+            n = m;
+            // a ← a + c_k T₀
+            a[0] = a[0].add(self.c[k]);
+            if n == 0 {
+                n = 1;
+            }
+        }
+        let mut p = crate::poly::Poly::ZERO;
+        let mut j = 0;
+        while j < n {
+            p.c[j] = a[j].to_f64();
+            j += 1;
+        }
+        p.len = n;
+        p.trim()
     }
 }

@@ -47,13 +47,14 @@ impl<F: Filter, const D: usize> Moments<F, D> {
     };
     const C_DD: DdTable = convolution_coefficients(&Self::RAW_DD, D);
     const M_DD: DdTable = deconvolution_coefficients(&Self::C_DD);
-    const MT_DD: DdTable = square_coefficients(&Self::M_DD);
+    pub(crate) const MT_DD: DdTable = square_coefficients(&Self::M_DD);
+    pub(crate) const NORM_DD: Dd = normalisation_dd(&Self::RAW_DD, D);
     const J_DD: DdTable = normalised(&Self::RAW_DD, D);
 
     /// Unnormalised moments ∫₀^R q^{2k+ν−1} × profile dq.
     pub const RAW: Table = rounded(&Self::RAW_DD);
     /// Normalisation α_ν: the filter is α_ν h^{−ν} × profile.
-    pub const NORM: f64 = normalisation_dd(&Self::RAW_DD, D).to_f64();
+    pub const NORM: f64 = Self::NORM_DD.to_f64();
     /// J_k of the normalised filter (Θ₀J₀ = 1).
     pub const J: Table = rounded(&Self::J_DD);
     /// Θ_k.

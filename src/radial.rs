@@ -4,10 +4,10 @@
 //! φ_n = Σ M̃_k/(2k)! Δᵏw is, piece by piece in q, an exact expression
 //!
 //! ```text
-//! f(q) = E(q) · q^m · P(y),     y = q − c,  q²  or  q²/4
+//! f(q) = E(q) · q^m · P(y),     y = q − c,  q²  or  u
 //! ```
 //!
-//! with a fixed envelope E (1, (1 − q/R)^a, e^{−q²} or (1 − t)^a (1 + t)^{−b}, t = q²/4), an
+//! with a fixed envelope E (1, (1 − q/R)^a, e^{−q²} or u^a with u = (4 − q²)/(4 + q²)), an
 //! integer power m (negative only away from the origin) and a polynomial P evaluated by Horner's
 //! rule. Factoring the envelope out keeps round-off small where f is small (near the support
 //! edge, see DESIGN.md), and expanding each inner piece around its midpoint c keeps Horner's rule
@@ -30,8 +30,20 @@ pub enum Var {
     },
     /// y = q²: the Gaussian.
     S,
-    /// y = q²/4: the rational filter.
-    T,
+    /// y = u = (4 − q²)/(4 + q²): the rational filter, G_p = u^p. In u the Laplacian has
+    /// polynomial coefficients and Horner's rule is well conditioned up to the support edge
+    /// (u → 0), unlike in t = q²/4 where Δ⁸G₁₆ loses eight digits there.
+    U,
+    /// Evaluation-only form of [`Var::U`] on lo ≤ u ≤ hi: `poly` holds Chebyshev coefficients
+    /// in x = (2u − lo − hi)/(hi − lo), summed by Clenshaw's rule. The monomial basis in u loses
+    /// up to four digits near the centre at high orders (coefficients ~1e6 for a function ~1e3);
+    /// this basis does not.
+    UCheb {
+        /// Lower end of the u-interval.
+        lo: f64,
+        /// Upper end of the u-interval.
+        hi: f64,
+    },
 }
 
 /// The envelope factored out of a piece.
@@ -48,12 +60,10 @@ pub enum Env {
     },
     /// e^{−q²}.
     Gauss,
-    /// (1 − t)^a (1 + t)^{−b}, t = q²/4, with b ≥ a.
-    Rational {
-        /// Exponent of (1 − t).
+    /// u^a, u = (4 − q²)/(4 + q²).
+    UPow {
+        /// Exponent.
         a: u32,
-        /// Exponent of (1 + t)⁻¹.
-        b: u32,
     },
 }
 
@@ -208,28 +218,22 @@ impl Piece {
                     .mul(inner)
                     .add(p1.add(p.scale(-1.0)).scale(2.0 * d as f64));
             }
-            Var::T => {
-                // Δ = t ∂²_t + (ν/2) ∂_t on (1 − t)^a (1 + t)^{−b} P(t)
+            Var::UCheb { .. } => panic!("Var::UCheb is an evaluation-only form"),
+            Var::U => {
                 assert!(
                     self.qpow == 0,
                     "Laplacian of a rational piece with a q factor"
                 );
-                let (a, b) = match self.env {
-                    Env::Rational { a, b } => (a, b),
-                    _ => panic!("a Var::T piece carries a rational envelope"),
+                let a = match self.env {
+                    Env::UPow { a } => a,
+                    _ => panic!("a Var::U piece carries a u^a envelope"),
                 };
                 if a < 2 {
                     singular = true;
                 }
-                let p1 = rational_dt(self.poly, a as f64, b as f64);
-                let p2 = rational_dt(p1, a as f64 - 1.0, b as f64 + 1.0);
-                let one_minus_t2 = Poly::from_slice(&[1.0, 0.0, -1.0]);
-                out.poly = Poly::linear(0.0, 1.0)
-                    .mul(p2)
-                    .add(one_minus_t2.mul(p1).scale(d as f64 / 2.0));
-                out.env = Env::Rational {
+                out.poly = upow_laplacian_bracket(self.poly, a, d).scale(0.25);
+                out.env = Env::UPow {
                     a: a.saturating_sub(2),
-                    b: b + 2,
                 };
             }
         }
@@ -264,25 +268,30 @@ impl Piece {
                 out.qpow = 1;
                 out.poly = self.poly.deriv().add(self.poly.scale(-1.0)).scale(2.0);
             }
-            Var::T => {
+            Var::UCheb { .. } => panic!("Var::UCheb is an evaluation-only form"),
+            Var::U => {
                 assert!(
                     self.qpow == 0,
                     "derivative of a rational piece with a q factor"
                 );
-                let (a, b) = match self.env {
-                    Env::Rational { a, b } => (a, b),
-                    _ => panic!("a Var::T piece carries a rational envelope"),
+                let a = match self.env {
+                    Env::UPow { a } => a,
+                    _ => panic!("a Var::U piece carries a u^a envelope"),
                 };
-                // d/dq = (q/2) d/dt
-                let p1 = rational_dt(self.poly, a as f64, b as f64);
-                out.qpow = 1;
-                if a == 0 {
-                    out.poly = p1.div_one_minus_y().scale(0.5);
-                    out.env = Env::Rational { a: 0, b: b + 1 };
+                // du/dq = −(q/4)(1 + u)², d/du (u^a R) = u^{a−1}(aR + uR') (a ≥ 1) or u⁰R'.
+                let one_plus_u = Poly::linear(1.0, 1.0);
+                let inner = if a == 0 {
+                    self.poly.deriv()
                 } else {
-                    out.poly = p1.scale(0.5);
-                    out.env = Env::Rational { a: a - 1, b: b + 1 };
-                }
+                    self.poly
+                        .scale(a as f64)
+                        .add(Poly::linear(0.0, 1.0).mul(self.poly.deriv()))
+                };
+                out.qpow = 1;
+                out.poly = one_plus_u.mul(one_plus_u).mul(inner).scale(-0.25);
+                out.env = Env::UPow {
+                    a: a.saturating_sub(1),
+                };
             }
         }
         out.normalize_origin().0
@@ -314,9 +323,8 @@ impl Piece {
             (Env::Edge { r, a: a1 }, Env::Edge { a, .. }) => {
                 p = p.mul_pow(self.edge_poly(r), a1 - a);
             }
-            (Env::Rational { a: a1, b: b1 }, Env::Rational { a, b }) => {
-                p = p.mul_pow(Poly::linear(1.0, -1.0), a1 - a);
-                p = p.mul_pow(Poly::linear(1.0, 1.0), b - b1);
+            (Env::UPow { a: a1 }, Env::UPow { a }) => {
+                p = p.mul_pow(Poly::linear(0.0, 1.0), a1 - a);
             }
             _ => panic!("adding pieces with different envelopes"),
         }
@@ -352,9 +360,8 @@ impl Piece {
             (Env::One, Env::Edge { r, .. }) | (Env::Edge { r, .. }, Env::One) => {
                 Env::Edge { r, a: 0 }
             }
-            (Env::Rational { a: a1, b: b1 }, Env::Rational { a: a2, b: b2 }) => Env::Rational {
+            (Env::UPow { a: a1 }, Env::UPow { a: a2 }) => Env::UPow {
                 a: if a1 < a2 { a1 } else { a2 },
-                b: if b1 > b2 { b1 } else { b2 },
             },
             _ => panic!("adding pieces with different envelopes"),
         };
@@ -375,17 +382,18 @@ impl Piece {
         let y = match self.var {
             Var::Q { center } => q - center,
             Var::S => q * q,
-            Var::T => q * q / 4.0,
+            Var::U | Var::UCheb { .. } => (4.0 - q * q) / (4.0 + q * q),
         };
-        let mut v = self.poly.eval(y);
+        let mut v = if let Var::UCheb { lo, hi } = self.var {
+            clenshaw(&self.poly, (2.0 * y - lo - hi) / (hi - lo))
+        } else {
+            self.poly.eval(y)
+        };
         match self.env {
             Env::One => {}
             Env::Edge { r, a } => v *= const_powu(1.0 - q / r, a),
             Env::Gauss => panic!("the Gaussian envelope cannot be evaluated in const context"),
-            Env::Rational { a, b } => {
-                let t = q * q / 4.0;
-                v *= const_powu(1.0 - t, a) / const_powu(1.0 + t, b);
-            }
+            Env::UPow { a } => v *= const_powu(y, a),
         }
         if self.qpow >= 0 {
             v * const_powu(q, self.qpow as u32)
@@ -406,28 +414,42 @@ impl Piece {
                 }
             }
             Var::S => q * q,
-            Var::T => q * q * T::of(0.25),
+            Var::U | Var::UCheb { .. } => {
+                let q2 = q * q;
+                (T::of(4.0) - q2) / (T::of(4.0) + q2)
+            }
         };
         let c = &self.poly.c;
         let n = self.poly.len;
         if n == 0 {
             return T::zero();
         }
-        let mut acc = T::of(c[n - 1]);
-        let mut i = n - 1;
-        while i > 0 {
-            i -= 1;
-            acc = acc * y + T::of(c[i]);
-        }
+        let mut acc = if let Var::UCheb { lo, hi } = self.var {
+            // Clenshaw: b_k = a_k + 2x b_{k+1} − b_{k+2}, f = a₀ + x b₁ − b₂.
+            let x = (y + y - T::of(lo + hi)) * T::of(1.0 / (hi - lo));
+            let (mut b1, mut b2) = (T::zero(), T::zero());
+            let mut i = n;
+            while i > 1 {
+                i -= 1;
+                let b0 = T::of(c[i]) + (x + x) * b1 - b2;
+                b2 = b1;
+                b1 = b0;
+            }
+            T::of(c[0]) + x * b1 - b2
+        } else {
+            let mut acc = T::of(c[n - 1]);
+            let mut i = n - 1;
+            while i > 0 {
+                i -= 1;
+                acc = acc * y + T::of(c[i]);
+            }
+            acc
+        };
         match self.env {
             Env::One => {}
             Env::Edge { r, a } => acc = acc * powu(T::one() - q * T::of(1.0 / r), a),
             Env::Gauss => acc = acc * (-(q * q)).exp(),
-            Env::Rational { a, b } => {
-                let t = q * q * T::of(0.25);
-                let v = (T::one() + t).recip();
-                acc = acc * powu((T::one() - t) * v, a) * powu(v, b - a);
-            }
+            Env::UPow { a } => acc = acc * powu(y, a),
         }
         if self.qpow > 0 {
             acc = acc * powu(q, self.qpow as u32);
@@ -438,13 +460,47 @@ impl Piece {
     }
 }
 
-/// For F = (1 − t)^a (1 + t)^{−b} P: F_t = (1 − t)^{a−1} (1 + t)^{−b−1} P₁ with
-/// P₁ = (1 − t²) P' − [(a + b) + (a − b) t] P.
-const fn rational_dt(p: Poly, a: f64, b: f64) -> Poly {
-    let one_minus_t2 = Poly::from_slice(&[1.0, 0.0, -1.0]);
-    one_minus_t2
-        .mul(p.deriv())
-        .add(Poly::linear(a + b, a - b).mul(p).scale(-1.0))
+/// For F = u^a R(u): 4ΔF = u^{a−2} B with
+/// B = (1 + u)² [(1 − u²)(a(a−1)R + 2a u R' + u²R'') + u(2 − ν − 2u)(aR + uR')],
+/// from Δ = ¼(1 + u)² [(1 − u²)∂²_u + (2 − ν − 2u)∂_u]. For a < 2, B has the factor u^{2−a},
+/// which is divided out (the result then has envelope u⁰). Mirrored in integers by
+/// `filter::rational::laplacian_power`, which is exact.
+const fn upow_laplacian_bracket(r: Poly, a: u32, d: usize) -> Poly {
+    let af = a as f64;
+    let u = Poly::linear(0.0, 1.0);
+    let r1 = r.deriv();
+    let r2 = r1.deriv();
+    let second = r
+        .scale(af * (af - 1.0))
+        .add(u.mul(r1).scale(2.0 * af))
+        .add(u.mul(u).mul(r2));
+    let first = r.scale(af).add(u.mul(r1));
+    let one_plus_u = Poly::linear(1.0, 1.0);
+    let mut b = Poly::from_slice(&[1.0, 0.0, -1.0])
+        .mul(second)
+        .add(u.mul(Poly::linear(2.0 - d as f64, -2.0)).mul(first));
+    let mut i = a;
+    while i < 2 {
+        b = b.div_y();
+        i += 1;
+    }
+    one_plus_u.mul(one_plus_u).mul(b)
+}
+
+/// Σ a_j T_j(x) by Clenshaw's rule, in const context.
+const fn clenshaw(a: &Poly, x: f64) -> f64 {
+    if a.len == 0 {
+        return 0.0;
+    }
+    let (mut b1, mut b2) = (0.0, 0.0);
+    let mut i = a.len;
+    while i > 1 {
+        i -= 1;
+        let b0 = a.c[i] + 2.0 * x * b1 - b2;
+        b2 = b1;
+        b1 = b0;
+    }
+    a.c[0] + x * b1 - b2
 }
 
 /// `xⁿ` in const context.

@@ -20,11 +20,12 @@
 //! test suite checks it against the table above.
 
 mod gaussian;
-mod rational;
+pub(crate) mod rational;
 mod spline;
 mod wendland;
 
 pub use gaussian::{GAUSSIAN_ORDER_CAP, Gaussian};
+pub(crate) use rational::adf as rational_adf;
 pub use rational::{RATIONAL_MAX_P, Rational};
 pub use spline::{CubicSpline, QuinticSpline};
 pub use wendland::{WendlandC2, WendlandC4, WendlandC6};
@@ -63,7 +64,8 @@ pub enum Profile {
         /// Run-time cut-off radius in units of h.
         cutoff: f64,
     },
-    /// ((1 − q²/4)/(1 + q²/4))^p on [0, 2): the rational filter G_p of (5.41).
+    /// u^p with u = (4 − q²)/(4 + q²) = (1 − q²/4)/(1 + q²/4) on [0, 2): the rational filter
+    /// G_p of (5.41).
     Rational {
         /// Exponent p.
         p: u32,
@@ -127,6 +129,20 @@ impl Profile {
         }
     }
 
+    /// Δᵏ of the unnormalised profile in `d` dimensions (exact; see [`Radial::singular`]).
+    pub const fn laplacian_power(&self, d: usize, k: usize) -> Radial {
+        if let Profile::Rational { p } = *self {
+            return rational::laplacian_power(p, d, k);
+        }
+        let mut f = self.radial();
+        let mut i = 0;
+        while i < k {
+            f = f.laplacian(d);
+            i += 1;
+        }
+        f
+    }
+
     /// Unnormalised moments ∫₀^R q^{2k+ν−1} profile(q) dq, k = 0..=K (R = ∞ for the Gaussian).
     pub const fn raw_moments(&self, d: usize) -> [f64; TABLE_LEN] {
         crate::moments::rounded(&self.raw_moments_dd(d))
@@ -163,16 +179,15 @@ impl Profile {
     pub const fn admissible(&self, n: usize) -> bool {
         let mut d = 1;
         while d <= 3 {
-            let mut f = self.radial();
             let mut j = 0;
             while j < n {
+                let f = self.laplacian_power(d, j);
                 if f.singular || !is_c1(&f) {
                     return false;
                 }
-                f = f.laplacian(d);
                 j += 1;
             }
-            if f.singular {
+            if self.laplacian_power(d, n).singular {
                 return false;
             }
             d += 1;
@@ -228,7 +243,7 @@ const fn is_c1(f: &Radial) -> bool {
     }
     let last = &f.pieces[f.count - 1];
     match last.env {
-        Env::Edge { a, .. } | Env::Rational { a, .. } => a >= 2,
+        Env::Edge { a, .. } | Env::UPow { a } => a >= 2,
         Env::Gauss => true,
         Env::One => {
             let end = last.end;

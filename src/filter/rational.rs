@@ -1,9 +1,10 @@
 //! The rational filter G_p of (5.41): ((1 − q²/4)/(1 + q²/4))^p on [0, 2).
 
 use super::{Filter, Profile, sealed};
-use crate::dd::Dd;
-use crate::moments::TABLE_LEN;
-use crate::poly::Poly;
+use crate::adf::AdfTable;
+use crate::dd::{Dd, DdPoly};
+use crate::moments::{DdTable, TABLE_LEN, factorial_2k};
+use crate::poly::{CAP, Poly};
 use crate::quad::{NODES, PANELS, RULE};
 use crate::radial::{Env, Piece, Radial, Var, const_powu};
 
@@ -55,11 +56,245 @@ impl<const P: u32> Filter for Rational<P> {
     const CONTINUITY: u32 = P - 1;
 }
 
+/// Δᵏ G_p, computed exactly: with u = (4 − q²)/(4 + q²), G_p = u^p and 4Δ maps integer
+/// polynomials in u to integer polynomials, so the chain runs in `i128` and is rounded to `f64`
+/// once. Same formula as the `f64` Laplacian of [`crate::radial`], whose coefficients would
+/// pass 2⁵³ from k = 6 on for p = 16. Overflow is a const panic, never a wrong table.
+pub(super) const fn laplacian_power(p: u32, d: usize, k: usize) -> Radial {
+    let (a, r, singular) = laplacian_chain(p, d, k);
+    let mut out = Radial::single(Piece {
+        end: 2.0,
+        var: Var::U,
+        env: Env::UPow { a },
+        qpow: 0,
+        poly: r.to_f64(const_powu(0.25, k as u32)),
+    });
+    out.singular = singular;
+    out
+}
+
+/// (4Δ)ᵏ G_p = u^a R(u): returns (a, R, singular).
+const fn laplacian_chain(p: u32, d: usize, k: usize) -> (u32, IPoly, bool) {
+    let mut a = p as i128;
+    let mut r = IPoly::ONE;
+    let u = IPoly::from3(0, 1, 0);
+    let one_plus_u2 = IPoly::from3(1, 2, 1);
+    let one_minus_u2 = IPoly::from3(1, 0, -1);
+    let mut singular = false;
+    let mut i = 0;
+    while i < k {
+        let r1 = r.deriv();
+        let r2 = r1.deriv();
+        let second = r
+            .scale(a * (a - 1))
+            .add(&u.mul(&r1).scale(2 * a))
+            .add(&u.mul(&u).mul(&r2));
+        let first = r.scale(a).add(&u.mul(&r1));
+        let mut b = one_minus_u2
+            .mul(&second)
+            .add(&u.mul(&IPoly::from3(2 - d as i128, -2, 0)).mul(&first));
+        while a < 2 {
+            singular = true;
+            b = b.div_u();
+            a += 1;
+        }
+        r = one_plus_u2.mul(&b);
+        a -= 2;
+        i += 1;
+    }
+    (a as u32, r, singular)
+}
+
+/// φ_n = α Σ_k M̃_k/(2k)! Δᵏ G_p assembled in double-double from the exact chain and stored as
+/// Chebyshev series ([`Var::UCheb`]), so that rounding happens once, after all cancellation.
+pub(crate) const fn adf(p: u32, d: usize, n: usize, mt: &DdTable, norm: Dd) -> AdfTable {
+    let (an, _, _) = laplacian_chain(p, d, n);
+    let mut acc = DdPoly::ZERO;
+    let mut k = 0;
+    while k <= n {
+        let (a, r, singular) = laplacian_chain(p, d, k);
+        assert!(
+            !singular,
+            "the Laplacian of the filter is singular at this order"
+        );
+        let coef = mt[k]
+            .div_f(factorial_2k(k))
+            .mul_f(const_powu(0.25, k as u32))
+            .mul(norm);
+        let term = DdPoly::from_i128(&r.c, r.len).scale(coef);
+        acc = acc.add(&term.shift((a - an) as usize));
+        k += 1;
+    }
+    // d/dq (u^a R) = −(q/4)(1 + u)² u^{a−1}(aR + uR')   (u⁰ R' when a = 0)
+    let inner = if an == 0 {
+        acc.deriv()
+    } else {
+        acc.scale(Dd::new(an as f64)).add(&acc.deriv().shift(1))
+    };
+    let dpoly = inner.mul_quadratic(-0.25, -0.5, -0.25);
+    let da = if an == 0 { 0 } else { an - 1 };
+    AdfTable {
+        value: two_pieces(acc, an, 0),
+        deriv: two_pieces(dpoly, da, 1),
+        deriv_over_q: two_pieces(dpoly, da, 0),
+    }
+}
+
+/// Splits [0, 2) at q = 3/2 (u = 0.28): one Chebyshev series for the core, one for the tail, so
+/// that the small values near the edge keep their relative accuracy (high moments weigh them).
+const SPLIT_Q: f64 = 1.5;
+
+const fn two_pieces(p: DdPoly, a: u32, qpow: i32) -> Radial {
+    let us = (4.0 - SPLIT_Q * SPLIT_Q) / (4.0 + SPLIT_Q * SPLIT_Q);
+    Radial::single(piece(p.to_chebyshev(us, 1.0), SPLIT_Q, us, 1.0, a, qpow)).push(piece(
+        p.to_chebyshev(0.0, us),
+        2.0,
+        0.0,
+        us,
+        a,
+        qpow,
+    ))
+}
+
+const fn piece(poly: Poly, end: f64, lo: f64, hi: f64, a: u32, qpow: i32) -> Piece {
+    Piece {
+        end,
+        var: Var::UCheb { lo, hi },
+        env: Env::UPow { a },
+        qpow,
+        poly,
+    }
+}
+
+/// Integer polynomial for the exact Laplacian chain.
+#[derive(Clone, Copy)]
+struct IPoly {
+    c: [i128; CAP],
+    len: usize,
+}
+
+impl IPoly {
+    const ONE: IPoly = IPoly::from3(1, 0, 0);
+
+    const fn from3(c0: i128, c1: i128, c2: i128) -> IPoly {
+        let mut c = [0; CAP];
+        c[0] = c0;
+        c[1] = c1;
+        c[2] = c2;
+        IPoly { c, len: 3 }.trim()
+    }
+
+    const fn trim(mut self) -> IPoly {
+        while self.len > 0 && self.c[self.len - 1] == 0 {
+            self.len -= 1;
+        }
+        self
+    }
+
+    const fn add(&self, o: &IPoly) -> IPoly {
+        let n = if self.len > o.len { self.len } else { o.len };
+        let mut c = [0; CAP];
+        let mut i = 0;
+        while i < n {
+            c[i] = checked(self.c[i].checked_add(o.c[i]));
+            i += 1;
+        }
+        IPoly { c, len: n }.trim()
+    }
+
+    const fn scale(&self, s: i128) -> IPoly {
+        let mut out = *self;
+        let mut i = 0;
+        while i < out.len {
+            out.c[i] = checked(out.c[i].checked_mul(s));
+            i += 1;
+        }
+        out.trim()
+    }
+
+    const fn mul(&self, o: &IPoly) -> IPoly {
+        if self.len == 0 || o.len == 0 {
+            return IPoly {
+                c: [0; CAP],
+                len: 0,
+            };
+        }
+        assert!(self.len + o.len - 1 <= CAP, "polynomial capacity exceeded");
+        let mut c = [0i128; CAP];
+        let mut i = 0;
+        while i < self.len {
+            let mut j = 0;
+            while j < o.len {
+                let t = checked(self.c[i].checked_mul(o.c[j]));
+                c[i + j] = checked(c[i + j].checked_add(t));
+                j += 1;
+            }
+            i += 1;
+        }
+        IPoly {
+            c,
+            len: self.len + o.len - 1,
+        }
+        .trim()
+    }
+
+    const fn deriv(&self) -> IPoly {
+        let mut c = [0; CAP];
+        let mut i = 1;
+        while i < self.len {
+            c[i - 1] = checked(self.c[i].checked_mul(i as i128));
+            i += 1;
+        }
+        IPoly {
+            c,
+            len: if self.len > 0 { self.len - 1 } else { 0 },
+        }
+        .trim()
+    }
+
+    /// Divides by u (the constant term must vanish).
+    const fn div_u(&self) -> IPoly {
+        assert!(
+            self.c[0] == 0,
+            "division by u of a polynomial with a constant term"
+        );
+        let mut c = [0; CAP];
+        let mut i = 1;
+        while i < self.len {
+            c[i - 1] = self.c[i];
+            i += 1;
+        }
+        IPoly {
+            c,
+            len: if self.len > 0 { self.len - 1 } else { 0 },
+        }
+    }
+
+    /// Rounds to `f64` and scales by a power of two (exact).
+    const fn to_f64(&self, scale: f64) -> Poly {
+        let mut p = Poly::ZERO;
+        let mut i = 0;
+        while i < self.len {
+            p.c[i] = self.c[i] as f64 * scale;
+            i += 1;
+        }
+        p.len = self.len;
+        p
+    }
+}
+
+const fn checked(x: Option<i128>) -> i128 {
+    match x {
+        Some(v) => v,
+        None => panic!("rational filter Laplacian coefficients overflow i128"),
+    }
+}
+
 pub(super) const fn radial(p: u32) -> Radial {
     Radial::single(Piece {
         end: 2.0,
-        var: Var::T,
-        env: Env::Rational { a: p, b: p },
+        var: Var::U,
+        env: Env::UPow { a: p },
         qpow: 0,
         poly: Poly::constant(1.0),
     })

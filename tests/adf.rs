@@ -1,0 +1,193 @@
+//! The approximate deconvolution filters φ_n against independent quadrature:
+//! the moment identity (5.40), the first inconsistent moment, and the Fourier transfer function.
+
+mod common;
+use common::*;
+use sphi::{Adf, Filter, Moments, Smoothing};
+
+/// φ_n as the theory's function: no Gaussian cut-off, and left limits at knots and at the
+/// support edge (where φ_n of G_p with p = 2n jumps), so that quadrature nodes on knots are exact.
+fn phi_full<F: Filter, const D: usize, const N: usize>(q: f64) -> f64 {
+    let t = &Adf::<F, D, N>::TABLE.value;
+    if F::NAME == "gaussian" {
+        return t.pieces[0].value(q);
+    }
+    match t.pieces[..t.count].iter().find(|p| q <= p.end) {
+        Some(p) => p.value(q),
+        None => 0.0,
+    }
+}
+
+fn radial_moment(f: &dyn Fn(f64) -> f64, d: usize, k: usize, end: f64) -> (f64, f64) {
+    let m = (2 * k + d - 1) as i32;
+    let v = integrate(&|q| q.powi(m) * f(q), end);
+    let scale = integrate(&|q| (q.powi(m) * f(q)).abs(), end);
+    (v, scale)
+}
+
+/// (5.40): L_k^{(n)} = L_k = M_k/Θ_k for k ≤ n, by quadrature of φ_n; and L_{n+1}^{(n)} equals the
+/// by-parts prediction built from quadrature moments of w.
+#[test]
+fn adf_reproduces_exact_moments_up_to_its_order() {
+    fn check<F: Filter, const D: usize, const N: usize>() {
+        let end = extent(F::NAME, F::SUPPORT);
+        let phi = |q: f64| phi_full::<F, D, N>(q);
+        for k in 0..=N {
+            let (v, scale) = radial_moment(&phi, D, k, end);
+            let exact = Moments::<F, D>::L[k];
+            assert!(
+                (v - exact).abs() <= 1e-11 * scale,
+                "{} {D}D n={N}: L_{k} = {v} vs exact {exact} (scale {scale})",
+                F::NAME
+            );
+            let tabled = Adf::<F, D, N>::MOMENTS[k];
+            assert!((tabled - exact).abs() <= 1e-13 * scale);
+        }
+        // First inconsistent moment: Σ_j M̃_j/(2j)! Π_{i<j}(2k−2i)(2k−2i+ν−2) J_{k−j}, k = n + 1,
+        // with the J from quadrature of w (not the tables).
+        let k = N + 1;
+        let w = |q: f64| phi_full::<F, D, 0>(q);
+        let mut predicted = 0.0;
+        let mut fact = 1.0;
+        for j in 0..=N {
+            if j > 0 {
+                fact *= ((2 * j - 1) * 2 * j) as f64;
+            }
+            let mut by_parts = 1.0;
+            for i in 0..j {
+                let a = (2 * k - 2 * i) as f64;
+                by_parts *= a * (a + D as f64 - 2.0);
+            }
+            let (jm, _) = radial_moment(&w, D, k - j, end);
+            predicted += Moments::<F, D>::MT[j] / fact * by_parts * jm;
+        }
+        let (v, scale) = radial_moment(&phi, D, k, end);
+        assert!(
+            (v - predicted).abs() <= 1e-11 * scale,
+            "{} {D}D n={N}: L_{k}^(n) = {v} vs by parts {predicted}",
+            F::NAME
+        );
+        assert!((Adf::<F, D, N>::MOMENTS[k] - predicted).abs() <= 1e-11 * scale);
+        // ... and it really is inconsistent (the ADF is approximate).
+        let exact = Moments::<F, D>::L[k];
+        assert!(
+            (v - exact).abs() > 1e-6 * scale,
+            "{} n={N}: L_{k} is exact",
+            F::NAME
+        );
+    }
+    macro_rules! run {
+        ($f:ty, [$($n:literal)*]) => { each_dim_order!(check, $f, [$($n)*]); };
+    }
+    for_all_filters!(run);
+}
+
+/// Ω_ν(x), the angular average of e^{i k·r}: cos x, J₀(x), sin x / x.
+fn omega(d: usize, x: f64) -> f64 {
+    match d {
+        1 => x.cos(),
+        2 => libm::j0(x),
+        _ => {
+            if x.abs() < 1e-4 {
+                1.0 - x * x / 6.0
+            } else {
+                x.sin() / x
+            }
+        }
+    }
+}
+
+/// ν-dimensional Fourier transform of a radial function at κ = |k|h, by Romberg.
+fn hankel(f: &dyn Fn(f64) -> f64, d: usize, kappa: f64, end: f64) -> f64 {
+    sphere(d) * integrate(&|q| q.powi(d as i32 - 1) * f(q) * omega(d, kappa * q), end)
+}
+
+/// φ̂_n ŵ = 1 + O(κ^{2n+2}): the leading error exponent, fitted from transforms computed by
+/// quadrature of φ_n and w (not from the moment series).
+#[test]
+fn transfer_function_error_exponent() {
+    fn check<F: Filter, const D: usize, const N: usize>() {
+        let end = extent(F::NAME, F::SUPPORT);
+        let w = |q: f64| phi_full::<F, D, 0>(q);
+        let phi = |q: f64| phi_full::<F, D, N>(q);
+        let p = 2 * N + 2;
+        // Sample where the leading term is 1e-7 ... 1e-10: far above quadrature and round-off
+        // noise (the closed forms integrate to 1 within 1e-12).
+        let lead = Moments::<F, D>::MT[N + 1].abs() / (1..=p).map(|i| i as f64).product::<f64>();
+        let kappa = |target: f64| (target / lead).powf(1.0 / p as f64);
+        // (1 − φ̂ŵ)/ŵ² = Σ_{j>n} M̃_j(−κ²)^j/(2j)!: same order, without the κ² bias of ŵ².
+        let err = |k: f64| {
+            let wh = hankel(&w, D, k, end);
+            (1.0 - hankel(&phi, D, k, end) * wh) / (wh * wh)
+        };
+        // Least squares of log|E| = a + p log κ + b κ² over four small κ: the κ² term models the
+        // next term of the series E = Cκ^p (1 + βκ² + ...), which otherwise biases a two-point
+        // slope by up to 0.12 at p = 18. Measured |p_fit − p| ≤ 0.055 over all cases.
+        let pts: Vec<[f64; 4]> = [1e-7, 1e-8, 1e-9, 1e-10]
+            .iter()
+            .map(|&t| {
+                let k = kappa(t);
+                [1.0, k.ln(), k * k, err(k).abs().ln()]
+            })
+            .collect();
+        let fit = lstsq3(&pts);
+        assert!(
+            (fit[1] - p as f64).abs() < 0.1,
+            "{} {D}D n={N}: fitted exponent {:.4}, expected {p}",
+            F::NAME,
+            fit[1]
+        );
+    }
+    /// Least squares for three unknowns (rows: [x0, x1, x2, y]) by normal equations.
+    fn lstsq3(pts: &[[f64; 4]]) -> [f64; 3] {
+        let mut a = [[0.0f64; 4]; 3];
+        for r in pts {
+            for i in 0..3 {
+                for j in 0..3 {
+                    a[i][j] += r[i] * r[j];
+                }
+                a[i][3] += r[i] * r[3];
+            }
+        }
+        for c in 0..3 {
+            for r in (c + 1)..3 {
+                let f = a[r][c] / a[c][c];
+                for k in c..4 {
+                    a[r][k] -= f * a[c][k];
+                }
+            }
+        }
+        let mut x = [0.0; 3];
+        for r in (0..3).rev() {
+            let s: f64 = ((r + 1)..3).map(|k| a[r][k] * x[k]).sum();
+            x[r] = (a[r][3] - s) / a[r][r];
+        }
+        x
+    }
+    macro_rules! run {
+        ($f:ty, [$($n:literal)*]) => { each_dim_order!(check, $f, [$($n)*]); };
+    }
+    for_all_filters!(run);
+}
+
+/// φ₀ is the filter itself and every φ_n integrates to one.
+#[test]
+fn zeroth_order_is_the_filter_and_all_orders_are_normalised() {
+    fn check<F: Filter, const D: usize, const N: usize>() {
+        let end = extent(F::NAME, F::SUPPORT);
+        let (v, scale) = radial_moment(&|q| phi_full::<F, D, N>(q), D, 0, end);
+        assert!(
+            (v * sphere(D) - 1.0).abs() <= 1e-11 * scale * sphere(D),
+            "{} n={N}",
+            F::NAME
+        );
+        for i in 0..50 {
+            let q = i as f64 * F::SUPPORT / 50.0;
+            assert_eq!(Adf::<F, D, 0>::phi(q), Smoothing::<F, D>::phi(q));
+        }
+    }
+    macro_rules! run {
+        ($f:ty, [$($n:literal)*]) => { each_dim_order!(check, $f, [$($n)*]); };
+    }
+    for_all_filters!(run);
+}

@@ -209,7 +209,6 @@ impl<F: Filter, const D: usize, const N: usize> Kernel<D> for Adf<F, D, N> {
 pub struct Scaled<K, T> {
     inv_h: T,
     norm: T,
-    grad_norm: T,
     support: T,
     _k: PhantomData<fn() -> K>,
 }
@@ -231,6 +230,7 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Scaled<Adf<F, D, N>, T>
         }
         let inv_h = h.recip();
         let norm = powu(inv_h, D as u32);
+        // h^{−(D+2)} bounds every scale factor used (h^{−D}, h^{−D−1}) from above or below.
         let grad_norm = norm * inv_h * inv_h;
         if !(grad_norm.is_normal() && norm.is_normal() && inv_h.is_normal()) {
             return Err(Error::SmoothingLengthOutOfRange {
@@ -241,7 +241,6 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Scaled<Adf<F, D, N>, T>
         Ok(Scaled {
             inv_h,
             norm,
-            grad_norm,
             support: h * T::of(F::SUPPORT),
             _k: PhantomData,
         })
@@ -276,15 +275,19 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Scaled<Adf<F, D, N>, T>
     }
 
     /// ∇W at separation `r` (odd in `r`, radial, zero at `r = 0`).
+    ///
+    /// Computed as (dW/dr) r̂ rather than h^{−D−2}(φ'/q) r: at the origin cusp of a top-order
+    /// φ_n, φ'/q grows like 1/q and the factored form overflows for tiny separations.
     #[inline]
     pub fn gradient(&self, r: &SVector<T, D>) -> SVector<T, D> {
         let r2 = r.iter().fold(T::zero(), |a, &x| a + x * x);
         if r2 == T::zero() {
             return SVector::from_element(T::zero());
         }
-        let q = r2.sqrt() * self.inv_h;
-        // Beyond the support dphi_over_q is exactly 0, so the result is too.
-        let s = self.grad_norm * Adf::<F, D, N>::dphi_over_q(q);
-        r.map(|x| x * s)
+        let rn = r2.sqrt();
+        // r2 > 0 means rn ≥ √(smallest subnormal), so 1/rn is finite.
+        let inv_rn = rn.recip();
+        let s = self.norm * self.inv_h * Adf::<F, D, N>::dphi(rn * self.inv_h);
+        r.map(|x| x * inv_rn * s)
     }
 }

@@ -44,6 +44,11 @@ pub enum Var {
         /// Upper end of the u-interval.
         hi: f64,
     },
+    /// Evaluation-only form of [`Var::U`] near the centre: Chebyshev coefficients in x = 2u − 1
+    /// summed by Reinsch's modification of Clenshaw's rule, driven by v = 1 − u = 2q²/(4 + q²).
+    /// u itself carries only absolute precision near u = 1 (q → 0); v keeps full relative
+    /// precision, which in `f32` is the difference between 70 ε and a few ε.
+    UChebCore,
 }
 
 /// The envelope factored out of a piece.
@@ -218,7 +223,9 @@ impl Piece {
                     .mul(inner)
                     .add(p1.add(p.scale(-1.0)).scale(2.0 * d as f64));
             }
-            Var::UCheb { .. } => panic!("Var::UCheb is an evaluation-only form"),
+            Var::UCheb { .. } | Var::UChebCore => {
+                panic!("Var::UCheb is an evaluation-only form")
+            }
             Var::U => {
                 assert!(
                     self.qpow == 0,
@@ -268,7 +275,9 @@ impl Piece {
                 out.qpow = 1;
                 out.poly = self.poly.deriv().add(self.poly.scale(-1.0)).scale(2.0);
             }
-            Var::UCheb { .. } => panic!("Var::UCheb is an evaluation-only form"),
+            Var::UCheb { .. } | Var::UChebCore => {
+                panic!("Var::UCheb is an evaluation-only form")
+            }
             Var::U => {
                 assert!(
                     self.qpow == 0,
@@ -382,12 +391,12 @@ impl Piece {
         let y = match self.var {
             Var::Q { center } => q - center,
             Var::S => q * q,
-            Var::U | Var::UCheb { .. } => (4.0 - q * q) / (4.0 + q * q),
+            Var::U | Var::UCheb { .. } | Var::UChebCore => (2.0 - q) * (2.0 + q) / (4.0 + q * q),
         };
-        let mut v = if let Var::UCheb { lo, hi } = self.var {
-            clenshaw(&self.poly, (2.0 * y - lo - hi) / (hi - lo))
-        } else {
-            self.poly.eval(y)
+        let mut v = match self.var {
+            Var::UCheb { lo, hi } => clenshaw(&self.poly, (2.0 * y - lo - hi) / (hi - lo)),
+            Var::UChebCore => clenshaw(&self.poly, 2.0 * y - 1.0),
+            _ => self.poly.eval(y),
         };
         match self.env {
             Env::One => {}
@@ -405,18 +414,25 @@ impl Piece {
     /// Value at `q` (inside this piece's interval).
     #[inline(always)]
     pub fn value<T: Real>(&self, q: T) -> T {
-        let y = match self.var {
+        // y: the polynomial's variable (u for the u-families); v = 1 − u where needed.
+        let (y, v) = match self.var {
             Var::Q { center } => {
                 if center == 0.0 {
-                    q
+                    (q, T::zero())
                 } else {
-                    q - T::of(center)
+                    (q - T::of(center), T::zero())
                 }
             }
-            Var::S => q * q,
+            Var::S => (q * q, T::zero()),
             Var::U | Var::UCheb { .. } => {
+                let two = T::of(2.0);
+                // (2 − q)(2 + q) keeps relative precision near the edge, unlike 4 − q².
+                ((two - q) * (two + q) / (T::of(4.0) + q * q), T::zero())
+            }
+            Var::UChebCore => {
                 let q2 = q * q;
-                (T::of(4.0) - q2) / (T::of(4.0) + q2)
+                let v = (q2 + q2) / (T::of(4.0) + q2);
+                (T::one() - v, v)
             }
         };
         let c = &self.poly.c;
@@ -424,26 +440,42 @@ impl Piece {
         if n == 0 {
             return T::zero();
         }
-        let mut acc = if let Var::UCheb { lo, hi } = self.var {
-            // Clenshaw: b_k = a_k + 2x b_{k+1} − b_{k+2}, f = a₀ + x b₁ − b₂.
-            let x = (y + y - T::of(lo + hi)) * T::of(1.0 / (hi - lo));
-            let (mut b1, mut b2) = (T::zero(), T::zero());
-            let mut i = n;
-            while i > 1 {
-                i -= 1;
-                let b0 = T::of(c[i]) + (x + x) * b1 - b2;
-                b2 = b1;
-                b1 = b0;
+        let mut acc = match self.var {
+            Var::UCheb { lo, hi } => {
+                // Clenshaw: b_k = a_k + 2x b_{k+1} − b_{k+2}, f = a₀ + x b₁ − b₂.
+                let x = (y + y - T::of(lo + hi)) * T::of(1.0 / (hi - lo));
+                let (mut b1, mut b2) = (T::zero(), T::zero());
+                let mut i = n;
+                while i > 1 {
+                    i -= 1;
+                    let b0 = T::of(c[i]) + (x + x) * b1 - b2;
+                    b2 = b1;
+                    b1 = b0;
+                }
+                T::of(c[0]) + x * b1 - b2
             }
-            T::of(c[0]) + x * b1 - b2
-        } else {
-            let mut acc = T::of(c[n - 1]);
-            let mut i = n - 1;
-            while i > 0 {
-                i -= 1;
-                acc = acc * y + T::of(c[i]);
+            Var::UChebCore => {
+                // Reinsch: with d = 2(x − 1) = −4v, Δ_k = a_k + d b_{k+1} + Δ_{k+1},
+                // b_k = Δ_k + b_{k+1}, f = Δ₀ − (d/2) b₁.
+                let d = -T::of(4.0) * v;
+                let (mut b, mut delta) = (T::zero(), T::zero());
+                let mut i = n;
+                while i > 1 {
+                    i -= 1;
+                    delta = T::of(c[i]) + d * b + delta;
+                    b = delta + b;
+                }
+                T::of(c[0]) + d * b + delta - d * T::of(0.5) * b
             }
-            acc
+            _ => {
+                let mut acc = T::of(c[n - 1]);
+                let mut i = n - 1;
+                while i > 0 {
+                    i -= 1;
+                    acc = acc * y + T::of(c[i]);
+                }
+                acc
+            }
         };
         match self.env {
             Env::One => {}

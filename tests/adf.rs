@@ -111,8 +111,6 @@ fn transfer_function_error_exponent() {
         let w = |q: f64| phi_full::<F, D, 0>(q);
         let phi = |q: f64| phi_full::<F, D, N>(q);
         let p = 2 * N + 2;
-        // Sample where the leading term is 1e-7 ... 1e-10: far above quadrature and round-off
-        // noise (the closed forms integrate to 1 within 1e-12).
         let lead = Moments::<F, D>::MT[N + 1].abs() / (1..=p).map(|i| i as f64).product::<f64>();
         let kappa = |target: f64| (target / lead).powf(1.0 / p as f64);
         // (1 − φ̂ŵ)/ŵ² = Σ_{j>n} M̃_j(−κ²)^j/(2j)!: same order, without the κ² bias of ŵ².
@@ -120,13 +118,16 @@ fn transfer_function_error_exponent() {
             let wh = hankel(&w, D, k, end);
             (1.0 - hankel(&phi, D, k, end) * wh) / (wh * wh)
         };
+        // The closed form's own round-off shows as E(0) ≠ 0 (its integral is not exactly 1):
+        // sample at least 10³ above it, and never below 1e-10.
+        let floor = (1e3 * err(0.0).abs()).max(1e-10);
         // Least squares of log|E| = a + p log κ + b κ² over four small κ: the κ² term models the
         // next term of the series E = Cκ^p (1 + βκ² + ...), which otherwise biases a two-point
-        // slope by up to 0.12 at p = 18. Measured |p_fit − p| ≤ 0.055 over all cases.
-        let pts: Vec<[f64; 4]> = [1e-7, 1e-8, 1e-9, 1e-10]
+        // slope by up to 0.12 at p = 18. Measured |p_fit − p| ≤ 0.03 over all cases.
+        let pts: Vec<[f64; 4]> = [1e3, 1e2, 1e1, 1.0]
             .iter()
             .map(|&t| {
-                let k = kappa(t);
+                let k = kappa(t * floor);
                 [1.0, k.ln(), k * k, err(k).abs().ln()]
             })
             .collect();

@@ -5,17 +5,21 @@ use crate::dd::Dd;
 use crate::poly::Poly;
 use crate::radial::{Env, Piece, Radial, Var};
 
-/// Orders offered for the Gaussian. Every n is admissible in theory; beyond this cap the
-/// polynomial of φ_n (coefficients ~ 4ⁿ n!) loses more digits to cancellation than the
-/// deconvolution gains (see the crate docs for the measurement).
-pub const GAUSSIAN_ORDER_CAP: usize = 6;
+/// Orders offered for the Gaussian: every n is admissible in theory, and f64 round-off never
+/// binds up to the table limit (the closed form of φ₈ integrates to 1 within 2.6e-12 in
+/// ν = 3), so the cap is [`super::ORDER_LIMIT`]. What binds in practice is the run-time cut-off:
+/// see [`Gaussian`].
+pub const GAUSSIAN_ORDER_CAP: usize = super::ORDER_LIMIT;
 
 /// The Gaussian w = π^{−ν/2} h^{−ν} e^{−q²}, evaluated as exactly zero from q = `CUTOFF` on.
 ///
 /// The moment tables are those of the untruncated Gaussian (the closed forms of (5.25)). The
-/// cut-off drops the mass fraction Γ(ν/2, CUTOFF²)/Γ(ν/2) of w: 2.2e-5 (ν = 1), 1.2e-4 (ν = 2),
-/// 4.7e-4 (ν = 3) at the default `CUTOFF = 3`, and about 1e-7 at `CUTOFF = 4`; higher-order φ_n
-/// carry a polynomial factor and lose more. Choose the cut-off with the accuracy you need.
+/// cut-off drops part of every kernel: for w itself the mass fraction Γ(ν/2, CUTOFF²)/Γ(ν/2),
+/// 1.2e-4 in ν = 2 at the default `CUTOFF = 3` (the usual SPH choice), but φ_n = e^{−q²}P_n(q²)
+/// carries a polynomial of degree n and its tail is much heavier: the L¹ fraction of φ_n beyond
+/// 3h is 2.1e-3 (ν = 2, n = 1), 3.5e-2 (n = 3) and 0.17 (n = 6); beyond 4h it is 3.5e-6, 3.5e-4
+/// and 2.9e-3. For n ≥ 1 use `Gaussian<4>` or wider; the full table is in `docs/kernels.md`
+/// (`cargo run --release --example kernel_table`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub struct Gaussian<const CUTOFF: u32 = 3>;
 

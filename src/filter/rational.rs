@@ -134,26 +134,31 @@ pub(crate) const fn adf(p: u32, d: usize, n: usize, mt: &DdTable, norm: Dd) -> A
     let dpoly = inner.mul_quadratic(-0.25, -0.5, -0.25);
     let da = if an == 0 { 0 } else { an - 1 };
     AdfTable {
-        value: two_pieces(acc, an, 0),
-        deriv: two_pieces(dpoly, da, 1),
-        deriv_over_q: two_pieces(dpoly, da, 0),
+        value: three_pieces(acc, an, 0),
+        deriv: three_pieces(dpoly, da, 1),
+        deriv_over_q: three_pieces(dpoly, da, 0),
     }
 }
 
-/// Splits [0, 2) at q = 3/2 (u = 0.28): one Chebyshev series for the core, one for the tail, so
-/// that the small values near the edge keep their relative accuracy (high moments weigh them).
-const SPLIT_Q: f64 = 1.5;
+/// Three Chebyshev pieces: the core q < 2/√3 (u > ½) expanded on u ∈ [0, 1] so that it maps
+/// into x ∈ (0, 1], where Reinsch's recurrence is stable; then u ∈ [0.28, ½] and the tail
+/// u ∈ [0, 0.28] (q ≥ 3/2), so that the small values near the edge keep their relative
+/// accuracy (high moments weigh them).
+const CORE_Q: f64 = 1.154_700_538_379_251_5; // 2/√3: u = 1/2
+const TAIL_Q: f64 = 1.5; // u = 0.28
 
-const fn two_pieces(p: DdPoly, a: u32, qpow: i32) -> Radial {
-    let us = (4.0 - SPLIT_Q * SPLIT_Q) / (4.0 + SPLIT_Q * SPLIT_Q);
-    Radial::single(piece(p.to_chebyshev(us, 1.0), SPLIT_Q, us, 1.0, a, qpow)).push(piece(
-        p.to_chebyshev(0.0, us),
-        2.0,
-        0.0,
-        us,
-        a,
+const fn three_pieces(p: DdPoly, a: u32, qpow: i32) -> Radial {
+    let ut = (4.0 - TAIL_Q * TAIL_Q) / (4.0 + TAIL_Q * TAIL_Q);
+    let core = Piece {
+        end: CORE_Q,
+        var: Var::UChebCore,
+        env: Env::UPow { a },
         qpow,
-    ))
+        poly: p.to_chebyshev(0.0, 1.0),
+    };
+    Radial::single(core)
+        .push(piece(p.to_chebyshev(ut, 0.5), TAIL_Q, ut, 0.5, a, qpow))
+        .push(piece(p.to_chebyshev(0.0, ut), 2.0, 0.0, ut, a, qpow))
 }
 
 const fn piece(poly: Poly, end: f64, lo: f64, hi: f64, a: u32, qpow: i32) -> Piece {

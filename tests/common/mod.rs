@@ -81,7 +81,7 @@ pub fn extent(name: &str, support: f64) -> f64 {
 #[macro_export]
 macro_rules! for_all_filters {
     ($m:ident) => {
-        $m!(sphi::Gaussian, [0 1 2 3 4 5 6]);
+        $m!(sphi::Gaussian, [0 1 2 3 4 5 6 7 8]);
         $m!(sphi::WendlandC2, [0 1]);
         $m!(sphi::WendlandC4, [0 1 2]);
         $m!(sphi::WendlandC6, [0 1 2 3]);
@@ -98,10 +98,20 @@ macro_rules! for_all_filters {
     };
 }
 
-/// Expands `$f::<F, D, N>()` over D = 1, 2, 3 and the given orders.
+/// Expands `$f::<F, D, N>(args)` over D = 1, 2, 3 and the given orders.
 #[macro_export]
 macro_rules! each_dim_order {
     ($f:ident, $filter:ty, [$($n:literal)*]) => {
-        $( $f::<$filter, 1, $n>(); $f::<$filter, 2, $n>(); $f::<$filter, 3, $n>(); )*
+        each_dim_order!($f, $filter, [$($n)*], ())
     };
+    ($f:ident, $filter:ty, [$($n:literal)*], $args:tt) => {
+        $( $f::<$filter, 1, $n> $args; $f::<$filter, 2, $n> $args; $f::<$filter, 3, $n> $args; )*
+    };
+}
+
+/// Largest |f| over [0, R] on a fine grid (the scale for absolute tolerances).
+pub fn peak(f: &dyn Fn(f64) -> f64, support: f64) -> f64 {
+    (0..=512)
+        .map(|i| f(i as f64 * support / 512.0).abs())
+        .fold(0.0, f64::max)
 }

@@ -228,6 +228,18 @@ impl DdPoly {
         p
     }
 
+    /// Rounds the coefficients to `f64`.
+    pub const fn to_poly(self) -> crate::poly::Poly {
+        let mut p = crate::poly::Poly::ZERO;
+        let mut i = 0;
+        while i < self.len {
+            p.c[i] = self.c[i].to_f64();
+            i += 1;
+        }
+        p.len = self.len;
+        p.trim()
+    }
+
     /// Chebyshev coefficients of `self(u)` on lo ≤ u ≤ hi, in x = (2u − lo − hi)/(hi − lo),
     /// rounded to `f64`.
     ///

@@ -441,32 +441,12 @@ impl Piece {
             return T::zero();
         }
         let mut acc = match self.var {
+            // σ = −1: the mirrored difference form, stable towards the edge (x → −1).
             Var::UCheb { lo, hi } => {
-                // Clenshaw: b_k = a_k + 2x b_{k+1} − b_{k+2}, f = a₀ + x b₁ − b₂.
-                let x = (y + y - T::of(lo + hi)) * T::of(1.0 / (hi - lo));
-                let (mut b1, mut b2) = (T::zero(), T::zero());
-                let mut i = n;
-                while i > 1 {
-                    i -= 1;
-                    let b0 = T::of(c[i]) + (x + x) * b1 - b2;
-                    b2 = b1;
-                    b1 = b0;
-                }
-                T::of(c[0]) + x * b1 - b2
+                clenshaw_difference(c, n, (y - T::of(lo)) * T::of(4.0 / (hi - lo)), -T::one())
             }
-            Var::UChebCore => {
-                // Reinsch: with d = 2(x − 1) = −4v, Δ_k = a_k + d b_{k+1} + Δ_{k+1},
-                // b_k = Δ_k + b_{k+1}, f = Δ₀ − (d/2) b₁.
-                let d = -T::of(4.0) * v;
-                let (mut b, mut delta) = (T::zero(), T::zero());
-                let mut i = n;
-                while i > 1 {
-                    i -= 1;
-                    delta = T::of(c[i]) + d * b + delta;
-                    b = delta + b;
-                }
-                T::of(c[0]) + d * b + delta - d * T::of(0.5) * b
-            }
+            // σ = +1: Reinsch's form, stable towards the centre (x → 1), driven by v.
+            Var::UChebCore => clenshaw_difference(c, n, -T::of(4.0) * v, T::one()),
             _ => {
                 let mut acc = T::of(c[n - 1]);
                 let mut i = n - 1;
@@ -517,6 +497,23 @@ const fn upow_laplacian_bracket(r: Poly, a: u32, d: usize) -> Poly {
         i += 1;
     }
     one_plus_u.mul(one_plus_u).mul(b)
+}
+
+/// Σ_{k<n} a_k T_k(x) by Clenshaw's recurrence in difference form, given d = 2(x − σ):
+/// Δ_k = a_k + d b_{k+1} + σ Δ_{k+1}, b_k = Δ_k + σ b_{k+1}, f = a₀ + (d/2) b₁ + σ Δ₁.
+///
+/// σ = +1 is Reinsch's modification (stable for x near 1), σ = −1 its mirror (x near −1);
+/// both avoid forming x itself when the small quantity d is known more precisely.
+#[inline(always)]
+fn clenshaw_difference<T: Real>(c: &[f64], n: usize, d: T, sigma: T) -> T {
+    let (mut b, mut delta) = (T::zero(), T::zero());
+    let mut k = n;
+    while k > 1 {
+        k -= 1;
+        delta = T::of(c[k]) + d * b + sigma * delta;
+        b = delta + sigma * b;
+    }
+    T::of(c[0]) + d * T::of(0.5) * b + sigma * delta
 }
 
 /// Σ a_j T_j(x) by Clenshaw's rule, in const context.
@@ -657,6 +654,9 @@ impl Radial {
         if q >= T::of(self.pieces[last].end) {
             return T::zero();
         }
+        if let Var::UChebCore = self.pieces[0].var {
+            return self.chebyshev_pair(q);
+        }
         let mut i = 0;
         while i < last {
             if q < T::of(self.pieces[i].end) {
@@ -665,6 +665,43 @@ impl Radial {
             i += 1;
         }
         self.pieces[last].value(q)
+    }
+
+    /// The rational family's two pieces without a branch between them: the core as a
+    /// Chebyshev series by Reinsch's recurrence ([`Var::UChebCore`]), the rest as a plain
+    /// polynomial in u ([`Var::U`], condition number ≤ 0.5 of the peak there).
+    ///
+    /// Both are computed (two independent dependency chains) and blended with a 0/1 weight made
+    /// by `max`/`min`: a piece branch is unpredictable in a neighbour loop, and baseline x86-64
+    /// has no floating-point select, so LLVM lowers selects to branches.
+    #[inline(always)]
+    fn chebyshev_pair<T: Real>(&self, q: T) -> T {
+        let (core, outer) = (&self.pieces[0], &self.pieces[1]);
+        let two = T::of(2.0);
+        let q2 = q * q;
+        let inv = (T::of(4.0) + q2).recip();
+        let u = (two - q) * (two + q) * inv;
+        let v = (q2 + q2) * inv;
+        let inner = clenshaw_difference(&core.poly.c, core.poly.len, -T::of(4.0) * v, T::one());
+        let oc = &outer.poly.c;
+        let mut rest = T::of(oc[outer.poly.len - 1]);
+        let mut k = outer.poly.len - 1;
+        while k > 0 {
+            k -= 1;
+            rest = rest * u + T::of(oc[k]);
+        }
+        // m = 0 in the core, 1 beyond it (q − end is finite here: q < support).
+        let m = ((q - T::of(core.end)) * T::of(1e30))
+            .max(T::zero())
+            .min(T::one());
+        let mut f = inner + m * (rest - inner);
+        if let Env::UPow { a } = core.env {
+            f = f * powu(u, a);
+        }
+        if core.qpow > 0 {
+            f = f * powu(q, core.qpow as u32);
+        }
+        f
     }
 }
 

@@ -153,8 +153,9 @@ fn transfer_function_error_exponent() {
         for c in 0..3 {
             for r in (c + 1)..3 {
                 let f = a[r][c] / a[c][c];
-                for k in c..4 {
-                    a[r][k] -= f * a[c][k];
+                let pivot = a[c];
+                for (x, p) in a[r].iter_mut().zip(pivot).skip(c) {
+                    *x -= f * p;
                 }
             }
         }

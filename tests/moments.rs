@@ -180,9 +180,9 @@ fn deconvolution_coefficients_match_determinants() {
                 .sum();
             assert!(s.abs() <= 1e-13 * scale, "{} k={k}", F::NAME);
         }
-        for k in 0..TABLE_LEN {
+        for (k, &mk) in m.iter().enumerate() {
             let l = Moments::<F, D>::L[k];
-            assert!(rel(l * Moments::<F, D>::THETA[k], m[k]) < 1e-14);
+            assert!(rel(l * Moments::<F, D>::THETA[k], mk) < 1e-14);
         }
     }
     fn binom(n: usize, k: usize) -> f64 {

@@ -108,6 +108,16 @@ const fn laplacian_chain(p: u32, d: usize, k: usize) -> (u32, IPoly, bool) {
 /// φ_n = α Σ_k M̃_k/(2k)! Δᵏ G_p assembled in double-double from the exact chain and stored as
 /// Chebyshev series ([`Var::UCheb`]), so that rounding happens once, after all cancellation.
 pub(crate) const fn adf(p: u32, d: usize, n: usize, mt: &DdTable, norm: Dd) -> AdfTable {
+    if n == 0 {
+        // w = α u^p: no series needed.
+        let value = radial(p).scale(norm.to_f64());
+        let deriv = value.deriv();
+        return AdfTable {
+            value,
+            deriv,
+            deriv_over_q: deriv.div_q(),
+        };
+    }
     let (an, _, _) = laplacian_chain(p, d, n);
     let mut acc = DdPoly::ZERO;
     let mut k = 0;
@@ -134,21 +144,20 @@ pub(crate) const fn adf(p: u32, d: usize, n: usize, mt: &DdTable, norm: Dd) -> A
     let dpoly = inner.mul_quadratic(-0.25, -0.5, -0.25);
     let da = if an == 0 { 0 } else { an - 1 };
     AdfTable {
-        value: three_pieces(acc, an, 0),
-        deriv: three_pieces(dpoly, da, 1),
-        deriv_over_q: three_pieces(dpoly, da, 0),
+        value: two_pieces(acc, an, 0),
+        deriv: two_pieces(dpoly, da, 1),
+        deriv_over_q: two_pieces(dpoly, da, 0),
     }
 }
 
-/// Three Chebyshev pieces: the core q < 2/√3 (u > ½) expanded on u ∈ [0, 1] so that it maps
-/// into x ∈ (0, 1], where Reinsch's recurrence is stable; then u ∈ [0.28, ½] and the tail
-/// u ∈ [0, 0.28] (q ≥ 3/2), so that the small values near the edge keep their relative
-/// accuracy (high moments weigh them).
+/// Two pieces: the core q < 2/√3 (u > ½) as a Chebyshev series on u ∈ [0, 1], mapped into
+/// x ∈ (0, 1] where Reinsch's recurrence is stable (the monomial basis in v = 1 − u has condition
+/// numbers up to 1e8 there); the rest, u ≤ ½, as a plain polynomial in u, whose terms decay
+/// towards the edge (condition ≤ 0.5 of the peak), so small values near the edge keep their
+/// relative accuracy.
 const CORE_Q: f64 = 1.154_700_538_379_251_5; // 2/√3: u = 1/2
-const TAIL_Q: f64 = 1.5; // u = 0.28
 
-const fn three_pieces(p: DdPoly, a: u32, qpow: i32) -> Radial {
-    let ut = (4.0 - TAIL_Q * TAIL_Q) / (4.0 + TAIL_Q * TAIL_Q);
+const fn two_pieces(p: DdPoly, a: u32, qpow: i32) -> Radial {
     let core = Piece {
         end: CORE_Q,
         var: Var::UChebCore,
@@ -156,19 +165,14 @@ const fn three_pieces(p: DdPoly, a: u32, qpow: i32) -> Radial {
         qpow,
         poly: p.to_chebyshev(0.0, 1.0),
     };
-    Radial::single(core)
-        .push(piece(p.to_chebyshev(ut, 0.5), TAIL_Q, ut, 0.5, a, qpow))
-        .push(piece(p.to_chebyshev(0.0, ut), 2.0, 0.0, ut, a, qpow))
-}
-
-const fn piece(poly: Poly, end: f64, lo: f64, hi: f64, a: u32, qpow: i32) -> Piece {
-    Piece {
-        end,
-        var: Var::UCheb { lo, hi },
+    let rest = Piece {
+        end: 2.0,
+        var: Var::U,
         env: Env::UPow { a },
         qpow,
-        poly,
-    }
+        poly: p.to_poly(),
+    };
+    Radial::single(core).push(rest)
 }
 
 /// Integer polynomial for the exact Laplacian chain.
@@ -276,7 +280,7 @@ impl IPoly {
     }
 
     /// Rounds to `f64` and scales by a power of two (exact).
-    const fn to_f64(&self, scale: f64) -> Poly {
+    const fn to_f64(self, scale: f64) -> Poly {
         let mut p = Poly::ZERO;
         let mut i = 0;
         while i < self.len {

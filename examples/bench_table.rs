@@ -1,0 +1,153 @@
+//! Turns criterion's saved estimates into the markdown tables of the README.
+//!
+//! ```text
+//! cargo bench --bench filters
+//! cargo run --release --example bench_table -- filters
+//! ```
+//!
+//! Reads `target/criterion/**/benchmark.json` and the matching `new/estimates.json` (median
+//! time per iteration) for every benchmark whose group starts with the given prefix, and prints
+//! nanoseconds per element plus, for the `filters` benchmarks, the cost of φ_n relative to w
+//! (φ₀) measured in the same run.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// The raw text after `"key":` (a string without quotes, or a number).
+fn field<'a>(json: &'a str, key: &str) -> Option<&'a str> {
+    let start = json.find(&format!("\"{key}\":"))? + key.len() + 3;
+    let rest = json[start..].trim_start();
+    if let Some(s) = rest.strip_prefix('"') {
+        s.split('"').next()
+    } else {
+        rest.split([',', '}']).next().map(str::trim)
+    }
+}
+
+struct Entry {
+    group: String,
+    function: String,
+    value: String,
+    ns_per_element: f64,
+}
+
+fn collect(dir: &Path, prefix: &str, out: &mut Vec<Entry>) {
+    let Ok(rd) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for e in rd.flatten() {
+        let p = e.path();
+        if p.is_dir() {
+            if p.file_name().is_some_and(|n| n == "base" || n == "change") {
+                continue;
+            }
+            collect(&p, prefix, out);
+        } else if p.file_name().is_some_and(|n| n == "benchmark.json")
+            && p.parent().is_some_and(|d| d.ends_with("new"))
+        {
+            let (Ok(meta), Ok(est)) = (
+                std::fs::read_to_string(&p),
+                std::fs::read_to_string(p.with_file_name("estimates.json")),
+            ) else {
+                continue;
+            };
+            let group = field(&meta, "group_id").unwrap_or("").to_string();
+            if !group.starts_with(prefix) {
+                continue;
+            }
+            let elements: f64 = field(&meta, "Elements")
+                .and_then(|s| s.parse().ok())
+                .unwrap_or(1.0);
+            let median = est
+                .find("\"median\":")
+                .and_then(|i| field(&est[i..], "point_estimate"))
+                .and_then(|s| s.parse::<f64>().ok());
+            if let Some(m) = median {
+                out.push(Entry {
+                    group,
+                    function: field(&meta, "function_id").unwrap_or("").to_string(),
+                    value: field(&meta, "value_str").unwrap_or("").to_string(),
+                    ns_per_element: m / elements,
+                });
+            }
+        }
+    }
+}
+
+fn filters_table(entries: &[Entry]) {
+    // (filter, type) -> n -> (phi, dphi); plus the expanded-Horner baseline of w
+    let mut rows: BTreeMap<(String, String), BTreeMap<usize, (f64, f64)>> = BTreeMap::new();
+    let mut expanded: BTreeMap<(String, String), f64> = BTreeMap::new();
+    for e in entries {
+        let mut parts = e.group.split('/').skip(1);
+        let (Some(filter), Some(ty), Ok(n)) = (parts.next(), parts.next(), e.value.parse()) else {
+            continue;
+        };
+        let cell = rows
+            .entry((filter.to_string(), ty.to_string()))
+            .or_default()
+            .entry(n)
+            .or_insert((f64::NAN, f64::NAN));
+        match e.function.as_str() {
+            "phi" => cell.0 = e.ns_per_element,
+            "dphi" => cell.1 = e.ns_per_element,
+            "w-expanded" => {
+                expanded.insert((filter.to_string(), ty.to_string()), e.ns_per_element);
+            }
+            _ => {}
+        }
+    }
+    println!(
+        "| filter | type | n | φ_n ns | dφ_n/dq ns | φ_n / w | dφ_n / dw | φ_n / w expanded |"
+    );
+    println!("|---|---|---|---|---|---|---|---|");
+    for (key, orders) in &rows {
+        let (filter, ty) = key;
+        let Some(&(w, dw)) = orders.get(&0) else {
+            continue;
+        };
+        for (n, (p, dp)) in orders {
+            let vs_expanded = expanded
+                .get(key)
+                .map_or("".to_string(), |e| format!("{:.2}", p / e));
+            println!(
+                "| {filter} | {ty} | {n} | {p:.2} | {dp:.2} | {:.2} | {:.2} | {vs_expanded} |",
+                p / w,
+                dp / dw
+            );
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    let prefix = std::env::args().nth(1).unwrap_or_else(|| "filters".into());
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from("target"));
+    let mut entries = Vec::new();
+    collect(&target.join("criterion"), &prefix, &mut entries);
+    if entries.is_empty() {
+        eprintln!(
+            "bench_table: no criterion results for '{prefix}' under {}: run `cargo bench --bench {prefix}` first",
+            target.display()
+        );
+        return ExitCode::FAILURE;
+    }
+    if prefix == "filters" {
+        filters_table(&entries);
+    } else {
+        entries.sort_by(|a, b| {
+            (&a.group, &a.function, &a.value).cmp(&(&b.group, &b.function, &b.value))
+        });
+        println!("| group | benchmark | parameter | ns/element |");
+        println!("|---|---|---|---|");
+        for e in &entries {
+            println!(
+                "| {} | {} | {} | {:.2} |",
+                e.group, e.function, e.value, e.ns_per_element
+            );
+        }
+    }
+    ExitCode::SUCCESS
+}

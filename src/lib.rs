@@ -97,3 +97,8 @@ pub use filter::{
 };
 pub use moments::{K, Moments, TABLE_LEN};
 pub use real::Real;
+
+/// The README's code blocks, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

@@ -16,10 +16,10 @@ pub const GAUSSIAN_ORDER_CAP: usize = super::ORDER_LIMIT;
 /// The moment tables are those of the untruncated Gaussian (the closed forms of (5.25)). The
 /// cut-off drops part of every kernel: for w itself the mass fraction Γ(ν/2, CUTOFF²)/Γ(ν/2),
 /// 1.2e-4 in ν = 2 at the default `CUTOFF = 3` (the usual SPH choice), but φ_n = e^{−q²}P_n(q²)
-/// carries a polynomial of degree n and its tail is much heavier: the L¹ fraction of φ_n beyond
-/// 3h is 2.1e-3 (ν = 2, n = 1), 3.5e-2 (n = 3) and 0.17 (n = 6); beyond 4h it is 3.5e-6, 3.5e-4
-/// and 2.9e-3. For n ≥ 1 use `Gaussian<4>` or wider; the full table is in `docs/kernels.md`
-/// (`cargo run --release --example kernel_table`).
+/// carries a polynomial of degree n and its tail is heavier: in ν = 2 the L¹ fraction of φ_n
+/// beyond 3h is 1.1e-3 (n = 1), 5.1e-3 (n = 3) and 3.2e-3 (n = 6), beyond 4h 1.8e-6, 5.1e-5
+/// and 5.6e-5. For n ≥ 1 and errors below 1e-3 use `Gaussian<4>` or wider; every (ν, n) is in
+/// `docs/kernels.md` (`cargo run --release --example kernel_table -- --out docs/kernels.md`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub struct Gaussian<const CUTOFF: u32 = 3>;
 

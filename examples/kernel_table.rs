@@ -42,32 +42,6 @@ fn gl(f: &dyn Fn(f64) -> f64, a: f64, b: f64, panels: usize) -> f64 {
         .sum()
 }
 
-fn omega(d: usize, x: f64) -> f64 {
-    match d {
-        1 => x.cos(),
-        2 => libm::j0(x),
-        _ => {
-            if x.abs() < 1e-4 {
-                1.0 - x * x / 6.0
-            } else {
-                x.sin() / x
-            }
-        }
-    }
-}
-
-/// The theory's φ_n (no Gaussian cut-off; left limits at knots).
-fn phi<F: Filter, const D: usize, const N: usize>(q: f64) -> f64 {
-    let t = &Adf::<F, D, N>::TABLE.value;
-    if F::NAME == "gaussian" {
-        return t.pieces[0].value(q);
-    }
-    match t.pieces[..t.count].iter().find(|p| q <= p.end) {
-        Some(p) => p.value(q),
-        None => 0.0,
-    }
-}
-
 fn row<F: Filter, const D: usize, const N: usize>(out: &mut String) {
     let gauss = F::NAME == "gaussian";
     let end = if gauss { 10.0 } else { F::SUPPORT };
@@ -75,9 +49,9 @@ fn row<F: Filter, const D: usize, const N: usize>(out: &mut String) {
     let s = common::sphere(D);
     let radial =
         |f: &dyn Fn(f64) -> f64| s * gl(&|q| q.powi(D as i32 - 1) * f(q), 0.0, end, panels);
-    let peak = phi::<F, D, N>(0.0);
-    let l1 = radial(&|q| phi::<F, D, N>(q).abs());
-    let total = radial(&|q| phi::<F, D, N>(q));
+    let peak = common::phi_full::<F, D, N>(0.0);
+    let l1 = radial(&|q| common::phi_full::<F, D, N>(q).abs());
+    let total = radial(&|q| common::phi_full::<F, D, N>(q));
     // f32 against f64
     let scale = common::peak(&|q| Adf::<F, D, N>::phi(q), F::SUPPORT);
     let eps32 = (0..20_000)
@@ -89,8 +63,8 @@ fn row<F: Filter, const D: usize, const N: usize>(out: &mut String) {
         / (f32::EPSILON as f64 * scale);
     // transfer function on a κ grid
     let transfer = |k: f64| {
-        let w = radial(&|q| phi::<F, D, 0>(q) * omega(D, k * q));
-        let p = radial(&|q| phi::<F, D, N>(q) * omega(D, k * q));
+        let w = radial(&|q| common::phi_full::<F, D, 0>(q) * common::omega(D, k * q));
+        let p = radial(&|q| common::phi_full::<F, D, N>(q) * common::omega(D, k * q));
         (w, p * w)
     };
     let dk = 0.01;
@@ -129,7 +103,7 @@ fn row<F: Filter, const D: usize, const N: usize>(out: &mut String) {
     let tails = if gauss {
         let tail = |c: f64| {
             s * gl(
-                &|q| q.powi(D as i32 - 1) * phi::<F, D, N>(q).abs(),
+                &|q| q.powi(D as i32 - 1) * common::phi_full::<F, D, N>(q).abs(),
                 c,
                 10.0,
                 640,

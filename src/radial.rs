@@ -165,6 +165,18 @@ impl Piece {
         Poly::linear(1.0 - self.center() / r, -1.0 / r)
     }
 
+    /// Exponent a of a `Var::U` piece u^a R(u) (which carries no q factor before d/dq).
+    const fn u_exponent(&self) -> u32 {
+        assert!(
+            self.qpow == 0,
+            "operating on a rational piece with a q factor"
+        );
+        match self.env {
+            Env::UPow { a } => a,
+            _ => panic!("a Var::U piece carries a u^a envelope"),
+        }
+    }
+
     /// Edge exponent and radius of a `Var::Q` piece (a = 0 for no envelope).
     const fn edge(&self) -> (f64, u32) {
         match self.env {
@@ -227,14 +239,7 @@ impl Piece {
                 panic!("Var::UCheb is an evaluation-only form")
             }
             Var::U => {
-                assert!(
-                    self.qpow == 0,
-                    "Laplacian of a rational piece with a q factor"
-                );
-                let a = match self.env {
-                    Env::UPow { a } => a,
-                    _ => panic!("a Var::U piece carries a u^a envelope"),
-                };
+                let a = self.u_exponent();
                 if a < 2 {
                     singular = true;
                 }
@@ -279,14 +284,7 @@ impl Piece {
                 panic!("Var::UCheb is an evaluation-only form")
             }
             Var::U => {
-                assert!(
-                    self.qpow == 0,
-                    "derivative of a rational piece with a q factor"
-                );
-                let a = match self.env {
-                    Env::UPow { a } => a,
-                    _ => panic!("a Var::U piece carries a u^a envelope"),
-                };
+                let a = self.u_exponent();
                 // du/dq = −(q/4)(1 + u)², d/du (u^a R) = u^{a−1}(aR + uR') (a ≥ 1) or u⁰R'.
                 let one_plus_u = Poly::linear(1.0, 1.0);
                 let inner = if a == 0 {
@@ -543,6 +541,20 @@ pub const fn const_powu(x: f64, n: u32) -> f64 {
     r
 }
 
+/// Applies a `const fn` of a piece to every piece (closures are not callable in const fn).
+macro_rules! map_pieces {
+    ($self:ident, |$p:ident| $e:expr) => {{
+        let mut out = *$self;
+        let mut i = 0;
+        while i < $self.count {
+            let $p = &$self.pieces[i];
+            out.pieces[i] = $e;
+            i += 1;
+        }
+        out
+    }};
+}
+
 impl Radial {
     /// A function of one piece.
     pub const fn single(piece: Piece) -> Radial {
@@ -600,35 +612,17 @@ impl Radial {
 
     /// d/dq.
     pub const fn deriv(&self) -> Radial {
-        let mut out = *self;
-        let mut i = 0;
-        while i < self.count {
-            out.pieces[i] = self.pieces[i].deriv();
-            i += 1;
-        }
-        out
+        map_pieces!(self, |p| p.deriv())
     }
 
     /// f(q)/q.
     pub const fn div_q(&self) -> Radial {
-        let mut out = *self;
-        let mut i = 0;
-        while i < self.count {
-            out.pieces[i] = self.pieces[i].div_q();
-            i += 1;
-        }
-        out
+        map_pieces!(self, |p| p.div_q())
     }
 
     /// `s · self`.
     pub const fn scale(&self, s: f64) -> Radial {
-        let mut out = *self;
-        let mut i = 0;
-        while i < self.count {
-            out.pieces[i] = self.pieces[i].scale(s);
-            i += 1;
-        }
-        out
+        map_pieces!(self, |p| p.scale(s))
     }
 
     /// `self + other` (same knots).

@@ -5,19 +5,6 @@ mod common;
 use common::*;
 use sphi::{Adf, Filter, Moments, Smoothing};
 
-/// φ_n as the theory's function: no Gaussian cut-off, and left limits at knots and at the
-/// support edge (where φ_n of G_p with p = 2n jumps), so that quadrature nodes on knots are exact.
-fn phi_full<F: Filter, const D: usize, const N: usize>(q: f64) -> f64 {
-    let t = &Adf::<F, D, N>::TABLE.value;
-    if F::NAME == "gaussian" {
-        return t.pieces[0].value(q);
-    }
-    match t.pieces[..t.count].iter().find(|p| q <= p.end) {
-        Some(p) => p.value(q),
-        None => 0.0,
-    }
-}
-
 fn radial_moment(f: &dyn Fn(f64) -> f64, d: usize, k: usize, end: f64) -> (f64, f64) {
     let m = (2 * k + d - 1) as i32;
     let v = integrate(&|q| q.powi(m) * f(q), end);
@@ -80,21 +67,6 @@ fn adf_reproduces_exact_moments_up_to_its_order() {
         ($f:ty, [$($n:literal)*]) => { each_dim_order!(check, $f, [$($n)*]); };
     }
     for_all_filters!(run);
-}
-
-/// Ω_ν(x), the angular average of e^{i k·r}: cos x, J₀(x), sin x / x.
-fn omega(d: usize, x: f64) -> f64 {
-    match d {
-        1 => x.cos(),
-        2 => libm::j0(x),
-        _ => {
-            if x.abs() < 1e-4 {
-                1.0 - x * x / 6.0
-            } else {
-                x.sin() / x
-            }
-        }
-    }
 }
 
 /// ν-dimensional Fourier transform of a radial function at κ = |k|h, by Romberg.

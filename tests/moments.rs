@@ -66,9 +66,7 @@ fn moments_match_independent_quadrature() {
     }
     macro_rules! run {
         ($f:ty, [$($n:literal)*]) => {
-            check::<$f, 1>();
-            check::<$f, 2>();
-            check::<$f, 3>();
+            each_dim!(check, $f);
         };
     }
     for_all_filters!(run);
@@ -190,9 +188,7 @@ fn deconvolution_coefficients_match_determinants() {
     }
     macro_rules! run {
         ($f:ty, [$($n:literal)*]) => {
-            check::<$f, 1>();
-            check::<$f, 2>();
-            check::<$f, 3>();
+            each_dim!(check, $f);
         };
     }
     for_all_filters!(run);

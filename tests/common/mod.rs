@@ -3,6 +3,7 @@
 #![allow(dead_code)]
 
 use core::f64::consts::PI;
+use sphi::{Adf, Filter};
 
 /// Romberg integration of `f` on [a, b] (trapezoid refinement + Richardson extrapolation).
 ///
@@ -114,4 +115,42 @@ pub fn peak(f: &dyn Fn(f64) -> f64, support: f64) -> f64 {
     (0..=512)
         .map(|i| f(i as f64 * support / 512.0).abs())
         .fold(0.0, f64::max)
+}
+
+/// φ_n as the theory's function: no Gaussian cut-off, and left limits at knots and at the
+/// support edge (where φ_n of G_p with p = 2n jumps), so that quadrature nodes on knots are exact.
+pub fn phi_full<F: Filter, const D: usize, const N: usize>(q: f64) -> f64 {
+    let t = &Adf::<F, D, N>::TABLE.value;
+    if F::NAME == "gaussian" {
+        return t.pieces[0].value(q);
+    }
+    match t.pieces[..t.count].iter().find(|p| q <= p.end) {
+        Some(p) => p.value(q),
+        None => 0.0,
+    }
+}
+
+/// Ω_ν(x), the angular average of e^{i k·r}: cos x, J₀(x), sin x / x.
+pub fn omega(d: usize, x: f64) -> f64 {
+    match d {
+        1 => x.cos(),
+        2 => libm::j0(x),
+        _ => {
+            if x.abs() < 1e-4 {
+                1.0 - x * x / 6.0
+            } else {
+                x.sin() / x
+            }
+        }
+    }
+}
+
+/// Calls `$f::<F, D>()` for D = 1, 2, 3.
+#[macro_export]
+macro_rules! each_dim {
+    ($f:ident, $filter:ty) => {
+        $f::<$filter, 1>();
+        $f::<$filter, 2>();
+        $f::<$filter, 3>();
+    };
 }

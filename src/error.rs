@@ -2,6 +2,77 @@
 
 use core::fmt;
 
+/// A per-particle (or per-call) quantity named in an error.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Quantity {
+    /// Particle position.
+    Position,
+    /// Particle velocity.
+    Velocity,
+    /// Particle mass.
+    Mass,
+    /// De-filtered density ρ.
+    Density,
+    /// De-filtered pressure p.
+    Pressure,
+    /// Filtered density ⟨ρ⟩.
+    FilteredDensity,
+    /// Filtered pressure ⟨p⟩.
+    FilteredPressure,
+    /// Filtered velocity ũ.
+    FilteredVelocity,
+    /// Volume element V.
+    Volume,
+    /// A coefficient field (κ, stress, ...).
+    Coefficient,
+    /// An output buffer.
+    Output,
+    /// The smoothing length h.
+    SmoothingLength,
+}
+
+impl fmt::Display for Quantity {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Quantity::Position => "position",
+            Quantity::Velocity => "velocity",
+            Quantity::Mass => "mass",
+            Quantity::Density => "density",
+            Quantity::Pressure => "pressure",
+            Quantity::FilteredDensity => "filtered density",
+            Quantity::FilteredPressure => "filtered pressure",
+            Quantity::FilteredVelocity => "filtered velocity",
+            Quantity::Volume => "volume",
+            Quantity::Coefficient => "coefficient",
+            Quantity::Output => "output buffer",
+            Quantity::SmoothingLength => "smoothing length",
+        })
+    }
+}
+
+/// Fixed-capacity storage that ran out.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Storage {
+    /// Particle columns.
+    Particles,
+    /// Cells of a cell list.
+    Cells,
+    /// Cached neighbour pairs.
+    Pairs,
+}
+
+impl fmt::Display for Storage {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Storage::Particles => "particle",
+            Storage::Cells => "cell",
+            Storage::Pairs => "pair",
+        })
+    }
+}
+
 /// What a checked constructor or operator rejected.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[non_exhaustive]
@@ -18,6 +89,70 @@ pub enum Error {
         /// Spatial dimension ν.
         dim: usize,
     },
+    /// A particle quantity is NaN or infinite.
+    NonFinite {
+        /// Which quantity.
+        quantity: Quantity,
+        /// Particle index.
+        index: usize,
+    },
+    /// A particle quantity that must be positive is not.
+    NonPositive {
+        /// Which quantity.
+        quantity: Quantity,
+        /// Particle index.
+        index: usize,
+        /// The value, widened to `f64`.
+        value: f64,
+    },
+    /// A particle lies outside a non-periodic axis of the domain.
+    OutsideDomain {
+        /// Particle index.
+        index: usize,
+        /// Axis.
+        axis: usize,
+        /// The coordinate, widened to `f64`.
+        coordinate: f64,
+    },
+    /// The domain's bounds on an axis are not finite with `lo < hi`.
+    InvalidDomain {
+        /// Axis.
+        axis: usize,
+    },
+    /// A periodic axis is shorter than twice the support radius (images would interact twice).
+    PeriodicAxisTooShort {
+        /// Axis.
+        axis: usize,
+        /// Axis length, as `f64`.
+        length: f64,
+        /// Support radius, as `f64`.
+        radius: f64,
+    },
+    /// Fixed-capacity storage is too small.
+    CapacityExceeded {
+        /// Which storage.
+        storage: Storage,
+        /// Its capacity.
+        capacity: usize,
+        /// What was required.
+        required: usize,
+    },
+    /// A field's length differs from the number of particles.
+    LengthMismatch {
+        /// Which field.
+        quantity: Quantity,
+        /// The number of particles.
+        expected: usize,
+        /// The field's length.
+        found: usize,
+    },
+    /// A neighbour structure was built for a different particle set or smoothing length.
+    StaleNeighbours {
+        /// Particles the structure was built for.
+        built_for: usize,
+        /// Particles passed now.
+        given: usize,
+    },
 }
 
 impl fmt::Display for Error {
@@ -30,6 +165,50 @@ impl fmt::Display for Error {
                 f,
                 "smoothing length h = {h} is out of range: h^-{} is not a normal number of the scalar type",
                 dim + 2
+            ),
+            Error::NonFinite { quantity, index } => {
+                write!(f, "particle {index}: {quantity} is not finite")
+            }
+            Error::NonPositive {
+                quantity,
+                index,
+                value,
+            } => write!(f, "particle {index}: {quantity} = {value} is not positive"),
+            Error::OutsideDomain {
+                index,
+                axis,
+                coordinate,
+            } => write!(
+                f,
+                "particle {index}: coordinate {coordinate} on non-periodic axis {axis} is outside the domain"
+            ),
+            Error::InvalidDomain { axis } => {
+                write!(f, "domain axis {axis}: bounds must be finite with lo < hi")
+            }
+            Error::PeriodicAxisTooShort {
+                axis,
+                length,
+                radius,
+            } => write!(
+                f,
+                "periodic axis {axis} has length {length}, less than twice the support radius {radius}"
+            ),
+            Error::CapacityExceeded {
+                storage,
+                capacity,
+                required,
+            } => write!(
+                f,
+                "{storage} storage full: capacity {capacity}, {required} required"
+            ),
+            Error::LengthMismatch {
+                quantity,
+                expected,
+                found,
+            } => write!(f, "{quantity} has {found} entries for {expected} particles"),
+            Error::StaleNeighbours { built_for, given } => write!(
+                f,
+                "neighbour structure built for {built_for} particles, called with {given}: rebuild it"
             ),
         }
     }

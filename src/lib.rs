@@ -70,6 +70,8 @@
 #![cfg_attr(not(feature = "std"), no_std)]
 #![warn(missing_docs)]
 #![deny(unsafe_code)]
+// Per-axis loops index several `[T; D]` arrays in lockstep; an index reads like the formulas.
+#![allow(clippy::needless_range_loop)]
 
 #[cfg(not(any(feature = "std", feature = "libm")))]
 compile_error!("sphi needs float maths: enable the `std` feature (default) or `libm`");
@@ -83,19 +85,28 @@ pub mod dim;
 pub mod error;
 pub mod filter;
 pub mod moments;
+pub mod neighbors;
+pub mod ops;
+pub mod par;
+pub mod particles;
 pub mod poly;
 pub mod quad;
 pub mod radial;
 pub mod real;
+pub mod store;
 
 pub use adf::{Adf, AdfTable, Kernel, Scaled, Smoothing};
 pub use dim::Dim;
-pub use error::Error;
+pub use error::{Error, Quantity};
 pub use filter::{
     CubicSpline, Filter, Gaussian, Profile, QuinticSpline, Rational, WendlandC2, WendlandC4,
     WendlandC6,
 };
 pub use moments::{K, Moments, TABLE_LEN};
+pub use neighbors::{CellList, Neighbours, PairList};
+pub use ops::{Fields, FitForm, Sph};
+pub use par::Par;
+pub use particles::{Domain, Particles, VolumeElement};
 pub use real::Real;
 
 /// The README's code blocks, compiled and run as doctests.

@@ -457,14 +457,14 @@ impl Piece {
         };
         match self.env {
             Env::One => {}
-            Env::Edge { r, a } => acc = acc * powu(T::one() - q * T::of(1.0 / r), a),
-            Env::Gauss => acc = acc * (-(q * q)).exp(),
-            Env::UPow { a } => acc = acc * powu(y, a),
+            Env::Edge { r, a } => acc *= powu(T::one() - q * T::of(1.0 / r), a),
+            Env::Gauss => acc *= (-(q * q)).exp(),
+            Env::UPow { a } => acc *= powu(y, a),
         }
         if self.qpow > 0 {
-            acc = acc * powu(q, self.qpow as u32);
+            acc *= powu(q, self.qpow as u32);
         } else if self.qpow < 0 {
-            acc = acc * powu(q.recip(), (-self.qpow) as u32);
+            acc *= powu(q.recip(), (-self.qpow) as u32);
         }
         acc
     }
@@ -690,10 +690,10 @@ impl Radial {
             .min(T::one());
         let mut f = inner + m * (rest - inner);
         if let Env::UPow { a } = core.env {
-            f = f * powu(u, a);
+            f *= powu(u, a);
         }
         if core.qpow > 0 {
-            f = f * powu(q, core.qpow as u32);
+            f *= powu(q, core.qpow as u32);
         }
         f
     }

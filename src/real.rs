@@ -14,8 +14,24 @@ mod sealed {
 }
 
 /// A floating-point scalar: implemented for `f32` and `f64` only.
+///
+/// The `nalgebra` closure traits make vector and matrix arithmetic on `SVector<T, D>` available
+/// in generic code (nalgebra's `RealField` is avoided on purpose: its methods would shadow
+/// `Float`'s and make every call ambiguous).
 pub trait Real:
-    Float + FloatConst + nalgebra::Scalar + Default + Display + Debug + Send + Sync + sealed::Sealed
+    Float
+    + FloatConst
+    + nalgebra::Scalar
+    + nalgebra::ClosedAddAssign
+    + nalgebra::ClosedSubAssign
+    + nalgebra::ClosedMulAssign
+    + nalgebra::ClosedDivAssign
+    + Default
+    + Display
+    + Debug
+    + Send
+    + Sync
+    + sealed::Sealed
 {
     /// Machine epsilon as `f64` (for tolerances written once for both precisions).
     const EPS: f64;
@@ -61,7 +77,7 @@ pub fn powu<T: Real>(x: T, mut n: u32) -> T {
     let mut base = x;
     while n > 0 {
         if n & 1 == 1 {
-            acc = acc * base;
+            acc *= base;
         }
         base = base * base;
         n >>= 1;

@@ -1,0 +1,274 @@
+//! Cell-linked list with counting-sort reordering.
+
+use super::Neighbours;
+use crate::error::{Error, Storage};
+use crate::particles::{Domain, ParticleSet};
+use crate::real::Real;
+use crate::store::{Column, Store};
+use nalgebra::SVector;
+
+/// A uniform grid of cells of edge ≥ the search radius, particles sorted by cell.
+///
+/// [`CellList::rebuild`] validates every position, wraps periodic coordinates into the box,
+/// counting-sorts the particles by cell and **reorders the caller's particle set** accordingly
+/// (so that a cell's particles are contiguous in memory). After the first call it allocates
+/// nothing unless the particle or cell count grows. `S` stores the per-particle arrays, `C`
+/// the per-cell ones; with [`Fixed`](crate::store::Fixed) stores an overflow is an
+/// [`Error::CapacityExceeded`] and the particles are left untouched.
+///
+/// Neighbours are visited in a fixed order (stencil cell, then index), with the periodic image
+/// chosen per stencil cell, so every gather sums in the same order on every run.
+pub struct CellList<
+    T: Real,
+    const D: usize,
+    S: Store = crate::particles::DefaultStore,
+    C: Store = S,
+> {
+    lo: [T; D],
+    inv_cell: [T; D],
+    length: [T; D],
+    periodic: [bool; D],
+    ncell: [usize; D],
+    radius: T,
+    radius2: T,
+    /// Flat cell index of every (sorted) particle.
+    cell_of: S::Col<u32>,
+    /// Permutation scratch (sorted index → original index).
+    order: S::Col<u32>,
+    /// `start[c]..start[c + 1]` are the particles of cell c.
+    start: C::Col<u32>,
+    built_for: usize,
+}
+
+impl<T: Real, const D: usize, S: Store, C: Store> Default for CellList<T, D, S, C> {
+    fn default() -> Self {
+        CellList {
+            lo: [T::zero(); D],
+            inv_cell: [T::zero(); D],
+            length: [T::zero(); D],
+            periodic: [false; D],
+            ncell: [1; D],
+            radius: T::zero(),
+            radius2: T::zero(),
+            cell_of: Default::default(),
+            order: Default::default(),
+            start: Default::default(),
+            built_for: 0,
+        }
+    }
+}
+
+/// Cells per axis are capped so that the grid has at most this many cells per particle (plus
+/// a constant): a sparse set in a huge box then gets larger cells instead of a huge grid.
+const CELLS_PER_PARTICLE: usize = 4;
+
+impl<T: Real, const D: usize, S: Store, C: Store> CellList<T, D, S, C> {
+    /// An empty list; call [`CellList::rebuild`] before use.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Number of cells per axis of the current grid.
+    pub fn cells(&self) -> [usize; D] {
+        self.ncell
+    }
+
+    /// The particles of flat cell `c`, as an index range into the (sorted) particle set.
+    pub fn cell_range(&self, c: usize) -> core::ops::Range<usize> {
+        self.start[c] as usize..self.start[c + 1] as usize
+    }
+
+    /// Rebuilds the grid for `particles` in `domain` with search radius `radius`, and sorts
+    /// the particles by cell. On error nothing is changed.
+    pub fn rebuild<P: ParticleSet<T, D>>(
+        &mut self,
+        particles: &mut P,
+        domain: &Domain<T, D>,
+        radius: T,
+    ) -> Result<(), Error> {
+        let () = crate::Dim::<D>::CHECK;
+        if !(radius.is_finite() && radius > T::zero()) {
+            return Err(Error::InvalidSmoothingLength { h: radius.as_f64() });
+        }
+        let n = particles.len();
+        if n > (u32::MAX >> 1) as usize {
+            return Err(Error::CapacityExceeded {
+                storage: Storage::Particles,
+                capacity: (u32::MAX >> 1) as usize,
+                required: n,
+            });
+        }
+        // Geometry.
+        let mut ncell = [1usize; D];
+        let budget = (CELLS_PER_PARTICLE * n + 64) as f64;
+        let per_axis_cap = libm_pow(budget, 1.0 / D as f64).max(1.0);
+        for a in 0..D {
+            let l = domain.length(a);
+            if domain.periodic()[a] && l < radius + radius {
+                return Err(Error::PeriodicAxisTooShort {
+                    axis: a,
+                    length: l.as_f64(),
+                    radius: radius.as_f64(),
+                });
+            }
+            let fit = (l / radius).floor().as_f64().clamp(1.0, per_axis_cap);
+            ncell[a] = fit as usize;
+        }
+        let total: usize = ncell.iter().product();
+        // Validate every position before touching anything.
+        for (i, x) in particles.positions().iter().enumerate() {
+            domain.check(i, x)?;
+        }
+        // Buffers (capacity errors leave the particles untouched).
+        let cap = |e: usize, storage| Error::CapacityExceeded {
+            storage,
+            capacity: e,
+            required: if storage == Storage::Cells {
+                total + 1
+            } else {
+                n
+            },
+        };
+        self.cell_of
+            .try_resize(n, 0)
+            .map_err(|c| cap(c, Storage::Particles))?;
+        self.order
+            .try_resize(n, 0)
+            .map_err(|c| cap(c, Storage::Particles))?;
+        self.start
+            .try_resize(total + 1, 0)
+            .map_err(|c| cap(c, Storage::Cells))?;
+        // Commit the geometry.
+        let mut stride = 1;
+        for a in 0..D {
+            self.lo[a] = domain.lo()[a];
+            self.length[a] = domain.length(a);
+            self.periodic[a] = domain.periodic()[a];
+            self.inv_cell[a] = T::of(ncell[a] as f64) / domain.length(a);
+            stride *= ncell[a];
+        }
+        debug_assert_eq!(stride, total);
+        self.ncell = ncell;
+        self.radius = radius;
+        self.radius2 = radius * radius;
+        // Wrap periodic coordinates, bin, counting sort.
+        for x in particles.positions_mut().iter_mut() {
+            domain.wrap(x);
+        }
+        for s in self.start.iter_mut() {
+            *s = 0;
+        }
+        for (i, x) in particles.positions().iter().enumerate() {
+            let c = self.flat_cell(x);
+            self.cell_of[i] = c as u32;
+            self.start[c + 1] += 1;
+        }
+        for c in 0..total {
+            self.start[c + 1] += self.start[c];
+        }
+        // order[k] = original index of the particle that goes to sorted slot k (stable).
+        for i in 0..n {
+            let c = self.cell_of[i] as usize;
+            let slot = self.start[c] as usize;
+            self.order[slot] = i as u32;
+            self.start[c] += 1;
+        }
+        // start[c] now holds the end of cell c: shift back.
+        for c in (1..=total).rev() {
+            self.start[c] = self.start[c - 1];
+        }
+        self.start[0] = 0;
+        particles.permute(&mut self.order);
+        for (c, range) in (0..total).map(|c| (c, self.start[c]..self.start[c + 1])) {
+            for k in range {
+                self.cell_of[k as usize] = c as u32;
+            }
+        }
+        self.built_for = n;
+        Ok(())
+    }
+
+    #[inline]
+    fn flat_cell(&self, x: &SVector<T, D>) -> usize {
+        let mut c = 0;
+        let mut stride = 1;
+        for a in 0..D {
+            let k = ((x[a] - self.lo[a]) * self.inv_cell[a]).floor().as_f64();
+            let k = (k.max(0.0) as usize).min(self.ncell[a] - 1);
+            c += k * stride;
+            stride *= self.ncell[a];
+        }
+        c
+    }
+}
+
+/// `x^y` for the grid-size cap (run once per rebuild; no `std` needed).
+fn libm_pow(x: f64, y: f64) -> f64 {
+    num_traits::Float::powf(x, y)
+}
+
+impl<T: Real, const D: usize, S: Store, C: Store> Neighbours<T, D> for CellList<T, D, S, C>
+where
+    S::Col<u32>: Sync,
+    C::Col<u32>: Sync,
+{
+    fn radius(&self) -> T {
+        self.radius
+    }
+
+    fn built_for(&self) -> usize {
+        self.built_for
+    }
+
+    #[inline(always)]
+    fn for_each<F: FnMut(usize, SVector<T, D>, T)>(&self, x: &[SVector<T, D>], i: usize, mut f: F) {
+        let xi = x[i];
+        // Cell coordinates of particle i.
+        let mut rem = self.cell_of[i] as usize;
+        let mut ci = [0usize; D];
+        for a in 0..D {
+            ci[a] = rem % self.ncell[a];
+            rem /= self.ncell[a];
+        }
+        // 3^D stencil: digit a of s (base 3) is the offset + 1 on axis a.
+        let mut stencil = 1;
+        for _ in 0..D {
+            stencil *= 3;
+        }
+        'cells: for s in 0..stencil {
+            let mut digits = s;
+            let mut cell = 0;
+            let mut stride = 1;
+            let mut shift = SVector::<T, D>::zeros();
+            for a in 0..D {
+                let o = (digits % 3) as isize - 1;
+                digits /= 3;
+                let n = self.ncell[a] as isize;
+                let mut k = ci[a] as isize + o;
+                if k < 0 || k >= n {
+                    if !self.periodic[a] {
+                        continue 'cells;
+                    }
+                    // The image of cell k is at ∓L: x_j → x_j ∓ L, so r_ij gains ±L.
+                    if k < 0 {
+                        k += n;
+                        shift[a] = self.length[a];
+                    } else {
+                        k -= n;
+                        shift[a] = -self.length[a];
+                    }
+                }
+                cell += k as usize * stride;
+                stride *= self.ncell[a];
+            }
+            let (lo, hi) = (self.start[cell] as usize, self.start[cell + 1] as usize);
+            for (j, xj) in x[lo..hi].iter().enumerate() {
+                let r = xi - xj + shift;
+                let r2 = r.dot(&r);
+                if r2 < self.radius2 {
+                    f(lo + j, r, r2.sqrt());
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,196 @@
+//! Cached neighbour pairs in compressed-row form.
+
+use super::Neighbours;
+use crate::error::{Error, Storage};
+use crate::par::{Par, Split, for_blocks};
+use crate::real::Real;
+use crate::store::{Column, Store};
+use nalgebra::SVector;
+
+/// The pairs (j, r_ij, |r_ij|) of every particle, found once by another [`Neighbours`] and
+/// replayed by every pass of a step (compressed rows: the pairs of particle i are
+/// `offsets[i]..offsets[i + 1]`).
+///
+/// Caching pays when a step makes several passes over the same pairs (the FIT, then the
+/// de-filtered operators); it costs `4 + (D + 1)·size_of::<T>()` bytes per pair.
+pub struct PairList<
+    T: Real,
+    const D: usize,
+    S: Store = crate::particles::DefaultStore,
+    P: Store = S,
+> {
+    offsets: S::Col<u32>,
+    j: P::Col<u32>,
+    r_vec: P::Col<SVector<T, D>>,
+    r: P::Col<T>,
+    radius: T,
+}
+
+impl<T: Real, const D: usize, S: Store, P: Store> Default for PairList<T, D, S, P> {
+    fn default() -> Self {
+        PairList {
+            offsets: Default::default(),
+            j: Default::default(),
+            r_vec: Default::default(),
+            r: Default::default(),
+            radius: T::zero(),
+        }
+    }
+}
+
+/// One block of particles' pair rows, for parallel filling.
+struct Rows<'a, T, const D: usize> {
+    offsets: &'a [u32],
+    j: &'a mut [u32],
+    r_vec: &'a mut [SVector<T, D>],
+    r: &'a mut [T],
+}
+
+impl<T: Send, const D: usize> Split for Rows<'_, T, D> {
+    fn len(&self) -> usize {
+        self.offsets.len() - 1
+    }
+    fn split_at(self, mid: usize) -> (Self, Self) {
+        let cut = (self.offsets[mid] - self.offsets[0]) as usize;
+        let (j0, j1) = self.j.split_at_mut(cut);
+        let (v0, v1) = self.r_vec.split_at_mut(cut);
+        let (r0, r1) = self.r.split_at_mut(cut);
+        (
+            Rows {
+                offsets: &self.offsets[..=mid],
+                j: j0,
+                r_vec: v0,
+                r: r0,
+            },
+            Rows {
+                offsets: &self.offsets[mid..],
+                j: j1,
+                r_vec: v1,
+                r: r1,
+            },
+        )
+    }
+}
+
+impl<T: Real, const D: usize, S: Store, P: Store> PairList<T, D, S, P> {
+    /// An empty list; call [`PairList::rebuild`] before use.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Number of cached pairs.
+    pub fn pairs(&self) -> usize {
+        self.j.len()
+    }
+
+    /// Finds and stores the pairs of every particle with `source` (two passes: count, fill).
+    /// On a capacity error the list is left empty.
+    pub fn rebuild<N: Neighbours<T, D>>(
+        &mut self,
+        par: Par,
+        source: &N,
+        x: &[SVector<T, D>],
+    ) -> Result<(), Error>
+    where
+        P::Col<u32>: Send,
+    {
+        let n = x.len();
+        if source.built_for() != n {
+            return Err(Error::StaleNeighbours {
+                built_for: source.built_for(),
+                given: n,
+            });
+        }
+        self.j.clear();
+        self.r_vec.clear();
+        self.r.clear();
+        self.offsets
+            .try_resize(n + 1, 0)
+            .map_err(|c| Error::CapacityExceeded {
+                storage: Storage::Particles,
+                capacity: c,
+                required: n + 1,
+            })?;
+        // Pass 1: count.
+        for_blocks(par, &mut self.offsets[1..], |start, block: &mut [u32]| {
+            for (k, o) in block.iter_mut().enumerate() {
+                let mut c = 0u32;
+                source.for_each(x, start + k, |_, _, _| c += 1);
+                *o = c;
+            }
+        });
+        self.offsets[0] = 0;
+        let mut total: u64 = 0;
+        for o in self.offsets.iter_mut().skip(1) {
+            total += *o as u64;
+            *o = total.min(u32::MAX as u64) as u32;
+        }
+        let total = total as usize;
+        let fit = self.j.try_resize(total, 0).is_ok()
+            && self.r_vec.try_resize(total, SVector::zeros()).is_ok()
+            && self.r.try_resize(total, T::zero()).is_ok();
+        if !fit || total > u32::MAX as usize {
+            let capacity = self.j.max_len().min(u32::MAX as usize);
+            self.j.clear();
+            self.r_vec.clear();
+            self.r.clear();
+            self.offsets.clear();
+            return Err(Error::CapacityExceeded {
+                storage: Storage::Pairs,
+                capacity,
+                required: total,
+            });
+        }
+        // Pass 2: fill, in the same order as pass 1 visited.
+        let rows = Rows {
+            offsets: &self.offsets,
+            j: &mut self.j,
+            r_vec: &mut self.r_vec,
+            r: &mut self.r,
+        };
+        for_blocks(par, rows, |start, rows: Rows<'_, T, D>| {
+            let base = rows.offsets[0] as usize;
+            let (jj, rv, rr) = (rows.j, rows.r_vec, rows.r);
+            for k in 0..rows.offsets.len() - 1 {
+                let mut p = rows.offsets[k] as usize - base;
+                source.for_each(x, start + k, |j, v, r| {
+                    jj[p] = j as u32;
+                    rv[p] = v;
+                    rr[p] = r;
+                    p += 1;
+                });
+            }
+        });
+        self.radius = source.radius();
+        Ok(())
+    }
+}
+
+impl<T: Real, const D: usize, S: Store, P: Store> Neighbours<T, D> for PairList<T, D, S, P>
+where
+    S::Col<u32>: Sync,
+    P::Col<u32>: Sync,
+    P::Col<SVector<T, D>>: Sync,
+    P::Col<T>: Sync,
+{
+    fn radius(&self) -> T {
+        self.radius
+    }
+
+    fn built_for(&self) -> usize {
+        self.offsets.len().saturating_sub(1)
+    }
+
+    #[inline(always)]
+    fn for_each<F: FnMut(usize, SVector<T, D>, T)>(
+        &self,
+        _x: &[SVector<T, D>],
+        i: usize,
+        mut f: F,
+    ) {
+        let (lo, hi) = (self.offsets[i] as usize, self.offsets[i + 1] as usize);
+        for p in lo..hi {
+            f(self.j[p] as usize, self.r_vec[p], self.r[p]);
+        }
+    }
+}

@@ -1,0 +1,255 @@
+//! The de-filtered operators D(u|φ), G(p|φ), D(σ|φ), L(κ,p|φ) of (3.24)–(3.27).
+
+use super::{Fields, Sph, check_len};
+use crate::error::{Error, Quantity};
+use crate::filter::Filter;
+use crate::neighbors::Neighbours;
+use crate::par::{Par, for_blocks};
+use crate::real::Real;
+use nalgebra::{SMatrix, SVector};
+
+/// Output buffers of [`Sph::operators`], one entry per particle each.
+pub struct OperatorOutputs<'a, T, const D: usize> {
+    /// D(u|φ).
+    pub divergence: &'a mut [T],
+    /// G(p|φ).
+    pub gradient: &'a mut [SVector<T, D>],
+    /// D(σ|φ).
+    pub stress_divergence: &'a mut [SVector<T, D>],
+    /// L(κ,p|φ).
+    pub laplacian: &'a mut [T],
+}
+
+/// Inputs of L(κ, p|φ): a coefficient κ and a field p, each de-filtered and filtered.
+#[derive(Clone, Copy, Debug)]
+pub struct LaplacianInputs<'a, T> {
+    /// κ.
+    pub kappa: &'a [T],
+    /// ⟨κ⟩.
+    pub kappa_f: &'a [T],
+    /// p.
+    pub p: &'a [T],
+    /// ⟨p⟩.
+    pub p_f: &'a [T],
+}
+
+impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
+    /// D(u|φ) (3.25), the de-filtered velocity divergence.
+    pub fn divergence<Nb: Neighbours<T, D>>(
+        &self,
+        par: Par,
+        nb: &Nb,
+        f: &Fields<'_, T, D>,
+        out: &mut [T],
+    ) -> Result<(), Error> {
+        let n = f.len();
+        f.check_lengths()?;
+        check_len(Quantity::Output, n, out.len())?;
+        self.prepare(nb, n)?;
+        let Fields {
+            x,
+            vol,
+            rho,
+            u,
+            rho_f,
+            u_f,
+            ..
+        } = *f;
+        for_blocks(par, out, |start, o: &mut [T]| {
+            for (k, ok) in o.iter_mut().enumerate() {
+                let i = start + k;
+                let ui = u[i];
+                let mut s = T::zero();
+                nb.for_each(x, i, |j, rij, r| {
+                    if r > T::zero() {
+                        let gv = self.grad_factor(r) * vol[j];
+                        s += (ui - u_f[j]).dot(&rij) * (gv * rho_f[j]);
+                    }
+                });
+                *ok = -s / rho[i];
+            }
+        });
+        Ok(())
+    }
+
+    /// G(p|φ) (3.24), the de-filtered pressure gradient (antisymmetric).
+    pub fn gradient<Nb: Neighbours<T, D>>(
+        &self,
+        par: Par,
+        nb: &Nb,
+        f: &Fields<'_, T, D>,
+        out: &mut [SVector<T, D>],
+    ) -> Result<(), Error> {
+        let n = f.len();
+        f.check_lengths()?;
+        check_len(Quantity::Output, n, out.len())?;
+        self.prepare(nb, n)?;
+        let Fields {
+            x,
+            vol,
+            rho,
+            p,
+            rho_f,
+            ..
+        } = *f;
+        for_blocks(par, out, |start, o: &mut [SVector<T, D>]| {
+            for (k, ok) in o.iter_mut().enumerate() {
+                let i = start + k;
+                let (ai, bi) = (p[i] / rho[i], rho_f[i]);
+                let mut s = SVector::<T, D>::zeros();
+                nb.for_each(x, i, |j, rij, r| {
+                    if r > T::zero() {
+                        let gv = self.grad_factor(r) * vol[j];
+                        s += rij * ((ai * rho_f[j] + p[j] / rho[j] * bi) * gv);
+                    }
+                });
+                *ok = s;
+            }
+        });
+        Ok(())
+    }
+
+    /// D(σ|φ) (3.26), the de-filtered divergence of a symmetric stress σ (antisymmetric).
+    pub fn stress_divergence<Nb: Neighbours<T, D>>(
+        &self,
+        par: Par,
+        nb: &Nb,
+        f: &Fields<'_, T, D>,
+        sigma: &[SMatrix<T, D, D>],
+        out: &mut [SVector<T, D>],
+    ) -> Result<(), Error> {
+        let n = f.len();
+        f.check_lengths()?;
+        check_len(Quantity::Coefficient, n, sigma.len())?;
+        check_len(Quantity::Output, n, out.len())?;
+        self.prepare(nb, n)?;
+        let Fields {
+            x, vol, rho, rho_f, ..
+        } = *f;
+        for_blocks(par, out, |start, o: &mut [SVector<T, D>]| {
+            for (k, ok) in o.iter_mut().enumerate() {
+                let i = start + k;
+                let (si, bi) = (sigma[i] / rho[i], rho_f[i]);
+                let mut s = SVector::<T, D>::zeros();
+                nb.for_each(x, i, |j, rij, r| {
+                    if r > T::zero() {
+                        let gv = self.grad_factor(r) * vol[j];
+                        s += (si * rho_f[j] + sigma[j] * (bi / rho[j])) * rij * gv;
+                    }
+                });
+                *ok = s;
+            }
+        });
+        Ok(())
+    }
+
+    /// L(κ, p|φ) (3.27) ≈ ∇·(κ∇p).
+    pub fn laplacian<Nb: Neighbours<T, D>>(
+        &self,
+        par: Par,
+        nb: &Nb,
+        x: &[SVector<T, D>],
+        vol: &[T],
+        l: &LaplacianInputs<'_, T>,
+        out: &mut [T],
+    ) -> Result<(), Error> {
+        let n = x.len();
+        check_len(Quantity::Volume, n, vol.len())?;
+        for len in [l.kappa.len(), l.kappa_f.len(), l.p.len(), l.p_f.len()] {
+            check_len(Quantity::Coefficient, n, len)?;
+        }
+        check_len(Quantity::Output, n, out.len())?;
+        self.prepare(nb, n)?;
+        let half = T::of(0.5);
+        for_blocks(par, out, |start, o: &mut [T]| {
+            for (k, ok) in o.iter_mut().enumerate() {
+                let i = start + k;
+                let mut s = T::zero();
+                nb.for_each(x, i, |j, _, r| {
+                    if r > T::zero() {
+                        let gv = self.grad_factor(r) * vol[j];
+                        s += laplacian_pair(l, i, j) * gv;
+                    }
+                });
+                *ok = half * s;
+            }
+        });
+        Ok(())
+    }
+
+    /// D(u|φ), G(p|φ), D(σ|φ) and L(κ,p|φ) in one pass over the pairs (one kernel
+    /// evaluation per pair instead of four); bit-identical to the four separate calls.
+    pub fn operators<Nb: Neighbours<T, D>>(
+        &self,
+        par: Par,
+        nb: &Nb,
+        f: &Fields<'_, T, D>,
+        sigma: &[SMatrix<T, D, D>],
+        l: &LaplacianInputs<'_, T>,
+        out: OperatorOutputs<'_, T, D>,
+    ) -> Result<(), Error> {
+        let n = f.len();
+        f.check_lengths()?;
+        check_len(Quantity::Coefficient, n, sigma.len())?;
+        for len in [l.kappa.len(), l.kappa_f.len(), l.p.len(), l.p_f.len()] {
+            check_len(Quantity::Coefficient, n, len)?;
+        }
+        for len in [
+            out.divergence.len(),
+            out.gradient.len(),
+            out.stress_divergence.len(),
+            out.laplacian.len(),
+        ] {
+            check_len(Quantity::Output, n, len)?;
+        }
+        self.prepare(nb, n)?;
+        let Fields {
+            x,
+            vol,
+            rho,
+            p,
+            u,
+            rho_f,
+            u_f,
+            ..
+        } = *f;
+        let half = T::of(0.5);
+        let outs = (
+            out.divergence,
+            out.gradient,
+            out.stress_divergence,
+            out.laplacian,
+        );
+        for_blocks(par, outs, |start, (dv, gr, ds, lp)| {
+            for k in 0..dv.len() {
+                let i = start + k;
+                let (ui, ai, bi) = (u[i], p[i] / rho[i], rho_f[i]);
+                let si = sigma[i] / rho[i];
+                let (mut sd, mut sl) = (T::zero(), T::zero());
+                let (mut sg, mut ss) = (SVector::<T, D>::zeros(), SVector::<T, D>::zeros());
+                nb.for_each(x, i, |j, rij, r| {
+                    if r > T::zero() {
+                        let gv = self.grad_factor(r) * vol[j];
+                        sd += (ui - u_f[j]).dot(&rij) * (gv * rho_f[j]);
+                        sg += rij * ((ai * rho_f[j] + p[j] / rho[j] * bi) * gv);
+                        ss += (si * rho_f[j] + sigma[j] * (bi / rho[j])) * rij * gv;
+                        sl += laplacian_pair(l, i, j) * gv;
+                    }
+                });
+                dv[k] = -sd / rho[i];
+                gr[k] = sg;
+                ds[k] = ss;
+                lp[k] = half * sl;
+            }
+        });
+        Ok(())
+    }
+}
+
+/// (⟨κ⟩_i + ⟨κ⟩_j)(p_i − p_j) + (κ_i + κ_j)(⟨p⟩_i − ⟨p⟩_j); with ∇φ_ij = g r_ij the pair term
+/// of (3.27) is this times g (since r_ij·∇φ_ij/r_ij² = g).
+#[inline(always)]
+fn laplacian_pair<T: Real>(l: &LaplacianInputs<'_, T>, i: usize, j: usize) -> T {
+    (l.kappa_f[i] + l.kappa_f[j]) * (l.p[i] - l.p[j])
+        + (l.kappa[i] + l.kappa[j]) * (l.p_f[i] - l.p_f[j])
+}

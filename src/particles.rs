@@ -1,0 +1,522 @@
+//! Structure-of-arrays particle storage and the simulation domain.
+//!
+//! [`Particles`] holds, per particle, position, velocity, mass, volume, the de-filtered density
+//! and pressure and their filtered counterparts (⟨ρ⟩, ⟨p⟩, ũ), plus a scene-defined extra
+//! record `X` (zero-sized by default, so a scene that needs none pays nothing). Columns live in
+//! a [`Store`]: `Vec` ([`Heap`](crate::store::Heap)) or `heapless::Vec`
+//! ([`Fixed`](crate::store::Fixed)). Every insertion is validated, so operators can trust the
+//! data; a rejected insertion leaves the set unchanged.
+
+use crate::error::{Error, Quantity, Storage};
+use crate::real::Real;
+use crate::store::{Column, Store};
+use nalgebra::SVector;
+
+/// An axis-aligned box with per-axis periodicity.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Domain<T: Real, const D: usize> {
+    lo: [T; D],
+    hi: [T; D],
+    periodic: [bool; D],
+}
+
+impl<T: Real, const D: usize> Domain<T, D> {
+    /// A box `lo ≤ x < hi` (closed on non-periodic axes), periodic where `periodic[a]`.
+    pub fn new(lo: [T; D], hi: [T; D], periodic: [bool; D]) -> Result<Self, Error> {
+        let () = crate::Dim::<D>::CHECK;
+        for a in 0..D {
+            if !(lo[a].is_finite() && hi[a].is_finite() && lo[a] < hi[a]) {
+                return Err(Error::InvalidDomain { axis: a });
+            }
+        }
+        Ok(Domain { lo, hi, periodic })
+    }
+
+    /// The unit box `[0, 1)^D`, periodic on every axis.
+    pub fn unit_periodic() -> Self {
+        Domain {
+            lo: [T::zero(); D],
+            hi: [T::one(); D],
+            periodic: [true; D],
+        }
+    }
+
+    /// Lower corner.
+    pub fn lo(&self) -> [T; D] {
+        self.lo
+    }
+    /// Upper corner.
+    pub fn hi(&self) -> [T; D] {
+        self.hi
+    }
+    /// Periodicity per axis.
+    pub fn periodic(&self) -> [bool; D] {
+        self.periodic
+    }
+    /// Edge length of axis `a`.
+    pub fn length(&self, a: usize) -> T {
+        self.hi[a] - self.lo[a]
+    }
+
+    /// Checks a position: finite, and inside on non-periodic axes.
+    pub fn check(&self, index: usize, x: &SVector<T, D>) -> Result<(), Error> {
+        for a in 0..D {
+            if !x[a].is_finite() {
+                return Err(Error::NonFinite {
+                    quantity: Quantity::Position,
+                    index,
+                });
+            }
+            let inside = x[a] >= self.lo[a] && x[a] <= self.hi[a];
+            if !(self.periodic[a] || inside) {
+                return Err(Error::OutsideDomain {
+                    index,
+                    axis: a,
+                    coordinate: x[a].as_f64(),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Maps a (checked) position into the box on periodic axes.
+    pub fn wrap(&self, x: &mut SVector<T, D>) {
+        for a in 0..D {
+            if self.periodic[a] && !(x[a] >= self.lo[a] && x[a] < self.hi[a]) {
+                let l = self.length(a);
+                let t = (x[a] - self.lo[a]) / l;
+                let mut y = self.lo[a] + l * (t - t.floor());
+                if y >= self.hi[a] {
+                    y = self.lo[a]; // rounding landed on the upper edge
+                }
+                x[a] = y;
+            }
+        }
+    }
+
+    /// Minimum-image separation `a − b` (periodic axes wrapped into (−L/2, L/2]).
+    pub fn separation(&self, a: &SVector<T, D>, b: &SVector<T, D>) -> SVector<T, D> {
+        let mut r = a - b;
+        for k in 0..D {
+            if self.periodic[k] {
+                let l = self.length(k);
+                r[k] = r[k] - l * (r[k] / l).round();
+            }
+        }
+        r
+    }
+}
+
+/// Something whose particles a neighbour structure may reorder.
+pub trait ParticleSet<T: Real, const D: usize> {
+    /// Number of particles.
+    fn len(&self) -> usize;
+    /// Whether there are no particles.
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    /// Positions.
+    fn positions(&self) -> &[SVector<T, D>];
+    /// Positions, for wrapping into a periodic box.
+    fn positions_mut(&mut self) -> &mut [SVector<T, D>];
+    /// Reorders every per-particle column: new index k holds old index `order[k]`.
+    ///
+    /// `order` is a permutation of `0..len`; it is used as scratch and restored on return.
+    fn permute(&mut self, order: &mut [u32]);
+}
+
+/// Applies `new[k] = old[order[k]]` in place by following cycles, marking visited entries in
+/// the top bit of `order` (restored before returning). Allocation-free.
+pub fn permute_in_place<E: Copy>(data: &mut [E], order: &mut [u32]) {
+    const MARK: u32 = 1 << 31;
+    debug_assert_eq!(data.len(), order.len());
+    for s in 0..order.len() {
+        if order[s] & MARK != 0 {
+            continue;
+        }
+        let first = data[s];
+        let mut k = s;
+        loop {
+            let src = (order[k] & !MARK) as usize;
+            order[k] |= MARK;
+            if src == s {
+                data[k] = first;
+                break;
+            }
+            data[k] = data[src];
+            k = src;
+        }
+    }
+    for o in order.iter_mut() {
+        *o &= !MARK;
+    }
+}
+
+/// Volume elements V_j for the particle sums.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum VolumeElement {
+    /// V = m/ρ with the de-filtered density (Remark 5.1).
+    #[default]
+    MassOverDensity,
+    /// V_i = 1/√(Σ_j φ_ij · Σ_j w_ij), the alternative (5.8); computed by
+    /// [`Sph::kernel_volumes`](crate::ops::Sph::kernel_volumes).
+    KernelSums,
+}
+
+/// Per-particle fields in structure-of-arrays form.
+///
+/// ```
+/// use sphi::particles::Particles;
+/// use nalgebra::Vector2;
+/// let mut p = Particles::<f64, 2>::new();
+/// let i = p.push(Vector2::new(0.1, 0.2), Vector2::zeros(), 1e-3, 1.0, 0.0).unwrap();
+/// assert_eq!(i, 0);
+/// assert!(p.push(Vector2::new(f64::NAN, 0.0), Vector2::zeros(), 1e-3, 1.0, 0.0).is_err());
+/// assert_eq!(p.len(), 1); // the rejected particle left no trace
+/// ```
+pub struct Particles<T: Real, const D: usize, S: Store = DefaultStore, X: Copy + Default = ()> {
+    x: S::Col<SVector<T, D>>,
+    u: S::Col<SVector<T, D>>,
+    m: S::Col<T>,
+    vol: S::Col<T>,
+    rho: S::Col<T>,
+    p: S::Col<T>,
+    rho_f: S::Col<T>,
+    p_f: S::Col<T>,
+    u_f: S::Col<SVector<T, D>>,
+    extra: S::Col<X>,
+}
+
+/// `Heap` with `alloc`, a 1024-particle `Fixed` store otherwise.
+#[cfg(feature = "alloc")]
+pub type DefaultStore = crate::store::Heap;
+/// `Heap` with `alloc`, a 1024-particle `Fixed` store otherwise.
+#[cfg(not(feature = "alloc"))]
+pub type DefaultStore = crate::store::Fixed<1024>;
+
+impl<T: Real, const D: usize, S: Store, X: Copy + Default> Default for Particles<T, D, S, X> {
+    fn default() -> Self {
+        Particles {
+            x: Default::default(),
+            u: Default::default(),
+            m: Default::default(),
+            vol: Default::default(),
+            rho: Default::default(),
+            p: Default::default(),
+            rho_f: Default::default(),
+            p_f: Default::default(),
+            u_f: Default::default(),
+            extra: Default::default(),
+        }
+    }
+}
+
+fn finite_vec<T: Real, const D: usize>(v: &SVector<T, D>) -> bool {
+    v.iter().all(|x| x.is_finite())
+}
+
+fn check_positive<T: Real>(quantity: Quantity, index: usize, v: T) -> Result<(), Error> {
+    if !v.is_finite() {
+        return Err(Error::NonFinite { quantity, index });
+    }
+    if v <= T::zero() {
+        return Err(Error::NonPositive {
+            quantity,
+            index,
+            value: v.as_f64(),
+        });
+    }
+    Ok(())
+}
+
+impl<T: Real, const D: usize, S: Store, X: Copy + Default> Particles<T, D, S, X> {
+    /// An empty set.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    /// Whether the set is empty.
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+
+    /// Adds a particle with position `x`, velocity `u`, mass `m`, density `rho` and pressure
+    /// `p`; its filtered fields start equal to the de-filtered ones and its volume at m/ρ.
+    /// Returns its index.
+    pub fn push(
+        &mut self,
+        x: SVector<T, D>,
+        u: SVector<T, D>,
+        m: T,
+        rho: T,
+        p: T,
+    ) -> Result<usize, Error> {
+        self.push_with(x, u, m, rho, p, X::default())
+    }
+
+    /// [`Particles::push`] with the scene's extra record.
+    pub fn push_with(
+        &mut self,
+        x: SVector<T, D>,
+        u: SVector<T, D>,
+        m: T,
+        rho: T,
+        p: T,
+        extra: X,
+    ) -> Result<usize, Error> {
+        let index = self.len();
+        if !finite_vec(&x) {
+            return Err(Error::NonFinite {
+                quantity: Quantity::Position,
+                index,
+            });
+        }
+        if !finite_vec(&u) {
+            return Err(Error::NonFinite {
+                quantity: Quantity::Velocity,
+                index,
+            });
+        }
+        check_positive(Quantity::Mass, index, m)?;
+        check_positive(Quantity::Density, index, rho)?;
+        if !p.is_finite() {
+            return Err(Error::NonFinite {
+                quantity: Quantity::Pressure,
+                index,
+            });
+        }
+        let vol = m / rho;
+        check_positive(Quantity::Volume, index, vol)?;
+        if index >= self.x.max_len() {
+            return Err(Error::CapacityExceeded {
+                storage: Storage::Particles,
+                capacity: self.x.max_len(),
+                required: index + 1,
+            });
+        }
+        // Every column has the same capacity, so none of these can fail now.
+        let ok = self.x.try_push(x).is_ok()
+            & self.u.try_push(u).is_ok()
+            & self.m.try_push(m).is_ok()
+            & self.vol.try_push(vol).is_ok()
+            & self.rho.try_push(rho).is_ok()
+            & self.p.try_push(p).is_ok()
+            & self.rho_f.try_push(rho).is_ok()
+            & self.p_f.try_push(p).is_ok()
+            & self.u_f.try_push(u).is_ok()
+            & self.extra.try_push(extra).is_ok();
+        debug_assert!(ok);
+        Ok(index)
+    }
+
+    /// Removes every particle (keeps the allocations).
+    pub fn clear(&mut self) {
+        self.x.clear();
+        self.u.clear();
+        self.m.clear();
+        self.vol.clear();
+        self.rho.clear();
+        self.p.clear();
+        self.rho_f.clear();
+        self.p_f.clear();
+        self.u_f.clear();
+        self.extra.clear();
+    }
+
+    /// Positions.
+    pub fn x(&self) -> &[SVector<T, D>] {
+        &self.x
+    }
+    /// Velocities (de-filtered).
+    pub fn u(&self) -> &[SVector<T, D>] {
+        &self.u
+    }
+    /// Masses.
+    pub fn m(&self) -> &[T] {
+        &self.m
+    }
+    /// Volume elements.
+    pub fn vol(&self) -> &[T] {
+        &self.vol
+    }
+    /// De-filtered densities.
+    pub fn rho(&self) -> &[T] {
+        &self.rho
+    }
+    /// De-filtered pressures.
+    pub fn p(&self) -> &[T] {
+        &self.p
+    }
+    /// Filtered densities ⟨ρ⟩.
+    pub fn rho_f(&self) -> &[T] {
+        &self.rho_f
+    }
+    /// Filtered pressures ⟨p⟩.
+    pub fn p_f(&self) -> &[T] {
+        &self.p_f
+    }
+    /// Filtered velocities ũ.
+    pub fn u_f(&self) -> &[SVector<T, D>] {
+        &self.u_f
+    }
+    /// The scene's extra records.
+    pub fn extra(&self) -> &[X] {
+        &self.extra
+    }
+    /// The scene's extra records, mutable.
+    pub fn extra_mut(&mut self) -> &mut [X] {
+        &mut self.extra
+    }
+
+    /// Mutable access to every column at once, for integrators and operator outputs.
+    pub fn columns_mut(&mut self) -> ColumnsMut<'_, T, D, X> {
+        ColumnsMut {
+            x: &mut self.x,
+            u: &mut self.u,
+            m: &mut self.m,
+            vol: &mut self.vol,
+            rho: &mut self.rho,
+            p: &mut self.p,
+            rho_f: &mut self.rho_f,
+            p_f: &mut self.p_f,
+            u_f: &mut self.u_f,
+            extra: &mut self.extra,
+        }
+    }
+
+    /// The fields the operators read, borrowed.
+    pub fn fields(&self) -> crate::ops::Fields<'_, T, D> {
+        crate::ops::Fields {
+            x: &self.x,
+            vol: &self.vol,
+            rho: &self.rho,
+            p: &self.p,
+            u: &self.u,
+            rho_f: &self.rho_f,
+            p_f: &self.p_f,
+            u_f: &self.u_f,
+        }
+    }
+
+    /// Recomputes V = m/ρ, checking every density (all or nothing).
+    pub fn update_mass_volumes(&mut self) -> Result<(), Error> {
+        for (i, (&m, &rho)) in self.m.iter().zip(self.rho.iter()).enumerate() {
+            check_positive(Quantity::Density, i, rho)?;
+            check_positive(Quantity::Volume, i, m / rho)?;
+        }
+        for ((v, &m), &rho) in self.vol.iter_mut().zip(self.m.iter()).zip(self.rho.iter()) {
+            *v = m / rho;
+        }
+        Ok(())
+    }
+
+    /// Checks every field: finite, masses, densities and volumes positive.
+    pub fn validate(&self) -> Result<(), Error> {
+        for i in 0..self.len() {
+            let vectors = [
+                (Quantity::Position, &self.x[i]),
+                (Quantity::Velocity, &self.u[i]),
+                (Quantity::FilteredVelocity, &self.u_f[i]),
+            ];
+            for (quantity, v) in vectors {
+                if !finite_vec(v) {
+                    return Err(Error::NonFinite { quantity, index: i });
+                }
+            }
+            check_positive(Quantity::Mass, i, self.m[i])?;
+            check_positive(Quantity::Density, i, self.rho[i])?;
+            check_positive(Quantity::Volume, i, self.vol[i])?;
+            check_positive(Quantity::FilteredDensity, i, self.rho_f[i])?;
+            for (quantity, v) in [
+                (Quantity::Pressure, self.p[i]),
+                (Quantity::FilteredPressure, self.p_f[i]),
+            ] {
+                if !v.is_finite() {
+                    return Err(Error::NonFinite { quantity, index: i });
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Every column of a [`Particles`] set, mutably borrowed at once.
+#[allow(missing_docs)]
+pub struct ColumnsMut<'a, T, const D: usize, X> {
+    pub x: &'a mut [SVector<T, D>],
+    pub u: &'a mut [SVector<T, D>],
+    pub m: &'a mut [T],
+    pub vol: &'a mut [T],
+    pub rho: &'a mut [T],
+    pub p: &'a mut [T],
+    pub rho_f: &'a mut [T],
+    pub p_f: &'a mut [T],
+    pub u_f: &'a mut [SVector<T, D>],
+    pub extra: &'a mut [X],
+}
+
+impl<T: Real, const D: usize, S: Store, X: Copy + Default> ParticleSet<T, D>
+    for Particles<T, D, S, X>
+{
+    fn len(&self) -> usize {
+        self.x.len()
+    }
+    fn positions(&self) -> &[SVector<T, D>] {
+        &self.x
+    }
+    fn positions_mut(&mut self) -> &mut [SVector<T, D>] {
+        &mut self.x
+    }
+    fn permute(&mut self, order: &mut [u32]) {
+        permute_in_place(&mut self.x, order);
+        permute_in_place(&mut self.u, order);
+        permute_in_place(&mut self.m, order);
+        permute_in_place(&mut self.vol, order);
+        permute_in_place(&mut self.rho, order);
+        permute_in_place(&mut self.p, order);
+        permute_in_place(&mut self.rho_f, order);
+        permute_in_place(&mut self.p_f, order);
+        permute_in_place(&mut self.u_f, order);
+        permute_in_place(&mut self.extra, order);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn permutation_follows_cycles() {
+        let mut data = [10, 11, 12, 13, 14];
+        let mut order = [3u32, 0, 4, 1, 2];
+        permute_in_place(&mut data, &mut order);
+        assert_eq!(data, [13, 10, 14, 11, 12]);
+        assert_eq!(order, [3, 0, 4, 1, 2]);
+    }
+
+    #[test]
+    fn wrap_and_minimum_image() {
+        let d = Domain::<f64, 2>::new([0.0, 0.0], [1.0, 2.0], [true, false]).unwrap();
+        let mut x = nalgebra::Vector2::new(-0.25, 1.0);
+        d.wrap(&mut x);
+        assert_eq!(x[0], 0.75);
+        let r = d.separation(
+            &nalgebra::Vector2::new(0.95, 0.5),
+            &nalgebra::Vector2::new(0.05, 0.2),
+        );
+        assert!((r[0] + 0.1).abs() < 1e-15 && (r[1] - 0.3).abs() < 1e-15);
+        assert!(matches!(
+            d.check(7, &nalgebra::Vector2::new(0.5, 2.5)),
+            Err(Error::OutsideDomain {
+                index: 7,
+                axis: 1,
+                ..
+            })
+        ));
+    }
+}

@@ -1,0 +1,81 @@
+//! Column storage: growable (`Vec`, with `alloc`) or fixed-capacity (`heapless::Vec`).
+//!
+//! Particle sets and neighbour structures are generic over a [`Store`], a zero-sized marker
+//! that names the column type, so that one implementation serves the desktop and the
+//! allocation-free embedded build. Running out of a fixed capacity is an
+//! [`Error::CapacityExceeded`](crate::Error::CapacityExceeded), never a panic or a silent drop.
+
+use core::ops::{Deref, DerefMut};
+
+/// A resizable column of `E`.
+pub trait Column<E: Copy>: Deref<Target = [E]> + DerefMut + Default {
+    /// Largest length the column can hold (`usize::MAX` when growable).
+    fn max_len(&self) -> usize;
+    /// Appends, or gives the element back when full.
+    fn try_push(&mut self, e: E) -> Result<(), E>;
+    /// Resizes to `n`, filling with `e`; `Err(capacity)` when `n` does not fit (then unchanged).
+    fn try_resize(&mut self, n: usize, e: E) -> Result<(), usize>;
+    /// Removes every element (keeps the allocation).
+    fn clear(&mut self);
+}
+
+#[cfg(feature = "alloc")]
+impl<E: Copy> Column<E> for alloc::vec::Vec<E> {
+    fn max_len(&self) -> usize {
+        usize::MAX
+    }
+    fn try_push(&mut self, e: E) -> Result<(), E> {
+        self.push(e);
+        Ok(())
+    }
+    fn try_resize(&mut self, n: usize, e: E) -> Result<(), usize> {
+        self.resize(n, e);
+        Ok(())
+    }
+    fn clear(&mut self) {
+        alloc::vec::Vec::clear(self)
+    }
+}
+
+impl<E: Copy, const N: usize> Column<E> for heapless::Vec<E, N> {
+    fn max_len(&self) -> usize {
+        N
+    }
+    fn try_push(&mut self, e: E) -> Result<(), E> {
+        self.push(e)
+    }
+    fn try_resize(&mut self, n: usize, e: E) -> Result<(), usize> {
+        if n > N {
+            return Err(N);
+        }
+        self.resize(n, e).map_err(|_| N)
+    }
+    fn clear(&mut self) {
+        heapless::Vec::clear(self)
+    }
+}
+
+/// Chooses the column type of particle sets and neighbour structures.
+pub trait Store: 'static {
+    /// The column of `E`.
+    type Col<E: Copy>: Column<E>;
+}
+
+/// Growable columns (`Vec`): the default with `alloc`.
+#[cfg(feature = "alloc")]
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Heap;
+
+#[cfg(feature = "alloc")]
+impl Store for Heap {
+    type Col<E: Copy> = alloc::vec::Vec<E>;
+}
+
+/// Fixed-capacity columns of at most `N` entries (`heapless::Vec`), for `#![no_std]` without an
+/// allocator.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Fixed<const N: usize>;
+
+impl<const N: usize> Store for Fixed<N> {
+    type Col<E: Copy> = heapless::Vec<E, N>;
+}

@@ -1,0 +1,223 @@
+//! The cell list against brute-force O(N²) search; the pair list against the cell list;
+//! reordering, periodic images, and rejected input.
+
+use nalgebra::SVector;
+use proptest::prelude::*;
+use sphi::store::Fixed;
+use sphi::{CellList, Domain, Error, Neighbours, PairList, Par, Particles, Quantity};
+
+/// Brute force with the minimum-image convention (unique for L ≥ 2R).
+fn brute<const D: usize>(
+    x: &[SVector<f64, D>],
+    dom: &Domain<f64, D>,
+    i: usize,
+    radius: f64,
+) -> Vec<(usize, SVector<f64, D>)> {
+    let mut v: Vec<_> = (0..x.len())
+        .filter_map(|j| {
+            let r = dom.separation(&x[i], &x[j]);
+            (r.norm() < radius).then_some((j, r))
+        })
+        .collect();
+    v.sort_by_key(|p| p.0);
+    v
+}
+
+fn check<const D: usize>(
+    raw: &[[f64; 3]],
+    lo: [f64; 3],
+    len: [f64; 3],
+    periodic: [bool; 3],
+    rfrac: f64,
+) {
+    let lo: [f64; D] = core::array::from_fn(|a| lo[a]);
+    let hi: [f64; D] = core::array::from_fn(|a| lo[a] + len[a]);
+    let periodic: [bool; D] = core::array::from_fn(|a| periodic[a]);
+    let dom = Domain::new(lo, hi, periodic).unwrap();
+    // Periodic axes need L ≥ 2R.
+    let lmin = (0..D).map(|a| len[a]).fold(f64::INFINITY, f64::min);
+    let radius = rfrac * lmin * 0.5;
+    let mut p = Particles::<f64, D>::new();
+    for (k, c) in raw.iter().enumerate() {
+        // positions inside the box, plus out-of-box ones on periodic axes
+        let x = SVector::<f64, D>::from_fn(|a, _| {
+            let t = if periodic[a] { c[a] * 3.0 - 1.0 } else { c[a] };
+            lo[a] + t * len[a]
+        });
+        p.push(x, SVector::zeros(), 1.0 + k as f64, 1.0, k as f64)
+            .unwrap();
+    }
+    let masses_before: Vec<f64> = {
+        let mut m = p.m().to_vec();
+        m.sort_by(f64::total_cmp);
+        m
+    };
+    let mut cells = CellList::<f64, D>::new();
+    cells.rebuild(&mut p, &dom, radius).unwrap();
+    // Reordering is a permutation that carries every column along.
+    let mut m = p.m().to_vec();
+    m.sort_by(f64::total_cmp);
+    assert_eq!(m, masses_before);
+    for i in 0..p.len() {
+        assert_eq!(p.p()[i], p.m()[i] - 1.0, "columns permuted together");
+        for a in 0..D {
+            assert!(
+                p.x()[i][a] >= lo[a] && p.x()[i][a] <= hi[a],
+                "wrapped into the box"
+            );
+        }
+    }
+    let mut pairs = PairList::<f64, D>::new();
+    pairs.rebuild(Par::Seq, &cells, p.x()).unwrap();
+    for i in 0..p.len() {
+        let want = brute(p.x(), &dom, i, radius);
+        let mut got = Vec::new();
+        cells.for_each(p.x(), i, |j, r, d| {
+            assert!((d - r.norm()).abs() <= 1e-15 * radius);
+            got.push((j, r));
+        });
+        let mut replay = Vec::new();
+        pairs.for_each(p.x(), i, |j, r, d| replay.push((j, r, d)));
+        assert_eq!(replay.len(), got.len());
+        for (a, b) in replay.iter().zip(&got) {
+            assert_eq!((a.0, a.1), *b, "pair list replays the cell list in order");
+        }
+        got.sort_by_key(|q| q.0);
+        assert_eq!(got.len(), want.len(), "particle {i}: neighbour count");
+        for (g, w) in got.iter().zip(&want) {
+            assert_eq!(g.0, w.0);
+            assert!(
+                (g.1 - w.1).norm() <= 1e-12 * radius,
+                "r_ij of ({i}, {})",
+                g.0
+            );
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    #[test]
+    fn cell_list_matches_brute_force(
+        raw in prop::collection::vec(prop::array::uniform3(0.0f64..1.0), 1..160),
+        lo in prop::array::uniform3(-2.0f64..2.0),
+        len in prop::array::uniform3(0.5f64..3.0),
+        periodic in prop::array::uniform3(any::<bool>()),
+        rfrac in 0.05f64..1.0,
+    ) {
+        check::<1>(&raw, lo, len, periodic, rfrac);
+        check::<2>(&raw, lo, len, periodic, rfrac);
+        check::<3>(&raw, lo, len, periodic, rfrac);
+    }
+}
+
+#[test]
+fn bad_positions_are_rejected_and_leave_the_particles_alone() {
+    let dom = Domain::new([0.0, 0.0], [1.0, 1.0], [false, true]).unwrap();
+    let mut p = Particles::<f64, 2>::new();
+    for k in 0..5 {
+        p.push(
+            nalgebra::Vector2::new(0.1 * k as f64, 0.5),
+            SVector::zeros(),
+            1.0,
+            1.0,
+            0.0,
+        )
+        .unwrap();
+    }
+    p.columns_mut().x[3] = nalgebra::Vector2::new(1.5, 0.5); // outside the non-periodic axis 0
+    let before = p.x().to_vec();
+    let mut cells = CellList::<f64, 2>::new();
+    assert_eq!(
+        cells.rebuild(&mut p, &dom, 0.2),
+        Err(Error::OutsideDomain {
+            index: 3,
+            axis: 0,
+            coordinate: 1.5
+        })
+    );
+    assert_eq!(p.x(), &before[..]);
+    p.columns_mut().x[3] = nalgebra::Vector2::new(0.5, f64::NAN);
+    assert_eq!(
+        cells.rebuild(&mut p, &dom, 0.2),
+        Err(Error::NonFinite {
+            quantity: Quantity::Position,
+            index: 3
+        })
+    );
+    p.columns_mut().x[3] = nalgebra::Vector2::new(0.5, 7.25); // periodic axis: wrapped, fine
+    cells.rebuild(&mut p, &dom, 0.2).unwrap();
+    assert!(matches!(
+        cells.rebuild(&mut p, &dom, 0.6),
+        Err(Error::PeriodicAxisTooShort { axis: 1, .. })
+    ));
+    for r in [0.0, -1.0, f64::NAN] {
+        assert!(cells.rebuild(&mut p, &dom, r).is_err());
+    }
+    assert!(Domain::new([0.0], [0.0], [false]).is_err());
+}
+
+#[test]
+fn fixed_capacity_overflow_is_an_error_not_a_drop() {
+    let dom = Domain::<f64, 2>::unit_periodic();
+    let mut p = Particles::<f64, 2, Fixed<16>>::new();
+    for k in 0..16 {
+        let x = nalgebra::Vector2::new((k % 4) as f64 * 0.25, (k / 4) as f64 * 0.25);
+        p.push(x, SVector::zeros(), 1.0, 1.0, 0.0).unwrap();
+    }
+    assert!(matches!(
+        p.push(SVector::zeros(), SVector::zeros(), 1.0, 1.0, 0.0),
+        Err(Error::CapacityExceeded {
+            capacity: 16,
+            required: 17,
+            ..
+        })
+    ));
+    assert_eq!(p.len(), 16);
+    // 16 particles fit; a grid needing more cells than the cell store holds is refused.
+    let mut small = CellList::<f64, 2, Fixed<16>, Fixed<4>>::new();
+    let before = p.x().to_vec();
+    assert!(matches!(
+        small.rebuild(&mut p, &dom, 0.2),
+        Err(Error::CapacityExceeded { capacity: 4, .. })
+    ));
+    assert_eq!(p.x(), &before[..]);
+    let mut cells = CellList::<f64, 2, Fixed<16>, Fixed<64>>::new();
+    cells.rebuild(&mut p, &dom, 0.3).unwrap();
+    let mut pairs = PairList::<f64, 2, Fixed<17>, Fixed<8>>::new();
+    assert!(matches!(
+        pairs.rebuild(Par::Seq, &cells, p.x()),
+        Err(Error::CapacityExceeded { capacity: 8, .. })
+    ));
+    assert_eq!(pairs.pairs(), 0);
+    let mut pairs = PairList::<f64, 2, Fixed<17>, Fixed<256>>::new();
+    pairs.rebuild(Par::Seq, &cells, p.x()).unwrap();
+    assert!(pairs.pairs() >= 16);
+}
+
+#[test]
+fn stale_structures_are_detected() {
+    let dom = Domain::<f64, 1>::unit_periodic();
+    let mut p = Particles::<f64, 1>::new();
+    for k in 0..10 {
+        p.push(
+            SVector::from([k as f64 / 10.0]),
+            SVector::zeros(),
+            1.0,
+            1.0,
+            0.0,
+        )
+        .unwrap();
+    }
+    let mut cells = CellList::<f64, 1>::new();
+    cells.rebuild(&mut p, &dom, 0.25).unwrap();
+    let mut pairs = PairList::<f64, 1>::new();
+    assert!(matches!(
+        pairs.rebuild(Par::Seq, &cells, &p.x()[..5]),
+        Err(Error::StaleNeighbours {
+            built_for: 10,
+            given: 5
+        })
+    ));
+}

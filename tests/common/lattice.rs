@@ -28,6 +28,8 @@ pub struct Errors {
     pub dit_fit: f64,
     /// G(p|φ) against ∇f.
     pub gradient: f64,
+    /// Signed relative bias of G(p|φ) along ∇f: Σ G·∇f / Σ |∇f|² − 1.
+    pub gradient_bias: f64,
     /// D(u|φ) against ∇·u.
     pub divergence: f64,
     /// L(κ, f|φ) against ∇·(κ∇f).
@@ -99,6 +101,7 @@ pub fn measure<F: Filter, const D: usize, const N: usize>(
     let ones = vec![1.0; npart];
     let p = particles.p().to_vec();
     let u = particles.u().to_vec();
+    #[cfg(not(feature = "rayon"))]
     let par = Par::default();
     #[cfg(feature = "rayon")]
     let par = Par::rayon();
@@ -158,6 +161,11 @@ pub fn measure<F: Filter, const D: usize, const N: usize>(
     }
     let mut grad = vec![SVector::zeros(); npart];
     sph.gradient(par, &cells, &fields, &mut grad).unwrap();
+    let (num, den) = grad
+        .iter()
+        .zip(&exact)
+        .fold((0.0, 0.0), |(a, b), (g, ex)| (a + g.dot(&ex.1), b + ex.1.norm_squared()));
+    e.gradient_bias = num / den - 1.0;
     e.gradient = grad
         .iter()
         .zip(&exact)

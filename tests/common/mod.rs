@@ -8,6 +8,8 @@ use sphi::{Adf, Filter};
 /// Romberg integration of `f` on [a, b] (trapezoid refinement + Richardson extrapolation).
 ///
 /// Deliberately a different algorithm from the crate's const Gauss–Legendre rule.
+pub mod lattice;
+
 pub fn romberg(f: &dyn Fn(f64) -> f64, a: f64, b: f64) -> f64 {
     const LEVELS: usize = 18;
     let mut r = [[0.0f64; LEVELS]; LEVELS];

@@ -25,7 +25,7 @@ fn resolutions(d: usize) -> &'static [usize] {
     match d {
         1 => &[64, 128, 256],
         2 => &[32, 64, 128],
-        _ => &[24, 32],
+        _ => &[20, 28],
     }
 }
 
@@ -34,7 +34,7 @@ fn fixed_h(d: usize) -> f64 {
     match d {
         1 => 1.0 / 40.0,
         2 => 1.0 / 20.0,
-        _ => 1.0 / 12.0,
+        _ => 1.0 / 8.0,
     }
 }
 
@@ -43,6 +43,8 @@ struct Tables {
     // operator → rows
     fixed_ratio: [String; 4],
     fixed_h: [String; 4],
+    /// (filter, n, DIT∘FIT error per h/Δx at the finest N), regular lattice.
+    dit_regular: Vec<(&'static str, usize, Vec<f64>)>,
 }
 
 const OPS: [&str; 4] = ["DIT∘FIT", "G(p|φ)", "D(u|φ)", "L(κ,p|φ)"];
@@ -83,6 +85,13 @@ fn rows<F: Filter, const D: usize, const N: usize>(t: &mut Tables, textbook: boo
                 .iter()
                 .map(|&n| measure::<F, D, N>(n, ratio, lattice, textbook))
                 .collect();
+            if lattice == Lattice::Regular && !textbook {
+                let e = errs.last().map_or(f64::NAN, |e| e.dit_fit);
+                match t.dit_regular.iter_mut().find(|r| r.0 == F::NAME && r.1 == N) {
+                    Some(r) => r.2.push(e),
+                    None => t.dit_regular.push((F::NAME, N, vec![e])),
+                }
+            }
             for (op, cell) in cells.iter_mut().enumerate() {
                 let txt = match errs.len() {
                     0 => "—".to_string(),
@@ -152,6 +161,38 @@ fn dimension<const D: usize>(out: &mut String) {
     filter!(sphi::Rational<9>, [0 1 2 3 4]);
     let head: Vec<String> = RATIOS.iter().map(|r| format!("h/Δx = {r}")).collect();
     let res = resolutions(D);
+    writeln!(
+        out,
+        "\n### ν = {D}: where deconvolution pays (DIT∘FIT, regular lattice, N = {} per axis)\n",
+        res[res.len() - 1]
+    )
+    .unwrap();
+    writeln!(
+        out,
+        "| filter | n | smallest h/Δx where n beats n = 0 | h/Δx of the smallest error | smallest error | n = 0 there |"
+    )
+    .unwrap();
+    writeln!(out, "|---|---|---|---|---|---|").unwrap();
+    for (name, n, errs) in &t.dit_regular {
+        if *n == 0 {
+            continue;
+        }
+        let Some((_, _, base)) = t.dit_regular.iter().find(|r| r.0 == *name && r.1 == 0) else {
+            continue;
+        };
+        let beats = RATIOS
+            .iter()
+            .zip(errs.iter().zip(base))
+            .find(|(_, (e, b))| e < b)
+            .map_or("never".to_string(), |(r, _)| format!("{r}"));
+        let (best, (e, b)) = RATIOS
+            .iter()
+            .zip(errs.iter().zip(base))
+            .filter(|(_, (e, _))| e.is_finite())
+            .min_by(|a, b| a.1.0.total_cmp(b.1.0))
+            .unwrap();
+        writeln!(out, "| {name} | {n} | {beats} | {best} | {e:.1e} | {b:.1e} |").unwrap();
+    }
     for (op, name) in OPS.iter().enumerate() {
         writeln!(
             out,

@@ -120,6 +120,91 @@ fn filters_table(entries: &[Entry]) {
     }
 }
 
+/// Median ns per element of (group, function, value), if measured.
+fn get(entries: &[Entry], group: &str, function: &str, value: &str) -> Option<f64> {
+    entries
+        .iter()
+        .find(|e| e.group == group && e.function == function && e.value == value)
+        .map(|e| e.ns_per_element)
+}
+
+fn operators_table(entries: &[Entry]) {
+    let mut keys: Vec<(String, String)> = entries
+        .iter()
+        .filter_map(|e| {
+            let mut p = e.group.split('/').skip(1);
+            Some((p.next()?.to_string(), p.next()?.to_string()))
+        })
+        .collect();
+    keys.sort();
+    keys.dedup();
+    let mpairs = |ns: Option<f64>| ns.map_or("—".into(), |ns| format!("{:.0}", 1e3 / ns));
+    let speedup = |seq: Option<f64>, par: Option<f64>| match (seq, par) {
+        (Some(s), Some(p)) => format!("{:.2}×", s / p),
+        _ => "—".into(),
+    };
+    println!("Neighbour search (ns per particle):\n");
+    println!("| ν | filter | cell list rebuild | pair list, 1 thread | pair list, rayon speedup |");
+    println!("|---|---|---|---|---|");
+    for (d, f) in &keys {
+        let g = format!("operators/{d}/{f}/rebuild");
+        let (cells, seq, par) = (
+            get(entries, &g, "cells", ""),
+            get(entries, &g, "pairs", "seq"),
+            get(entries, &g, "pairs", "par"),
+        );
+        if cells.is_none() {
+            continue;
+        }
+        let ns = |v: Option<f64>| v.map_or("—".into(), |v| format!("{v:.0}"));
+        println!("| {d} | {f} | {} | {} | {} |", ns(cells), ns(seq), speedup(seq, par));
+    }
+    println!("\nFiltering gathers (million pair evaluations per second on one core):\n");
+    println!("| ν | filter | density Σ m_j w_ij | rayon speedup | FIT (ρ, p, u) | rayon speedup |");
+    println!("|---|---|---|---|---|---|");
+    for (d, f) in &keys {
+        let g = format!("operators/{d}/{f}/fit");
+        let (ds, dp) = (get(entries, &g, "density", "seq"), get(entries, &g, "density", "par"));
+        let (fs, fp) = (get(entries, &g, "fit", "seq"), get(entries, &g, "fit", "par"));
+        if ds.is_none() {
+            continue;
+        }
+        println!(
+            "| {d} | {f} | {} | {} | {} | {} |",
+            mpairs(ds),
+            speedup(ds, dp),
+            mpairs(fs),
+            speedup(fs, fp)
+        );
+    }
+    println!("\nDe-filtered operators (million pair evaluations per second on one core):\n");
+    println!("| ν | filter | n | D(u) | G(p) | D(σ) | L | all four fused | fused: rayon speedup | fused: cost / cost at n = 0 |");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
+    for (d, f) in &keys {
+        for n in 0..=8 {
+            let g = format!("operators/{d}/{f}/n{n}");
+            let fs = get(entries, &g, "fused", "seq");
+            if fs.is_none() {
+                continue;
+            }
+            let base = get(entries, &format!("operators/{d}/{f}/n0"), "fused", "seq");
+            let ratio = match (fs, base) {
+                (Some(a), Some(b)) => format!("{:.2}", a / b),
+                _ => "—".into(),
+            };
+            println!(
+                "| {d} | {f} | {n} | {} | {} | {} | {} | {} | {} | {ratio} |",
+                mpairs(get(entries, &g, "divergence", "")),
+                mpairs(get(entries, &g, "gradient", "")),
+                mpairs(get(entries, &g, "stress", "")),
+                mpairs(get(entries, &g, "laplacian", "")),
+                mpairs(fs),
+                speedup(fs, get(entries, &g, "fused", "par")),
+            );
+        }
+    }
+}
+
 fn main() -> ExitCode {
     let prefix = std::env::args().nth(1).unwrap_or_else(|| "filters".into());
     let target = std::env::var_os("CARGO_TARGET_DIR")
@@ -136,6 +221,8 @@ fn main() -> ExitCode {
     }
     if prefix == "filters" {
         filters_table(&entries);
+    } else if prefix == "operators" {
+        operators_table(&entries);
     } else {
         entries.sort_by(|a, b| {
             (&a.group, &a.function, &a.value).cmp(&(&b.group, &b.function, &b.value))

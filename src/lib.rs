@@ -35,6 +35,39 @@
 //! # Ok::<(), sphi::Error>(())
 //! ```
 //!
+//! Particle operators are gathers over a neighbour structure, sequential or parallel with
+//! bit-identical results:
+//!
+//! ```
+//! use nalgebra::Vector2;
+//! use sphi::{CellList, Domain, FitForm, Par, Particles, Sph, WendlandC6};
+//! use sphi::ops::FluidOutputs;
+//!
+//! // A 32 × 32 lattice in the periodic unit square, ρ = 1, p = sin 2πx.
+//! let n = 32;
+//! let mut p = Particles::<f64, 2>::new();
+//! for k in 0..n * n {
+//!     let x = Vector2::new((k % n) as f64 + 0.5, (k / n) as f64 + 0.5) / n as f64;
+//!     let dx2 = 1.0 / (n * n) as f64;
+//!     p.push(x, Vector2::zeros(), dx2, 1.0, (2.0 * std::f64::consts::PI * x.x).sin())?;
+//! }
+//! let sph = Sph::<WendlandC6, 2, 1, f64>::new(2.5 / n as f64)?; // h = 2.5 Δx, order 1
+//! let mut cells = CellList::new();
+//! cells.rebuild(&mut p, &Domain::unit_periodic(), sph.radius())?; // sorts p by cell
+//!
+//! // FIT: the filtered fields ⟨ρ⟩, ⟨p⟩, ũ ...
+//! let len = p.len();
+//! let (mut rho_f, mut p_f, mut u_f) = (vec![0.0; len], vec![0.0; len], vec![Vector2::zeros(); len]);
+//! let out = FluidOutputs { rho: &mut rho_f, p: &mut p_f, u: &mut u_f };
+//! sph.fit(Par::Seq, &cells, FitForm::Direct, &p.fields(), out)?;
+//! // ... and the DIT brings the pressure back, much closer than ⟨p⟩ itself.
+//! let mut back = vec![0.0; len];
+//! sph.dit(Par::Seq, &cells, p.x(), p.vol(), &p_f, &mut back)?;
+//! let err = |v: &[f64]| v.iter().zip(p.p()).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+//! assert!(err(&back) < 0.1 * err(&p_f));
+//! # Ok::<(), sphi::Error>(())
+//! ```
+//!
 //! ## Architecture
 //!
 //! * [`poly`] and [`radial`]: a small `const fn` algebra of closed-form radial functions,
@@ -45,6 +78,17 @@
 //! * [`moments`]: J_k, Θ_k, c_k, M_k, M̃_k, L_k as associated consts of [`Moments<F, D>`].
 //! * [`adf`]: [`Adf<F, D, N>`], the kernel the particle loops call, and [`Scaled`] for physical
 //!   units. `Adf<F, D, 0>` is w itself, so smoothing and deconvolution share one code path.
+//! * [`store`], [`particles`]: structure-of-arrays particles over `Vec` or `heapless::Vec`
+//!   columns (one generic type, chosen by a zero-sized [`store::Store`] marker), the
+//!   [`Domain`].
+//! * [`neighbors`]: the cell-linked list (counting-sort reordering, periodic images, no
+//!   allocation in steady state) and the cached pair list, behind [`Neighbours`].
+//! * [`ops`]: [`Sph`], the FIT, DIT and de-filtered operators D, G, D(σ), L of section 4, and
+//!   their fused pass; [`par`]: the execution policy [`Par`] (sequential or rayon, a value
+//!   branched on once per loop).
+//!
+//! Why gathers: every particle sums only its own neighbours in a fixed order, so parallel runs
+//! need no atomics or reductions and reproduce the sequential result bit for bit.
 //!
 //! Why consts rather than run-time tables: the tables depend only on (filter, ν, n), which are
 //! types, so computing them at compile time removes every set-up cost and every error path,
@@ -67,6 +111,10 @@
 //!   independent run-time quadrature to 1e-11 relative.
 //! * The Gaussian is cut off at run time (see [`Gaussian`]); its tables are those of the full
 //!   Gaussian, as in (5.25).
+//! * What the orders buy in the particle operators is measured in `docs/accuracy.md` and
+//!   summarised in [`ops`]: DIT∘FIT and D(u|φ) gain with n where smoothing error dominates
+//!   (large h/Δx, ordered particles); G(p|φ) and D(σ|φ) do not (their error is O(h²) for
+//!   every n, as the theory predicts); L gains about ten times at n ≥ 1.
 #![cfg_attr(not(feature = "std"), no_std)]
 #![warn(missing_docs)]
 #![deny(unsafe_code)]

@@ -229,12 +229,15 @@ fn check_positive<T: Real>(quantity: Quantity, index: usize, v: T) -> Result<(),
     Ok(())
 }
 
-impl<T: Real, const D: usize, S: Store, X: Copy + Default> Particles<T, D, S, X> {
-    /// An empty set.
+impl<T: Real, const D: usize> Particles<T, D> {
+    /// An empty set with the default store (`Vec` with `alloc`); any other store starts from
+    /// `Default::default()`, e.g. `Particles::<f64, 2, Fixed<1024>>::default()`.
     pub fn new() -> Self {
         Self::default()
     }
+}
 
+impl<T: Real, const D: usize, S: Store, X: Copy + Default> Particles<T, D, S, X> {
     /// Number of particles.
     pub fn len(&self) -> usize {
         self.x.len()

@@ -161,7 +161,7 @@ fn bad_positions_are_rejected_and_leave_the_particles_alone() {
 #[test]
 fn fixed_capacity_overflow_is_an_error_not_a_drop() {
     let dom = Domain::<f64, 2>::unit_periodic();
-    let mut p = Particles::<f64, 2, Fixed<16>>::new();
+    let mut p = Particles::<f64, 2, Fixed<16>>::default();
     for k in 0..16 {
         let x = nalgebra::Vector2::new((k % 4) as f64 * 0.25, (k / 4) as f64 * 0.25);
         p.push(x, SVector::zeros(), 1.0, 1.0, 0.0).unwrap();
@@ -176,22 +176,22 @@ fn fixed_capacity_overflow_is_an_error_not_a_drop() {
     ));
     assert_eq!(p.len(), 16);
     // 16 particles fit; a grid needing more cells than the cell store holds is refused.
-    let mut small = CellList::<f64, 2, Fixed<16>, Fixed<4>>::new();
+    let mut small = CellList::<f64, 2, Fixed<16>, Fixed<4>>::default();
     let before = p.x().to_vec();
     assert!(matches!(
         small.rebuild(&mut p, &dom, 0.2),
         Err(Error::CapacityExceeded { capacity: 4, .. })
     ));
     assert_eq!(p.x(), &before[..]);
-    let mut cells = CellList::<f64, 2, Fixed<16>, Fixed<64>>::new();
+    let mut cells = CellList::<f64, 2, Fixed<16>, Fixed<64>>::default();
     cells.rebuild(&mut p, &dom, 0.3).unwrap();
-    let mut pairs = PairList::<f64, 2, Fixed<17>, Fixed<8>>::new();
+    let mut pairs = PairList::<f64, 2, Fixed<17>, Fixed<8>>::default();
     assert!(matches!(
         pairs.rebuild(Par::Seq, &cells, p.x()),
         Err(Error::CapacityExceeded { capacity: 8, .. })
     ));
     assert_eq!(pairs.pairs(), 0);
-    let mut pairs = PairList::<f64, 2, Fixed<17>, Fixed<256>>::new();
+    let mut pairs = PairList::<f64, 2, Fixed<17>, Fixed<256>>::default();
     pairs.rebuild(Par::Seq, &cells, p.x()).unwrap();
     assert!(pairs.pairs() >= 16);
 }

@@ -36,3 +36,35 @@ pub extern "C" fn sphi_rational_gauss(q: f64) -> f64 {
 pub extern "C" fn sphi_mt(k: usize) -> f64 {
     Moments::<WendlandC6, 3>::MT.get(k).copied().unwrap_or(f64::NAN)
 }
+
+/// A fixed-capacity particle set, cell list and FIT + D(u|φ) on a 4 × 4 lattice: the whole
+/// particle pipeline without an allocator. Returns the mean ⟨ρ⟩ (NaN on any error).
+#[unsafe(no_mangle)]
+pub extern "C" fn sphi_fixed_pipeline() -> f64 {
+    use sphi::ops::FluidOutputs;
+    use sphi::store::Fixed;
+    use sphi::{CellList, Domain, FitForm, Par, Particles, Sph};
+    let run = || -> Result<f64, sphi::Error> {
+        let mut p = Particles::<f64, 2, Fixed<16>>::default();
+        for k in 0..16 {
+            let x = Vector2::new((k % 4) as f64 * 0.25 + 0.125, (k / 4) as f64 * 0.25 + 0.125);
+            p.push(x, Vector2::new(0.1, 0.0), 1.0 / 16.0, 1.0, 0.0)?;
+        }
+        let sph = Sph::<WendlandC4, 2, 1, f64>::new(0.12)?;
+        let mut cells = CellList::<f64, 2, Fixed<16>, Fixed<32>>::default();
+        cells.rebuild(&mut p, &Domain::unit_periodic(), sph.radius())?;
+        let mut rho = [0.0; 16];
+        let mut pr = [0.0; 16];
+        let mut u = [Vector2::zeros(); 16];
+        let out = FluidOutputs {
+            rho: &mut rho,
+            p: &mut pr,
+            u: &mut u,
+        };
+        sph.fit(Par::Seq, &cells, FitForm::Direct, &p.fields(), out)?;
+        let mut div = [0.0; 16];
+        sph.divergence(Par::Seq, &cells, &p.fields(), &mut div)?;
+        Ok(rho.iter().sum::<f64>() / 16.0 + div[0] * 0.0)
+    };
+    run().unwrap_or(f64::NAN)
+}

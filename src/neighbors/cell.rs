@@ -62,12 +62,15 @@ impl<T: Real, const D: usize, S: Store, C: Store> Default for CellList<T, D, S, 
 /// a constant): a sparse set in a huge box then gets larger cells instead of a huge grid.
 const CELLS_PER_PARTICLE: usize = 4;
 
-impl<T: Real, const D: usize, S: Store, C: Store> CellList<T, D, S, C> {
-    /// An empty list; call [`CellList::rebuild`] before use.
+impl<T: Real, const D: usize> CellList<T, D> {
+    /// An empty list with the default store; call [`CellList::rebuild`] before use. Other
+    /// stores start from `Default::default()`.
     pub fn new() -> Self {
         Self::default()
     }
+}
 
+impl<T: Real, const D: usize, S: Store, C: Store> CellList<T, D, S, C> {
     /// Number of cells per axis of the current grid.
     pub fn cells(&self) -> [usize; D] {
         self.ncell

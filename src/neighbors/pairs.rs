@@ -72,12 +72,15 @@ impl<T: Send, const D: usize> Split for Rows<'_, T, D> {
     }
 }
 
-impl<T: Real, const D: usize, S: Store, P: Store> PairList<T, D, S, P> {
-    /// An empty list; call [`PairList::rebuild`] before use.
+impl<T: Real, const D: usize> PairList<T, D> {
+    /// An empty list with the default store; call [`PairList::rebuild`] before use. Other
+    /// stores start from `Default::default()`.
     pub fn new() -> Self {
         Self::default()
     }
+}
 
+impl<T: Real, const D: usize, S: Store, P: Store> PairList<T, D, S, P> {
     /// Number of cached pairs.
     pub fn pairs(&self) -> usize {
         self.j.len()

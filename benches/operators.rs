@@ -1,0 +1,211 @@
+//! Cost of the particle operators at about 10⁵ particles, in 2D and 3D.
+//!
+//! ```text
+//! cargo bench --features rayon --bench operators
+//! cargo run --release --example bench_table -- operators
+//! ```
+//!
+//! Lattice with a seeded 0.25 Δx jitter, h/Δx = 1.5, periodic unit box. Gathers report pair
+//! evaluations per second (throughput = pairs); the neighbour rebuild reports particles.
+//! `seq` runs one thread, `par` rayon on every core.
+
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use nalgebra::{SMatrix, SVector};
+use sphi::ops::{FluidOutputs, LaplacianInputs, OperatorOutputs};
+use sphi::{
+    CellList, Domain, Fields, Filter, FitForm, Neighbours, PairList, Par, Particles, Sph,
+    WendlandC4, WendlandC6,
+};
+use std::hint::black_box;
+use std::time::Duration;
+
+const RATIO: f64 = 1.5;
+
+struct Setup<const D: usize> {
+    p: Particles<f64, D>,
+    cells: CellList<f64, D>,
+    pairs: usize,
+    h: f64,
+    sigma: Vec<SMatrix<f64, D, D>>,
+}
+
+fn setup<F: Filter, const D: usize>(per_axis: usize) -> Setup<D> {
+    let mut s: u64 = 0x9E37_79B9_7F4A_7C15;
+    let mut rnd = move || {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        (s >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let dx = 1.0 / per_axis as f64;
+    let mut p = Particles::<f64, D>::new();
+    for k in 0..per_axis.pow(D as u32) {
+        let mut rem = k;
+        let x = SVector::<f64, D>::from_fn(|_, _| {
+            let i = rem % per_axis;
+            rem /= per_axis;
+            (i as f64 + 0.5 + 0.5 * (rnd() - 0.5)) * dx
+        });
+        p.push(x, SVector::from_fn(|_, _| rnd()), dx.powi(D as i32), 1.0, rnd())
+            .unwrap();
+    }
+    let h = RATIO * dx;
+    let mut cells = CellList::new();
+    cells
+        .rebuild(&mut p, &Domain::unit_periodic(), h * F::SUPPORT)
+        .unwrap();
+    let mut pairs = 0;
+    for i in 0..p.len() {
+        cells.for_each(p.x(), i, |_, _, _| pairs += 1);
+    }
+    let n = p.len();
+    Setup {
+        p,
+        cells,
+        pairs,
+        h,
+        sigma: vec![SMatrix::identity(); n],
+    }
+}
+
+fn pars() -> Vec<(&'static str, Par)> {
+    #[allow(unused_mut)]
+    let mut v = vec![("seq", Par::Seq)];
+    #[cfg(feature = "rayon")]
+    v.push(("par", Par::rayon()));
+    v
+}
+
+fn rebuild<F: Filter, const D: usize>(c: &mut Criterion, per_axis: usize) {
+    let mut s = setup::<F, D>(per_axis);
+    let mut g = c.benchmark_group(format!("operators/{D}d/{}/rebuild", F::NAME));
+    g.throughput(Throughput::Elements(s.p.len() as u64));
+    let dom = Domain::unit_periodic();
+    let radius = s.h * F::SUPPORT;
+    g.bench_function("cells", |b| {
+        b.iter(|| s.cells.rebuild(black_box(&mut s.p), &dom, radius).unwrap())
+    });
+    for (name, par) in pars() {
+        let mut pl = PairList::<f64, D>::new();
+        g.bench_function(BenchmarkId::new("pairs", name), |b| {
+            b.iter(|| pl.rebuild(par, &s.cells, s.p.x()).unwrap())
+        });
+    }
+    g.finish();
+}
+
+/// The density gather ρ_i = Σ_j m_j w_ij (one field) and the full FIT (ρ, p, u).
+fn fit<F: Filter, const D: usize>(c: &mut Criterion, per_axis: usize) {
+    let s = setup::<F, D>(per_axis);
+    let n = s.p.len();
+    let sph = Sph::<F, D, 0, f64>::new(s.h).unwrap();
+    let f = s.p.fields();
+    let mut g = c.benchmark_group(format!("operators/{D}d/{}/fit", F::NAME));
+    g.throughput(Throughput::Elements(s.pairs as u64));
+    let (mut rf, mut pf, mut uf) = (vec![0.0; n], vec![0.0; n], vec![SVector::zeros(); n]);
+    let m = s.p.m().to_vec();
+    let ones = vec![1.0; n];
+    let mf = Fields::textbook(s.p.x(), &ones, s.p.rho(), s.p.p(), s.p.u());
+    for (name, par) in pars() {
+        g.bench_function(BenchmarkId::new("density", name), |b| {
+            b.iter(|| {
+                sph.fit_scalar(par, &s.cells, FitForm::Direct, &mf, &m, &mut rf)
+                    .unwrap()
+            })
+        });
+        g.bench_function(BenchmarkId::new("fit", name), |b| {
+            b.iter(|| {
+                let out = FluidOutputs {
+                    rho: &mut rf,
+                    p: &mut pf,
+                    u: &mut uf,
+                };
+                sph.fit(par, &s.cells, FitForm::Direct, &f, out).unwrap()
+            })
+        });
+    }
+    g.finish();
+}
+
+fn operators<F: Filter, const D: usize, const N: usize>(c: &mut Criterion, s: &Setup<D>) {
+    let n = s.p.len();
+    let sph = Sph::<F, D, N, f64>::new(s.h).unwrap();
+    let f = s.p.fields();
+    let kappa = vec![1.0; n];
+    let l = LaplacianInputs {
+        kappa: &kappa,
+        kappa_f: &kappa,
+        p: s.p.p(),
+        p_f: s.p.p_f(),
+    };
+    let mut g = c.benchmark_group(format!("operators/{D}d/{}/n{N}", F::NAME));
+    g.throughput(Throughput::Elements(s.pairs as u64));
+    let mut d = vec![0.0; n];
+    let mut gr = vec![SVector::zeros(); n];
+    let mut ds = vec![SVector::zeros(); n];
+    let mut lp = vec![0.0; n];
+    let seq = Par::Seq;
+    g.bench_function("divergence", |b| {
+        b.iter(|| sph.divergence(seq, &s.cells, &f, &mut d).unwrap())
+    });
+    g.bench_function("gradient", |b| {
+        b.iter(|| sph.gradient(seq, &s.cells, &f, &mut gr).unwrap())
+    });
+    g.bench_function("stress", |b| {
+        b.iter(|| sph.stress_divergence(seq, &s.cells, &f, &s.sigma, &mut ds).unwrap())
+    });
+    g.bench_function("laplacian", |b| {
+        b.iter(|| sph.laplacian(seq, &s.cells, f.x, f.vol, &l, &mut lp).unwrap())
+    });
+    for (name, par) in pars() {
+        g.bench_function(BenchmarkId::new("fused", name), |b| {
+            b.iter(|| {
+                let out = OperatorOutputs {
+                    divergence: &mut d,
+                    gradient: &mut gr,
+                    stress_divergence: &mut ds,
+                    laplacian: &mut lp,
+                };
+                sph.operators(par, &s.cells, &f, &s.sigma, &l, out).unwrap()
+            })
+        });
+    }
+    g.finish();
+}
+
+fn all(c: &mut Criterion) {
+    // about 10⁵ particles
+    const N2: usize = 316;
+    const N3: usize = 46;
+    rebuild::<WendlandC4, 2>(c, N2);
+    rebuild::<WendlandC4, 3>(c, N3);
+    fit::<WendlandC4, 2>(c, N2);
+    fit::<WendlandC6, 2>(c, N2);
+    fit::<WendlandC4, 3>(c, N3);
+    fit::<WendlandC6, 3>(c, N3);
+    let s = setup::<WendlandC4, 2>(N2);
+    operators::<WendlandC4, 2, 0>(c, &s);
+    operators::<WendlandC4, 2, 1>(c, &s);
+    operators::<WendlandC4, 2, 2>(c, &s);
+    let s = setup::<WendlandC6, 2>(N2);
+    operators::<WendlandC6, 2, 0>(c, &s);
+    operators::<WendlandC6, 2, 1>(c, &s);
+    operators::<WendlandC6, 2, 2>(c, &s);
+    operators::<WendlandC6, 2, 3>(c, &s);
+    let s = setup::<WendlandC4, 3>(N3);
+    operators::<WendlandC4, 3, 0>(c, &s);
+    operators::<WendlandC4, 3, 2>(c, &s);
+    let s = setup::<WendlandC6, 3>(N3);
+    operators::<WendlandC6, 3, 0>(c, &s);
+    operators::<WendlandC6, 3, 3>(c, &s);
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default()
+        .warm_up_time(Duration::from_millis(300))
+        .measurement_time(Duration::from_secs(2))
+        .sample_size(10);
+    targets = all
+}
+criterion_main!(benches);

@@ -46,8 +46,14 @@ fn setup<F: Filter, const D: usize>(per_axis: usize) -> Setup<D> {
             rem /= per_axis;
             (i as f64 + 0.5 + 0.5 * (rnd() - 0.5)) * dx
         });
-        p.push(x, SVector::from_fn(|_, _| rnd()), dx.powi(D as i32), 1.0, rnd())
-            .unwrap();
+        p.push(
+            x,
+            SVector::from_fn(|_, _| rnd()),
+            dx.powi(D as i32),
+            1.0,
+            rnd(),
+        )
+        .unwrap();
     }
     let h = RATIO * dx;
     let mut cells = CellList::new();
@@ -152,10 +158,16 @@ fn operators<F: Filter, const D: usize, const N: usize>(c: &mut Criterion, s: &S
         b.iter(|| sph.gradient(seq, &s.cells, &f, &mut gr).unwrap())
     });
     g.bench_function("stress", |b| {
-        b.iter(|| sph.stress_divergence(seq, &s.cells, &f, &s.sigma, &mut ds).unwrap())
+        b.iter(|| {
+            sph.stress_divergence(seq, &s.cells, &f, &s.sigma, &mut ds)
+                .unwrap()
+        })
     });
     g.bench_function("laplacian", |b| {
-        b.iter(|| sph.laplacian(seq, &s.cells, f.x, f.vol, &l, &mut lp).unwrap())
+        b.iter(|| {
+            sph.laplacian(seq, &s.cells, f.x, f.vol, &l, &mut lp)
+                .unwrap()
+        })
     });
     for (name, par) in pars() {
         g.bench_function(BenchmarkId::new("fused", name), |b| {

@@ -87,7 +87,11 @@ fn rows<F: Filter, const D: usize, const N: usize>(t: &mut Tables, textbook: boo
                 .collect();
             if lattice == Lattice::Regular && !textbook {
                 let e = errs.last().map_or(f64::NAN, |e| e.dit_fit);
-                match t.dit_regular.iter_mut().find(|r| r.0 == F::NAME && r.1 == N) {
+                match t
+                    .dit_regular
+                    .iter_mut()
+                    .find(|r| r.0 == F::NAME && r.1 == N)
+                {
                     Some(r) => r.2.push(e),
                     None => t.dit_regular.push((F::NAME, N, vec![e])),
                 }
@@ -191,7 +195,11 @@ fn dimension<const D: usize>(out: &mut String) {
             .filter(|(_, (e, _))| e.is_finite())
             .min_by(|a, b| a.1.0.total_cmp(b.1.0))
             .unwrap();
-        writeln!(out, "| {name} | {n} | {beats} | {best} | {e:.1e} | {b:.1e} |").unwrap();
+        writeln!(
+            out,
+            "| {name} | {n} | {beats} | {best} | {e:.1e} | {b:.1e} |"
+        )
+        .unwrap();
     }
     for (op, name) in OPS.iter().enumerate() {
         writeln!(

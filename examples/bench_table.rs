@@ -67,7 +67,10 @@ fn collect(dir: &Path, prefix: &str, out: &mut Vec<Entry>) {
                 out.push(Entry {
                     group,
                     function: field(&meta, "function_id").unwrap_or("").to_string(),
-                    value: field(&meta, "value_str").unwrap_or("").to_string(),
+                    value: field(&meta, "value_str")
+                        .filter(|v| *v != "null")
+                        .unwrap_or("")
+                        .to_string(),
                     ns_per_element: m / elements,
                 });
             }
@@ -157,15 +160,26 @@ fn operators_table(entries: &[Entry]) {
             continue;
         }
         let ns = |v: Option<f64>| v.map_or("—".into(), |v| format!("{v:.0}"));
-        println!("| {d} | {f} | {} | {} | {} |", ns(cells), ns(seq), speedup(seq, par));
+        println!(
+            "| {d} | {f} | {} | {} | {} |",
+            ns(cells),
+            ns(seq),
+            speedup(seq, par)
+        );
     }
     println!("\nFiltering gathers (million pair evaluations per second on one core):\n");
     println!("| ν | filter | density Σ m_j w_ij | rayon speedup | FIT (ρ, p, u) | rayon speedup |");
     println!("|---|---|---|---|---|---|");
     for (d, f) in &keys {
         let g = format!("operators/{d}/{f}/fit");
-        let (ds, dp) = (get(entries, &g, "density", "seq"), get(entries, &g, "density", "par"));
-        let (fs, fp) = (get(entries, &g, "fit", "seq"), get(entries, &g, "fit", "par"));
+        let (ds, dp) = (
+            get(entries, &g, "density", "seq"),
+            get(entries, &g, "density", "par"),
+        );
+        let (fs, fp) = (
+            get(entries, &g, "fit", "seq"),
+            get(entries, &g, "fit", "par"),
+        );
         if ds.is_none() {
             continue;
         }
@@ -178,7 +192,9 @@ fn operators_table(entries: &[Entry]) {
         );
     }
     println!("\nDe-filtered operators (million pair evaluations per second on one core):\n");
-    println!("| ν | filter | n | D(u) | G(p) | D(σ) | L | all four fused | fused: rayon speedup | fused: cost / cost at n = 0 |");
+    println!(
+        "| ν | filter | n | D(u) | G(p) | D(σ) | L | all four fused | fused: rayon speedup | fused: cost / cost at n = 0 |"
+    );
     println!("|---|---|---|---|---|---|---|---|---|---|");
     for (d, f) in &keys {
         for n in 0..=8 {

@@ -65,11 +65,20 @@ fn order_zero_error_is_the_predicted_smoothing_error() {
 #[test]
 fn deconvolution_beats_order_zero_where_smoothing_dominates() {
     let (e0, e1) = (c6::<0>(128, 4.0), c6::<1>(128, 4.0));
-    assert!(e1.dit_fit < 1e-2 * e0.dit_fit, "{:e} vs {:e}", e1.dit_fit, e0.dit_fit);
+    assert!(
+        e1.dit_fit < 1e-2 * e0.dit_fit,
+        "{:e} vs {:e}",
+        e1.dit_fit,
+        e0.dit_fit
+    );
     assert!(e1.divergence < 0.05 * e0.divergence);
     let r0 = measure::<Rational<9>, 2, 0>(128, 3.0, Lattice::Regular, false);
     let r1 = measure::<Rational<9>, 2, 1>(128, 3.0, Lattice::Regular, false);
-    assert!(r1.dit_fit < 2e-5 && r1.dit_fit < 1e-2 * r0.dit_fit, "{:e}", r1.dit_fit);
+    assert!(
+        r1.dit_fit < 2e-5 && r1.dit_fit < 1e-2 * r0.dit_fit,
+        "{:e}",
+        r1.dit_fit
+    );
     let a = measure::<Rational<9>, 2, 1>(64, 4.0, Lattice::Regular, false);
     let b = measure::<Rational<9>, 2, 1>(128, 4.0, Lattice::Regular, false);
     let o = order(a.dit_fit, b.dit_fit);
@@ -87,7 +96,10 @@ fn orders_are_2n_plus_2_when_the_lattice_sums_are_exact() {
     }
     for (n, o) in [(0usize, run::<0>()), (1, run::<1>()), (2, run::<2>())] {
         let want = 2.0 * n as f64 + 2.0;
-        assert!((o - want).abs() < 0.1, "n = {n}: order {o}, predicted {want}");
+        assert!(
+            (o - want).abs() < 0.1,
+            "n = {n}: order {o}, predicted {want}"
+        );
     }
 }
 
@@ -97,12 +109,19 @@ fn orders_are_2n_plus_2_when_the_lattice_sums_are_exact() {
 fn deconvolution_floors_at_small_h_over_dx() {
     let e0 = c6::<0>(128, 1.3);
     let (a, b) = (c6::<1>(64, 1.3), c6::<1>(128, 1.3));
-    assert!(b.dit_fit > 5.0 * e0.dit_fit, "n = 1 {:e}, n = 0 {:e}", b.dit_fit, e0.dit_fit);
-    assert!(b.dit_fit > 0.9 * a.dit_fit, "the floor does not fall with N");
+    assert!(
+        b.dit_fit > 5.0 * e0.dit_fit,
+        "n = 1 {:e}, n = 0 {:e}",
+        b.dit_fit,
+        e0.dit_fit
+    );
+    assert!(
+        b.dit_fit > 0.9 * a.dit_fit,
+        "the floor does not fall with N"
+    );
     // At fixed h the floor falls as h/Δx grows: 1.3 → 2 → 3 (h = 1/20).
     let f = |ratio: f64| {
-        measure::<WendlandC6, 2, 1>((ratio * 20.0) as usize, ratio, Lattice::Regular, false)
-            .dit_fit
+        measure::<WendlandC6, 2, 1>((ratio * 20.0) as usize, ratio, Lattice::Regular, false).dit_fit
     };
     let (f13, f2, f3) = (f(1.3), f(2.0), f(3.0));
     assert!(f2 < 0.2 * f13 && f3 < 0.2 * f2, "{f13:e} {f2:e} {f3:e}");
@@ -133,7 +152,10 @@ fn gradient_error_is_second_order_for_every_n() {
             e.gradient_bias
         );
     }
-    assert!(e1.gradient > 0.8 * tb.gradient, "order 1 does not improve G(p|φ)");
+    assert!(
+        e1.gradient > 0.8 * tb.gradient,
+        "order 1 does not improve G(p|φ)"
+    );
     let e1c = c6::<1>(64, 4.0);
     let o = order(e1c.gradient, e1.gradient);
     assert!((o - 2.0).abs() < 0.1, "G order {o}");
@@ -145,7 +167,12 @@ fn gradient_error_is_second_order_for_every_n() {
 #[test]
 fn laplacian_gains_an_order_of_magnitude_at_n_one() {
     let (e0, e1) = (c6::<0>(128, 4.0), c6::<1>(128, 4.0));
-    assert!(e1.laplacian < 0.2 * e0.laplacian, "{:e} vs {:e}", e1.laplacian, e0.laplacian);
+    assert!(
+        e1.laplacian < 0.2 * e0.laplacian,
+        "{:e} vs {:e}",
+        e1.laplacian,
+        e0.laplacian
+    );
 }
 
 /// 3D: the same gain where smoothing dominates (N = 32, h/Δx = 3 keeps the support inside
@@ -156,6 +183,15 @@ fn three_dimensions() {
     let e1 = measure::<WendlandC6, 3, 1>(32, 3.0, Lattice::Regular, false);
     let (w, _) = transfer::<WendlandC6, 3>(0, kappa(3, 3.0 / 32.0));
     // Measured 1.5964e-1 against 1.5965e-1 predicted.
-    assert!((e0.dit_fit / (1.0 - w * w) - 1.0).abs() < 0.005, "{:e}", e0.dit_fit);
-    assert!(e1.dit_fit < 0.1 * e0.dit_fit, "{:e} vs {:e}", e1.dit_fit, e0.dit_fit);
+    assert!(
+        (e0.dit_fit / (1.0 - w * w) - 1.0).abs() < 0.005,
+        "{:e}",
+        e0.dit_fit
+    );
+    assert!(
+        e1.dit_fit < 0.1 * e0.dit_fit,
+        "{:e} vs {:e}",
+        e1.dit_fit,
+        e0.dit_fit
+    );
 }

@@ -16,7 +16,7 @@ use nalgebra::SVector;
 /// the per-cell ones; with [`Fixed`](crate::store::Fixed) stores an overflow is an
 /// [`Error::CapacityExceeded`] and the particles are left untouched.
 ///
-/// Neighbours are visited in a fixed order (stencil cell, then index), with the periodic image
+/// Neighbours are visited in a fixed order (stencil row, then index), with the periodic image
 /// chosen per stencil cell, so every gather sums in the same order on every run.
 pub struct CellList<
     T: Real,
@@ -57,6 +57,9 @@ impl<T: Real, const D: usize, S: Store, C: Store> Default for CellList<T, D, S, 
         }
     }
 }
+
+/// Candidates per compaction pass.
+const CHUNK: usize = 32;
 
 /// Cells per axis are capped so that the grid has at most this many cells per particle (plus
 /// a constant): a sparse set in a huge box then gets larger cells instead of a huge grid.
@@ -233,24 +236,57 @@ where
             ci[a] = rem % self.ncell[a];
             rem /= self.ncell[a];
         }
-        // 3^D stencil: digit a of s (base 3) is the offset + 1 on axis a.
-        let mut stencil = 1;
-        for _ in 0..D {
-            stencil *= 3;
+        // Axis 0 varies fastest in the flat cell index and particles are sorted by cell, so
+        // the cells c₀ − 1, c₀, c₀ + 1 of a row are one contiguous particle range, split only
+        // where axis 0 wraps periodically: at most three (first cell, last cell, shift₀)
+        // segments, merged when adjacent.
+        let n0 = self.ncell[0];
+        let mut seg = [(0usize, 0usize, T::zero()); 3];
+        let mut nseg = 0;
+        for o in [-1isize, 0, 1] {
+            let mut k = ci[0] as isize + o;
+            let mut shift = T::zero();
+            if k < 0 || k >= n0 as isize {
+                if !self.periodic[0] {
+                    continue;
+                }
+                if k < 0 {
+                    k += n0 as isize;
+                    shift = self.length[0];
+                } else {
+                    k -= n0 as isize;
+                    shift = -self.length[0];
+                }
+            }
+            let k = k as usize;
+            if nseg > 0 && seg[nseg - 1].1 + 1 == k && seg[nseg - 1].2 == shift {
+                seg[nseg - 1].1 = k;
+            } else {
+                seg[nseg] = (k, k, shift);
+                nseg += 1;
+            }
         }
-        'cells: for s in 0..stencil {
+        // Branch-free compaction buffers (see below), initialised once per particle.
+        let mut acc_j = [0u32; CHUNK];
+        let mut acc_r2 = [T::zero(); CHUNK];
+        // Rows: the 3^(D−1) offsets on the other axes.
+        let mut rows = 1;
+        for _ in 1..D {
+            rows *= 3;
+        }
+        'rows: for s in 0..rows {
             let mut digits = s;
-            let mut cell = 0;
-            let mut stride = 1;
+            let mut base = 0;
+            let mut stride = n0;
             let mut shift = SVector::<T, D>::zeros();
-            for a in 0..D {
+            for a in 1..D {
                 let o = (digits % 3) as isize - 1;
                 digits /= 3;
                 let n = self.ncell[a] as isize;
                 let mut k = ci[a] as isize + o;
                 if k < 0 || k >= n {
                     if !self.periodic[a] {
-                        continue 'cells;
+                        continue 'rows;
                     }
                     // The image of cell k is at ∓L: x_j → x_j ∓ L, so r_ij gains ±L.
                     if k < 0 {
@@ -261,15 +297,40 @@ where
                         shift[a] = -self.length[a];
                     }
                 }
-                cell += k as usize * stride;
+                base += k as usize * stride;
                 stride *= self.ncell[a];
             }
-            let (lo, hi) = (self.start[cell] as usize, self.start[cell + 1] as usize);
-            for (j, xj) in x[lo..hi].iter().enumerate() {
-                let r = xi - xj + shift;
-                let r2 = r.dot(&r);
-                if r2 < self.radius2 {
-                    f(lo + j, r, r2.sqrt());
+            for &(first, last, s0) in &seg[..nseg] {
+                let (lo, hi) = (
+                    self.start[base + first] as usize,
+                    self.start[base + last + 1] as usize,
+                );
+                let mut sh = shift;
+                sh[0] = s0;
+                // The accept test is taken about a third of the time: as a branch it would
+                // mispredict constantly. Every candidate is written, the write index advances
+                // only when it is inside; the closure then runs over the accepted ones, in
+                // the same order.
+                let mut chunk = lo;
+                while chunk < hi {
+                    let end = if hi - chunk > CHUNK {
+                        chunk + CHUNK
+                    } else {
+                        hi
+                    };
+                    let mut m = 0;
+                    for (k, xj) in x[chunk..end].iter().enumerate() {
+                        let r = xi - xj + sh;
+                        let r2 = r.dot(&r);
+                        acc_j[m] = (chunk + k) as u32;
+                        acc_r2[m] = r2;
+                        m += (r2 < self.radius2) as usize;
+                    }
+                    for k in 0..m {
+                        let j = acc_j[k] as usize;
+                        f(j, xi - x[j] + sh, acc_r2[k].sqrt());
+                    }
+                    chunk = end;
                 }
             }
         }

@@ -7,8 +7,8 @@
 #![allow(dead_code)]
 
 use nalgebra::SVector;
-use sphi::ops::LaplacianInputs;
 use sphi::ops::FluidOutputs;
+use sphi::ops::LaplacianInputs;
 use sphi::{CellList, Domain, Fields, Filter, FitForm, Par, Particles, Sph};
 use std::f64::consts::PI;
 
@@ -118,8 +118,18 @@ pub fn measure<F: Filter, const D: usize, const N: usize>(
         kap_f.copy_from_slice(&kap);
     } else {
         let f = Fields::textbook(&x, &vol, &ones, &p, &u);
-        sph.fit(par, &cells, FitForm::Direct, &f, FluidOutputs { rho: &mut rho_f, p: &mut p_f, u: &mut u_f })
-            .unwrap();
+        sph.fit(
+            par,
+            &cells,
+            FitForm::Direct,
+            &f,
+            FluidOutputs {
+                rho: &mut rho_f,
+                p: &mut p_f,
+                u: &mut u_f,
+            },
+        )
+        .unwrap();
         sph.fit_scalar(par, &cells, FitForm::Direct, &f, &kap, &mut kap_f)
             .unwrap();
     }
@@ -161,10 +171,9 @@ pub fn measure<F: Filter, const D: usize, const N: usize>(
     }
     let mut grad = vec![SVector::zeros(); npart];
     sph.gradient(par, &cells, &fields, &mut grad).unwrap();
-    let (num, den) = grad
-        .iter()
-        .zip(&exact)
-        .fold((0.0, 0.0), |(a, b), (g, ex)| (a + g.dot(&ex.1), b + ex.1.norm_squared()));
+    let (num, den) = grad.iter().zip(&exact).fold((0.0, 0.0), |(a, b), (g, ex)| {
+        (a + g.dot(&ex.1), b + ex.1.norm_squared())
+    });
     e.gradient_bias = num / den - 1.0;
     e.gradient = grad
         .iter()

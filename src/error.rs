@@ -146,6 +146,28 @@ pub enum Error {
         /// The field's length.
         found: usize,
     },
+    /// A model or scene parameter is out of its valid range.
+    InvalidParameter {
+        /// The parameter's name.
+        name: &'static str,
+        /// The rejected value, widened to `f64`.
+        value: f64,
+        /// What it must satisfy.
+        requirement: &'static str,
+    },
+    /// A time step produced a non-finite value or a density outside the sane band.
+    Unstable {
+        /// Step number (starting at 0).
+        step: usize,
+        /// Simulated time at the start of the failing step.
+        time: f64,
+        /// Particle index (in the current, cell-sorted order).
+        index: usize,
+        /// Which quantity.
+        quantity: Quantity,
+        /// Its value.
+        value: f64,
+    },
     /// A neighbour structure was built for a different particle set or smoothing length.
     StaleNeighbours {
         /// Particles the structure was built for.
@@ -206,6 +228,24 @@ impl fmt::Display for Error {
                 expected,
                 found,
             } => write!(f, "{quantity} has {found} entries for {expected} particles"),
+            Error::InvalidParameter {
+                name,
+                value,
+                requirement,
+            } => write!(
+                f,
+                "parameter {name} = {value} is invalid: it must be {requirement}"
+            ),
+            Error::Unstable {
+                step,
+                time,
+                index,
+                quantity,
+                value,
+            } => write!(
+                f,
+                "unstable at step {step} (t = {time}): particle {index} has {quantity} = {value}"
+            ),
             Error::StaleNeighbours { built_for, given } => write!(
                 f,
                 "neighbour structure built for {built_for} particles, called with {given}: rebuild it"

@@ -132,6 +132,8 @@ mod dd;
 pub mod dim;
 pub mod error;
 pub mod filter;
+#[cfg(feature = "alloc")]
+pub mod model;
 pub mod moments;
 pub mod neighbors;
 pub mod ops;
@@ -141,6 +143,8 @@ pub mod poly;
 pub mod quad;
 pub mod radial;
 pub mod real;
+#[cfg(feature = "alloc")]
+pub mod scene;
 pub mod store;
 
 pub use adf::{Adf, AdfTable, Kernel, Scaled, Smoothing};

@@ -174,7 +174,12 @@ pub enum VolumeElement {
 /// assert!(p.push(Vector2::new(f64::NAN, 0.0), Vector2::zeros(), 1e-3, 1.0, 0.0).is_err());
 /// assert_eq!(p.len(), 1); // the rejected particle left no trace
 /// ```
-pub struct Particles<T: Real, const D: usize, S: Store = DefaultStore, X: Copy + Default = ()> {
+pub struct Particles<
+    T: Real,
+    const D: usize,
+    S: Store = DefaultStore,
+    X: Copy + Default + Send + Sync = (),
+> {
     x: S::Col<SVector<T, D>>,
     u: S::Col<SVector<T, D>>,
     m: S::Col<T>,
@@ -194,7 +199,9 @@ pub type DefaultStore = crate::store::Heap;
 #[cfg(not(feature = "alloc"))]
 pub type DefaultStore = crate::store::Fixed<1024>;
 
-impl<T: Real, const D: usize, S: Store, X: Copy + Default> Default for Particles<T, D, S, X> {
+impl<T: Real, const D: usize, S: Store, X: Copy + Default + Send + Sync> Default
+    for Particles<T, D, S, X>
+{
     fn default() -> Self {
         Particles {
             x: Default::default(),
@@ -237,7 +244,7 @@ impl<T: Real, const D: usize> Particles<T, D> {
     }
 }
 
-impl<T: Real, const D: usize, S: Store, X: Copy + Default> Particles<T, D, S, X> {
+impl<T: Real, const D: usize, S: Store, X: Copy + Default + Send + Sync> Particles<T, D, S, X> {
     /// Number of particles.
     pub fn len(&self) -> usize {
         self.x.len()
@@ -463,7 +470,7 @@ pub struct ColumnsMut<'a, T, const D: usize, X> {
     pub extra: &'a mut [X],
 }
 
-impl<T: Real, const D: usize, S: Store, X: Copy + Default> ParticleSet<T, D>
+impl<T: Real, const D: usize, S: Store, X: Copy + Default + Send + Sync> ParticleSet<T, D>
     for Particles<T, D, S, X>
 {
     fn len(&self) -> usize {

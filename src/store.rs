@@ -8,7 +8,9 @@
 use core::ops::{Deref, DerefMut};
 
 /// A resizable column of `E`.
-pub trait Column<E: Copy>: Deref<Target = [E]> + DerefMut + Default {
+pub trait Column<E: Copy + Send + Sync>:
+    Deref<Target = [E]> + DerefMut + Default + Send + Sync
+{
     /// Largest length the column can hold (`usize::MAX` when growable).
     fn max_len(&self) -> usize;
     /// Appends, or gives the element back when full.
@@ -20,7 +22,7 @@ pub trait Column<E: Copy>: Deref<Target = [E]> + DerefMut + Default {
 }
 
 #[cfg(feature = "alloc")]
-impl<E: Copy> Column<E> for alloc::vec::Vec<E> {
+impl<E: Copy + Send + Sync> Column<E> for alloc::vec::Vec<E> {
     fn max_len(&self) -> usize {
         usize::MAX
     }
@@ -37,7 +39,7 @@ impl<E: Copy> Column<E> for alloc::vec::Vec<E> {
     }
 }
 
-impl<E: Copy, const N: usize> Column<E> for heapless::Vec<E, N> {
+impl<E: Copy + Send + Sync, const N: usize> Column<E> for heapless::Vec<E, N> {
     fn max_len(&self) -> usize {
         N
     }
@@ -58,7 +60,7 @@ impl<E: Copy, const N: usize> Column<E> for heapless::Vec<E, N> {
 /// Chooses the column type of particle sets and neighbour structures.
 pub trait Store: 'static {
     /// The column of `E`.
-    type Col<E: Copy>: Column<E>;
+    type Col<E: Copy + Send + Sync>: Column<E>;
 }
 
 /// Growable columns (`Vec`): the default with `alloc`.
@@ -68,7 +70,7 @@ pub struct Heap;
 
 #[cfg(feature = "alloc")]
 impl Store for Heap {
-    type Col<E: Copy> = alloc::vec::Vec<E>;
+    type Col<E: Copy + Send + Sync> = alloc::vec::Vec<E>;
 }
 
 /// Fixed-capacity columns of at most `N` entries (`heapless::Vec`), for `#![no_std]` without an
@@ -77,5 +79,5 @@ impl Store for Heap {
 pub struct Fixed<const N: usize>;
 
 impl<const N: usize> Store for Fixed<N> {
-    type Col<E: Copy> = heapless::Vec<E, N>;
+    type Col<E: Copy + Send + Sync> = heapless::Vec<E, N>;
 }

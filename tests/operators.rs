@@ -351,6 +351,50 @@ fn fit_forms_agree_and_reproduce_constants() {
     }
 }
 
+/// Both volume elements: m/ρ, and (5.8), which on a regular lattice with w ≈ φ sums equal to
+/// 1/V gives back the lattice volume Δx^ν closely.
+#[test]
+fn volume_elements() {
+    let n = 24;
+    let dx = 1.0 / n as f64;
+    let mut p = Particles::<f64, 2>::new();
+    for k in 0..n * n {
+        let x = nalgebra::Vector2::new((k % n) as f64 + 0.5, (k / n) as f64 + 0.5) * dx;
+        p.push(x, SVector::zeros(), 2.0 * dx * dx, 2.0, 0.0)
+            .unwrap();
+    }
+    let sph = Sph::<WendlandC6, 2, 1, f64>::new(2.5 * dx).unwrap();
+    let mut cells = CellList::new();
+    cells
+        .rebuild(&mut p, &Domain::unit_periodic(), sph.radius())
+        .unwrap();
+    let mut v = vec![0.0; p.len()];
+    for kind in [
+        sphi::VolumeElement::MassOverDensity,
+        sphi::VolumeElement::KernelSums,
+    ] {
+        sph.volumes(Par::Seq, &cells, kind, p.x(), (p.m(), p.rho()), &mut v)
+            .unwrap();
+        for &vi in &v {
+            assert!((vi / (dx * dx) - 1.0).abs() < 1e-3, "{kind:?}: {vi}");
+        }
+    }
+    let bad = vec![-1.0; p.len()];
+    let before = v.clone();
+    assert!(matches!(
+        sph.volumes(
+            Par::Seq,
+            &cells,
+            sphi::VolumeElement::MassOverDensity,
+            p.x(),
+            (&bad, p.rho()),
+            &mut v
+        ),
+        Err(Error::NonPositive { index: 0, .. })
+    ));
+    assert_eq!(v, before, "a failed call leaves the output alone");
+}
+
 #[test]
 fn operators_reject_mismatched_or_stale_input() {
     let h = 0.05;

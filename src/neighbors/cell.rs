@@ -213,11 +213,7 @@ fn libm_pow(x: f64, y: f64) -> f64 {
     num_traits::Float::powf(x, y)
 }
 
-impl<T: Real, const D: usize, S: Store, C: Store> Neighbours<T, D> for CellList<T, D, S, C>
-where
-    S::Col<u32>: Sync,
-    C::Col<u32>: Sync,
-{
+impl<T: Real, const D: usize, S: Store, C: Store> Neighbours<T, D> for CellList<T, D, S, C> {
     fn radius(&self) -> T {
         self.radius
     }
@@ -227,15 +223,50 @@ where
     }
 
     #[inline(always)]
-    fn for_each<F: FnMut(usize, SVector<T, D>, T)>(&self, x: &[SVector<T, D>], i: usize, mut f: F) {
-        let xi = x[i];
-        // Cell coordinates of particle i.
+    fn for_each<F: FnMut(usize, SVector<T, D>, T)>(&self, x: &[SVector<T, D>], i: usize, f: F) {
         let mut rem = self.cell_of[i] as usize;
         let mut ci = [0usize; D];
         for a in 0..D {
             ci[a] = rem % self.ncell[a];
             rem /= self.ncell[a];
         }
+        self.visit(x, x[i], ci, f);
+    }
+}
+
+impl<T: Real, const D: usize, S: Store, C: Store> CellList<T, D, S, C> {
+    /// Calls `f(j, r, |r|)` for every particle j within the radius of an arbitrary point, with
+    /// r = point − x_j (periodic image chosen as for particles). On non-periodic axes the point
+    /// must lie in the domain; periodic coordinates are wrapped.
+    pub fn for_each_near<F: FnMut(usize, SVector<T, D>, T)>(
+        &self,
+        x: &[SVector<T, D>],
+        point: &SVector<T, D>,
+        f: F,
+    ) {
+        let mut p = *point;
+        let mut ci = [0usize; D];
+        for a in 0..D {
+            if self.periodic[a] {
+                let t = (p[a] - self.lo[a]) / self.length[a];
+                p[a] = self.lo[a] + self.length[a] * (t - t.floor());
+            }
+            let k = ((p[a] - self.lo[a]) * self.inv_cell[a]).floor().as_f64();
+            ci[a] = (k.max(0.0) as usize).min(self.ncell[a] - 1);
+        }
+        self.visit(x, p, ci, f);
+    }
+
+    /// The traversal behind [`Neighbours::for_each`] and [`CellList::for_each_near`]: every
+    /// particle within the radius of `xi`, which lies in the cell with coordinates `ci`.
+    #[inline(always)]
+    fn visit<F: FnMut(usize, SVector<T, D>, T)>(
+        &self,
+        x: &[SVector<T, D>],
+        xi: SVector<T, D>,
+        ci: [usize; D],
+        mut f: F,
+    ) {
         // Axis 0 varies fastest in the flat cell index and particles are sorted by cell, so
         // the cells c₀ − 1, c₀, c₀ + 1 of a row are one contiguous particle range, split only
         // where axis 0 wraps periodically: at most three (first cell, last cell, shift₀)

@@ -93,10 +93,7 @@ impl<T: Real, const D: usize, S: Store, P: Store> PairList<T, D, S, P> {
         par: Par,
         source: &N,
         x: &[SVector<T, D>],
-    ) -> Result<(), Error>
-    where
-        P::Col<u32>: Send,
-    {
+    ) -> Result<(), Error> {
         let n = x.len();
         if source.built_for() != n {
             return Err(Error::StaleNeighbours {
@@ -169,13 +166,7 @@ impl<T: Real, const D: usize, S: Store, P: Store> PairList<T, D, S, P> {
     }
 }
 
-impl<T: Real, const D: usize, S: Store, P: Store> Neighbours<T, D> for PairList<T, D, S, P>
-where
-    S::Col<u32>: Sync,
-    P::Col<u32>: Sync,
-    P::Col<SVector<T, D>>: Sync,
-    P::Col<T>: Sync,
-{
+impl<T: Real, const D: usize, S: Store, P: Store> Neighbours<T, D> for PairList<T, D, S, P> {
     fn radius(&self) -> T {
         self.radius
     }

@@ -72,6 +72,46 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         Ok(())
     }
 
+    /// The de-filtered velocity gradient, the tensor form of (3.25):
+    /// (∇u)_i = −(1/ρ_i) Σ_j V_j ⟨ρ⟩_j (u_i − ũ_j) ⊗ ∇φ_ij, entry (a, b) = ∂u_a/∂x_b.
+    /// Its trace is D(u|φ) bit for bit up to summation order.
+    pub fn velocity_gradient<Nb: Neighbours<T, D>>(
+        &self,
+        par: Par,
+        nb: &Nb,
+        f: &Fields<'_, T, D>,
+        out: &mut [SMatrix<T, D, D>],
+    ) -> Result<(), Error> {
+        let n = f.len();
+        f.check_lengths()?;
+        check_len(Quantity::Output, n, out.len())?;
+        self.prepare(nb, n)?;
+        let Fields {
+            x,
+            vol,
+            rho,
+            u,
+            rho_f,
+            u_f,
+            ..
+        } = *f;
+        for_blocks(par, out, |start, o: &mut [SMatrix<T, D, D>]| {
+            for (k, ok) in o.iter_mut().enumerate() {
+                let i = start + k;
+                let ui = u[i];
+                let mut s = SMatrix::<T, D, D>::zeros();
+                nb.for_each(x, i, |j, rij, r| {
+                    if r > T::zero() {
+                        let gv = self.grad_factor(r) * vol[j];
+                        s += (ui - u_f[j]) * (rij * (gv * rho_f[j])).transpose();
+                    }
+                });
+                *ok = s * (-rho[i].recip());
+            }
+        });
+        Ok(())
+    }
+
     /// G(p|φ) (3.24), the de-filtered pressure gradient (antisymmetric).
     pub fn gradient<Nb: Neighbours<T, D>>(
         &self,

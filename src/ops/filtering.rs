@@ -205,6 +205,73 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         Ok(())
     }
 
+    /// Shepard interpolation with w at arbitrary points:
+    /// f(p) = Σ_j f_j w(p − x_j) V_j / Σ_j w(p − x_j) V_j (NaN where no particle is near).
+    pub fn interpolate<S: crate::store::Store, C: crate::store::Store>(
+        &self,
+        cells: &crate::neighbors::CellList<T, D, S, C>,
+        x: &[SVector<T, D>],
+        vol: &[T],
+        values: &[T],
+        points: &[SVector<T, D>],
+        out: &mut [T],
+    ) -> Result<(), Error> {
+        let n = x.len();
+        check_len(Quantity::Volume, n, vol.len())?;
+        check_len(Quantity::Coefficient, n, values.len())?;
+        check_len(Quantity::Output, points.len(), out.len())?;
+        self.prepare(cells, n)?;
+        for (o, p) in out.iter_mut().zip(points) {
+            let (mut num, mut den) = (T::zero(), T::zero());
+            cells.for_each_near(x, p, |j, _, r| {
+                let wv = self.w(r) * vol[j];
+                num += values[j] * wv;
+                den += wv;
+            });
+            *o = if den > T::zero() { num / den } else { T::nan() };
+        }
+        Ok(())
+    }
+
+    /// Volume elements of the chosen kind into `out`: m/ρ, or (5.8).
+    ///
+    /// Validate-then-commit: a non-positive density or kernel-sum product is reported with its
+    /// particle index and leaves `out` unchanged.
+    pub fn volumes<Nb: Neighbours<T, D>>(
+        &self,
+        par: Par,
+        nb: &Nb,
+        kind: crate::particles::VolumeElement,
+        x: &[SVector<T, D>],
+        mass_density: (&[T], &[T]),
+        out: &mut [T],
+    ) -> Result<(), Error> {
+        let (m, rho) = mass_density;
+        match kind {
+            crate::particles::VolumeElement::KernelSums => self.kernel_volumes(par, nb, x, out),
+            crate::particles::VolumeElement::MassOverDensity => {
+                let n = x.len();
+                check_len(Quantity::Mass, n, m.len())?;
+                check_len(Quantity::Density, n, rho.len())?;
+                check_len(Quantity::Output, n, out.len())?;
+                for (i, (&mi, &ri)) in m.iter().zip(rho).enumerate() {
+                    let v = mi / ri;
+                    if !(v.is_finite() && v > T::zero()) {
+                        return Err(Error::NonPositive {
+                            quantity: Quantity::Volume,
+                            index: i,
+                            value: v.as_f64(),
+                        });
+                    }
+                }
+                for ((o, &mi), &ri) in out.iter_mut().zip(m).zip(rho) {
+                    *o = mi / ri;
+                }
+                Ok(())
+            }
+        }
+    }
+
     /// The volume element (5.8), V_i = 1/√(Σ_j φ_ij · Σ_j w_ij), into `out`.
     ///
     /// Validate-then-commit: if some product of sums is not positive, the error names that

@@ -1,0 +1,568 @@
+//! The explicit midpoint stepper for the SPH-i model.
+
+use super::terms::{BodyForce, Diffusion, Shifting, Terms, Viscosity};
+use super::{Eos, ModelParticles, Params};
+use crate::error::{Error, Quantity};
+use crate::filter::Filter;
+use crate::neighbors::{CellList, Neighbours};
+use crate::ops::{Fields, FluidOutputs, Sph};
+use crate::par::{Par, for_blocks};
+use crate::particles::Domain;
+use crate::real::Real;
+use alloc::vec::Vec;
+use nalgebra::{SMatrix, SVector};
+
+/// Relative enlargement of the neighbour radius, so that one rebuild per step covers both
+/// stages (particles move far less than this in a CFL-limited step).
+const SKIN: f64 = 0.1;
+
+/// Conserved and monitored quantities of the fluid particles.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Diagnostics<T: Real, const D: usize> {
+    /// Σ m.
+    pub mass: T,
+    /// Σ m u.
+    pub momentum: SVector<T, D>,
+    /// Σ ½ m |u|².
+    pub kinetic_energy: T,
+    /// max |u|.
+    pub max_speed: T,
+}
+
+/// Per-step scratch, allocated once; the fields of terms that are off stay empty.
+struct Work<T, const D: usize> {
+    x0: Vec<SVector<T, D>>,
+    u0: Vec<SVector<T, D>>,
+    rho0: Vec<T>,
+    p0: Vec<T>,
+    drho: Vec<T>,
+    dp: Vec<T>,
+    du: Vec<SVector<T, D>>,
+    grad_u: Vec<SMatrix<T, D, D>>,
+    sigma: Vec<SMatrix<T, D, D>>,
+    kappa: Vec<T>,
+    kappa_f: Vec<T>,
+    inv_rho: Vec<T>,
+    inv_rho_f: Vec<T>,
+    wall_p: Vec<T>,
+    wall_u: Vec<SVector<T, D>>,
+    shift: Vec<SVector<T, D>>,
+}
+
+impl<T: Real, const D: usize> Default for Work<T, D> {
+    fn default() -> Self {
+        Work {
+            x0: Vec::new(),
+            u0: Vec::new(),
+            rho0: Vec::new(),
+            p0: Vec::new(),
+            drho: Vec::new(),
+            dp: Vec::new(),
+            du: Vec::new(),
+            grad_u: Vec::new(),
+            sigma: Vec::new(),
+            kappa: Vec::new(),
+            kappa_f: Vec::new(),
+            inv_rho: Vec::new(),
+            inv_rho_f: Vec::new(),
+            wall_p: Vec::new(),
+            wall_u: Vec::new(),
+            shift: Vec::new(),
+        }
+    }
+}
+
+/// The SPH-i model with filter `F`, order `N` in `D` dimensions, and the physics `Terms<V, H,
+/// B, S>` (viscosity, thermal diffusion, body force, shifting).
+pub struct Model<F, const D: usize, const N: usize, T: Real, V, H, B, S> {
+    sph: Sph<F, D, N, T>,
+    eos: Eos<T>,
+    terms: Terms<V, H, B, S>,
+    params: Params<T>,
+    domain: Domain<T, D>,
+    par: Par,
+    cells: CellList<T, D>,
+    work: Work<T, D>,
+    time: T,
+    steps: usize,
+}
+
+/// Euclidean length (`nalgebra`'s `norm` wants `ComplexField`, which `Real` avoids).
+fn norm<T: Real, const D: usize>(v: &SVector<T, D>) -> T {
+    v.dot(v).sqrt()
+}
+
+fn bad<T: Real>(name: &'static str, value: T, requirement: &'static str) -> Error {
+    Error::InvalidParameter {
+        name,
+        value: value.as_f64(),
+        requirement,
+    }
+}
+
+impl<F, const D: usize, const N: usize, T, V, H, B, S> Model<F, D, N, T, V, H, B, S>
+where
+    F: Filter,
+    T: Real,
+    V: Viscosity<T>,
+    H: Diffusion<T>,
+    B: BodyForce<T, D>,
+    S: Shifting<T>,
+{
+    /// A model at smoothing length `h`; every parameter is checked here, before any run.
+    pub fn new(
+        h: T,
+        eos: Eos<T>,
+        terms: Terms<V, H, B, S>,
+        params: Params<T>,
+        domain: Domain<T, D>,
+        par: Par,
+    ) -> Result<Self, Error> {
+        let sph = Sph::new(h)?;
+        if !(params.cfl > T::zero() && params.cfl <= T::one()) {
+            return Err(bad("cfl", params.cfl, "in (0, 1]"));
+        }
+        if params.textbook && N != 0 {
+            return Err(bad("order", T::of(N as f64), "0 for textbook SPH"));
+        }
+        let (lo, hi) = params.density_band;
+        if !(lo > T::zero() && lo < T::one() && hi > T::one() && hi.is_finite()) {
+            return Err(bad("density_band", lo, "0 < low < 1 < high"));
+        }
+        let mu = terms.viscosity.mu();
+        if !(mu.is_finite() && mu >= T::zero()) {
+            return Err(bad("mu", mu, "finite and non-negative"));
+        }
+        let (alpha, gamma) = (terms.diffusion.alpha(), terms.diffusion.gamma());
+        if !(alpha.is_finite() && alpha >= T::zero()) {
+            return Err(bad("alpha", alpha, "finite and non-negative"));
+        }
+        if !(gamma.is_finite() && gamma > T::zero()) {
+            return Err(bad("gamma", gamma, "finite and positive"));
+        }
+        let a = terms.shifting.coefficient();
+        if !(a.is_finite() && a >= T::zero()) {
+            return Err(bad("shifting", a, "finite and non-negative"));
+        }
+        if terms.body.acceleration().iter().any(|b| !b.is_finite()) {
+            return Err(bad("body", T::nan(), "finite"));
+        }
+        Ok(Model {
+            sph,
+            eos,
+            terms,
+            params,
+            domain,
+            par,
+            cells: CellList::new(),
+            work: Work::default(),
+            time: T::zero(),
+            steps: 0,
+        })
+    }
+
+    /// The kernels.
+    pub fn sph(&self) -> &Sph<F, D, N, T> {
+        &self.sph
+    }
+    /// The equation of state.
+    pub fn eos(&self) -> &Eos<T> {
+        &self.eos
+    }
+    /// Simulated time.
+    pub fn time(&self) -> T {
+        self.time
+    }
+    /// Steps taken.
+    pub fn steps(&self) -> usize {
+        self.steps
+    }
+    /// The neighbour structure of the last step (valid for the particle order it left).
+    pub fn cells(&self) -> &CellList<T, D> {
+        &self.cells
+    }
+
+    /// The stable time step: min(C h/(c₀ + |u|max), 0.125 h²/ν, 0.25 √(h/|b|)).
+    pub fn dt(&self, particles: &ModelParticles<T, D>) -> T {
+        let h = self.sph.h();
+        let umax = self.diagnostics(particles).max_speed;
+        let mut dt = self.params.cfl * h / (self.eos.c0 + umax);
+        if V::ON && self.terms.viscosity.mu() > T::zero() {
+            let nu = self.terms.viscosity.mu() / self.eos.rho0;
+            dt = dt.min(T::of(0.125) * h * h / nu);
+        }
+        if B::ON {
+            let b = norm(&self.terms.body.acceleration());
+            if b > T::zero() {
+                dt = dt.min(T::of(0.25) * (h / b).sqrt());
+            }
+        }
+        dt
+    }
+
+    /// Mass, momentum, kinetic energy and peak speed of the fluid particles.
+    pub fn diagnostics(&self, particles: &ModelParticles<T, D>) -> Diagnostics<T, D> {
+        let mut d = Diagnostics {
+            mass: T::zero(),
+            momentum: SVector::zeros(),
+            kinetic_energy: T::zero(),
+            max_speed: T::zero(),
+        };
+        for i in 0..particles.len() {
+            if particles.extra()[i].wall {
+                continue;
+            }
+            let (m, u) = (particles.m()[i], particles.u()[i]);
+            d.mass += m;
+            d.momentum += u * m;
+            d.kinetic_energy += T::of(0.5) * m * u.dot(&u);
+            d.max_speed = d.max_speed.max(norm(&u));
+        }
+        d
+    }
+
+    /// Sets the de-filtered pressure from the density with the equation of state.
+    pub fn init_pressure(&self, particles: &mut ModelParticles<T, D>) {
+        let c = particles.columns_mut();
+        for (p, &rho) in c.p.iter_mut().zip(c.rho.iter()) {
+            *p = self.eos.pressure(rho);
+        }
+    }
+
+    /// Advances the particles by `dt`. The particle set is reordered by cell at the start of
+    /// the step (see [`CellList::rebuild`]). An unstable step is reported with its step number,
+    /// time, particle and quantity.
+    pub fn step(&mut self, particles: &mut ModelParticles<T, D>, dt: T) -> Result<(), Error> {
+        if !(dt.is_finite() && dt > T::zero()) {
+            return Err(bad("dt", dt, "finite and positive"));
+        }
+        let radius = self.sph.radius() * T::of(1.0 + SKIN);
+        self.cells.rebuild(particles, &self.domain, radius)?;
+        self.resize(particles.len());
+        {
+            let c = particles.columns_mut();
+            self.work.x0.copy_from_slice(c.x);
+            self.work.u0.copy_from_slice(c.u);
+            self.work.rho0.copy_from_slice(c.rho);
+            self.work.p0.copy_from_slice(c.p);
+        }
+        self.rates(particles)?;
+        self.advance(particles, dt * T::of(0.5), false);
+        self.rates(particles)?;
+        self.advance(particles, dt, true);
+        if S::ON {
+            self.shift(particles);
+        }
+        self.check(particles)?;
+        self.time += dt;
+        self.steps += 1;
+        Ok(())
+    }
+
+    fn resize(&mut self, n: usize) {
+        let w = &mut self.work;
+        let z = SVector::<T, D>::zeros();
+        let zt = T::zero();
+        w.x0.resize(n, z);
+        w.u0.resize(n, z);
+        w.rho0.resize(n, zt);
+        w.p0.resize(n, zt);
+        w.drho.resize(n, zt);
+        w.dp.resize(n, zt);
+        w.du.resize(n, z);
+        w.wall_p.resize(n, zt);
+        w.wall_u.resize(n, z);
+        if V::ON {
+            w.grad_u.resize(n, SMatrix::zeros());
+            w.sigma.resize(n, SMatrix::zeros());
+        }
+        if H::ON {
+            w.kappa.resize(n, zt);
+            w.kappa_f.resize(n, zt);
+            w.inv_rho.resize(n, zt);
+            w.inv_rho_f.resize(n, zt);
+        }
+        if S::ON {
+            w.shift.resize(n, z);
+        }
+    }
+
+    /// Wall particles: Adami's extrapolated pressure and density, and the no-slip velocity.
+    fn walls(&mut self, particles: &mut ModelParticles<T, D>) {
+        let b = self.terms.body.acceleration();
+        let sph = &self.sph;
+        let cells = &self.cells;
+        let eos = self.eos;
+        let (x, p, rho, u, tag) = (
+            particles.x(),
+            particles.p(),
+            particles.rho(),
+            particles.u(),
+            particles.extra(),
+        );
+        for_blocks(
+            self.par,
+            (&mut self.work.wall_p[..], &mut self.work.wall_u[..]),
+            |start, (wp, wu): (&mut [T], &mut [SVector<T, D>])| {
+                for k in 0..wp.len() {
+                    let i = start + k;
+                    if !tag[i].wall {
+                        continue;
+                    }
+                    let (mut sw, mut sp) = (T::zero(), T::zero());
+                    let mut su = SVector::<T, D>::zeros();
+                    let mut sr = SVector::<T, D>::zeros();
+                    cells.for_each(x, i, |j, rij, r| {
+                        if tag[j].wall {
+                            return;
+                        }
+                        let wv = sph.w(r);
+                        sw += wv;
+                        sp += p[j] * wv;
+                        su += u[j] * wv;
+                        sr += rij * (rho[j] * wv);
+                    });
+                    if sw > T::zero() {
+                        wp[k] = (sp + b.dot(&sr)) / sw;
+                        wu[k] = tag[i].wall_velocity * T::of(2.0) - su / sw;
+                    } else {
+                        wp[k] = eos.p_background;
+                        wu[k] = tag[i].wall_velocity;
+                    }
+                }
+            },
+        );
+        let c = particles.columns_mut();
+        for i in 0..c.x.len() {
+            if c.extra[i].wall {
+                c.p[i] = self.work.wall_p[i];
+                c.rho[i] = eos.density(self.work.wall_p[i]).max(eos.rho0 * T::of(0.1));
+                c.u[i] = self.work.wall_u[i];
+            }
+        }
+    }
+
+    /// Rates dρ/dt, dp/dt, du/dt of every fluid particle at the current state.
+    fn rates(&mut self, particles: &mut ModelParticles<T, D>) -> Result<(), Error> {
+        self.walls(particles);
+        {
+            let c = particles.columns_mut();
+            for ((v, &m), &rho) in c.vol.iter_mut().zip(c.m.iter()).zip(c.rho.iter()) {
+                *v = m / rho;
+            }
+        }
+        let (sph, cells, par) = (&self.sph, &self.cells, self.par);
+        let c2 = self.eos.c0 * self.eos.c0;
+        // FIT (or its textbook replacement).
+        {
+            let c = particles.columns_mut();
+            if self.params.textbook {
+                c.rho_f.copy_from_slice(c.rho);
+                c.p_f.copy_from_slice(c.p);
+                c.u_f.copy_from_slice(c.u);
+            } else {
+                let f = Fields::textbook(c.x, c.vol, c.rho, c.p, c.u);
+                let out = FluidOutputs {
+                    rho: c.rho_f,
+                    p: c.p_f,
+                    u: c.u_f,
+                };
+                sph.fit(par, cells, self.params.fit_form, &f, out)?;
+            }
+        }
+        let w = &mut self.work;
+        let fields = particles.fields();
+        if H::ON {
+            for i in 0..fields.len() {
+                w.kappa[i] = (fields.rho[i] * c2).recip();
+                w.inv_rho[i] = fields.rho[i].recip();
+            }
+            if self.params.textbook {
+                w.kappa_f.copy_from_slice(&w.kappa);
+                w.inv_rho_f.copy_from_slice(&w.inv_rho);
+            } else {
+                let form = self.params.fit_form;
+                sph.fit_scalar(par, cells, form, &fields, &w.kappa, &mut w.kappa_f)?;
+                sph.fit_scalar(par, cells, form, &fields, &w.inv_rho, &mut w.inv_rho_f)?;
+            }
+        }
+        if V::ON {
+            sph.velocity_gradient(par, cells, &fields, &mut w.grad_u)?;
+            let mu = self.terms.viscosity.mu();
+            let third = T::of(2.0 / D as f64);
+            for (s, g) in w.sigma.iter_mut().zip(&w.grad_u) {
+                *s = (g + g.transpose() - SMatrix::identity() * (g.trace() * third)) * mu;
+            }
+        }
+        let tag = particles.extra();
+        let b = self.terms.body.acceleration();
+        let (alpha, gamma) = (self.terms.diffusion.alpha(), self.terms.diffusion.gamma());
+        let half = T::of(0.5);
+        let Fields {
+            x,
+            vol,
+            rho,
+            p,
+            u,
+            rho_f,
+            p_f,
+            u_f,
+        } = fields;
+        let (sigma, kap, kap_f, ir, ir_f) =
+            (&w.sigma, &w.kappa, &w.kappa_f, &w.inv_rho, &w.inv_rho_f);
+        let outs = (&mut w.drho[..], &mut w.dp[..], &mut w.du[..]);
+        for_blocks(
+            par,
+            outs,
+            |start, (drho, dp, du): (&mut [T], &mut [T], &mut [SVector<T, D>])| {
+                for k in 0..drho.len() {
+                    let i = start + k;
+                    if tag[i].wall {
+                        drho[k] = T::zero();
+                        dp[k] = T::zero();
+                        du[k] = SVector::zeros();
+                        continue;
+                    }
+                    let (ui, ai, bi) = (u[i], p[i] / rho[i], rho_f[i]);
+                    let si = if V::ON {
+                        sigma[i] / rho[i]
+                    } else {
+                        SMatrix::zeros()
+                    };
+                    let (mut sd, mut lp, mut lr) = (T::zero(), T::zero(), T::zero());
+                    let (mut sg, mut ss) = (SVector::<T, D>::zeros(), SVector::<T, D>::zeros());
+                    cells.for_each(x, i, |j, rij, r| {
+                        if r > T::zero() {
+                            let gv = sph.grad_factor(r) * vol[j];
+                            sd += (ui - u_f[j]).dot(&rij) * (gv * rho_f[j]);
+                            sg += rij * ((ai * rho_f[j] + p[j] / rho[j] * bi) * gv);
+                            if V::ON {
+                                ss += (si * rho_f[j] + sigma[j] * (bi / rho[j])) * rij * gv;
+                            }
+                            if H::ON {
+                                lp += ((kap_f[i] + kap_f[j]) * (p[i] - p[j])
+                                    + (kap[i] + kap[j]) * (p_f[i] - p_f[j]))
+                                    * gv;
+                                lr += ((ir_f[i] + ir_f[j]) * (rho[i] - rho[j])
+                                    + (ir[i] + ir[j]) * (rho_f[i] - rho_f[j]))
+                                    * gv;
+                            }
+                        }
+                    });
+                    let div = -sd / rho[i];
+                    drho[k] = -rho[i] * div;
+                    let mut pr = -div;
+                    if H::ON {
+                        pr += gamma * alpha * half * lp - alpha * half * lr;
+                    }
+                    dp[k] = rho[i] * c2 * pr;
+                    let mut a = (ss - sg) / rho[i];
+                    if B::ON {
+                        a += b;
+                    }
+                    du[k] = a;
+                }
+            },
+        );
+        Ok(())
+    }
+
+    /// y = y⁰ + h·k for the fluid particles. The half step moves positions with uⁿ; the full
+    /// step with (uⁿ + uⁿ⁺¹)/2, which makes the scheme position Verlet: its step matrix for an
+    /// undamped oscillation has determinant 1 and is stable for ωΔt < 2. (The explicit midpoint
+    /// rule, xⁿ⁺¹ = xⁿ + Δt u^{n+½}, amplifies every oscillation by √(1 + (ωΔt)⁴/4) per step,
+    /// which the acoustic modes of weakly compressible SPH do not survive.)
+    fn advance(&mut self, particles: &mut ModelParticles<T, D>, h: T, full: bool) {
+        let w = &self.work;
+        let c = particles.columns_mut();
+        let half = T::of(0.5);
+        for i in 0..c.x.len() {
+            if c.extra[i].wall {
+                continue;
+            }
+            let u_new = w.u0[i] + w.du[i] * h;
+            c.x[i] = if full {
+                w.x0[i] + (w.u0[i] + u_new) * (h * half)
+            } else {
+                w.x0[i] + w.u0[i] * h
+            };
+            c.u[i] = u_new;
+            c.rho[i] = w.rho0[i] + w.drho[i] * h;
+            c.p[i] = w.p0[i] + w.dp[i] * h;
+        }
+    }
+
+    /// Fickian shifting δr = −A h² ∇C, ∇C_i = Σ_j V_j ∇w_ij, capped at 0.1 h.
+    fn shift(&mut self, particles: &mut ModelParticles<T, D>) {
+        let h = self.sph.h();
+        let a = self.terms.shifting.coefficient() * h * h;
+        let cap = T::of(0.1) * h;
+        let (sph, cells) = (&self.sph, &self.cells);
+        {
+            let (x, vol, tag) = (particles.x(), particles.vol(), particles.extra());
+            for_blocks(
+                self.par,
+                &mut self.work.shift[..],
+                |start, out: &mut [SVector<T, D>]| {
+                    for (k, o) in out.iter_mut().enumerate() {
+                        let i = start + k;
+                        let mut g = SVector::<T, D>::zeros();
+                        if !tag[i].wall {
+                            cells.for_each(x, i, |j, rij, r| {
+                                if r > T::zero() {
+                                    g += rij * (sph.grad_factor_w(r) * vol[j]);
+                                }
+                            });
+                        }
+                        let mut d = g * (-a);
+                        let len = norm(&d);
+                        if len > cap {
+                            d *= cap / len;
+                        }
+                        *o = d;
+                    }
+                },
+            );
+        }
+        let c = particles.columns_mut();
+        for (x, d) in c.x.iter_mut().zip(&self.work.shift) {
+            *x += d;
+        }
+    }
+
+    /// The first fluid particle with a non-finite field or a density outside the band.
+    fn check(&self, particles: &ModelParticles<T, D>) -> Result<(), Error> {
+        let (lo, hi) = (
+            self.params.density_band.0 * self.eos.rho0,
+            self.params.density_band.1 * self.eos.rho0,
+        );
+        let unstable = |index, quantity, value: T| Error::Unstable {
+            step: self.steps,
+            time: self.time.as_f64(),
+            index,
+            quantity,
+            value: value.as_f64(),
+        };
+        for i in 0..particles.len() {
+            if particles.extra()[i].wall {
+                continue;
+            }
+            let x = particles.x()[i];
+            if let Some(v) = x.iter().find(|v| !v.is_finite()) {
+                return Err(unstable(i, Quantity::Position, *v));
+            }
+            if let Some(v) = particles.u()[i].iter().find(|v| !v.is_finite()) {
+                return Err(unstable(i, Quantity::Velocity, *v));
+            }
+            let rho = particles.rho()[i];
+            if !(rho >= lo && rho <= hi) {
+                return Err(unstable(i, Quantity::Density, rho));
+            }
+            let p = particles.p()[i];
+            if !p.is_finite() {
+                return Err(unstable(i, Quantity::Pressure, p));
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,327 @@
+//! Validation scenes in 2D: particle layouts, parameters and analytic solutions.
+//!
+//! Each scene builds its particles (fluid, and wall particles tagged as walls, enough layers to
+//! cover the support radius), its domain and its equation of state; where an analytic solution
+//! exists the scene evaluates it. The `sph2d` example drives them; the tests run them short.
+
+use crate::error::Error;
+use crate::model::{Eos, ModelParticles, Tag};
+use crate::particles::Domain;
+use alloc::vec::Vec;
+use core::f64::consts::PI;
+use nalgebra::Vector2;
+
+fn check_resolution(n: usize) -> Result<(), Error> {
+    if n < 4 {
+        return Err(Error::InvalidParameter {
+            name: "resolution",
+            value: n as f64,
+            requirement: "at least 4 particles per unit length",
+        });
+    }
+    Ok(())
+}
+
+/// The Taylor–Green vortex in the periodic unit square:
+/// u = U sin 2πx cos 2πy, v = −U cos 2πx sin 2πy, decaying as e^{−8π²νt}.
+#[derive(Clone, Copy, Debug)]
+pub struct TaylorGreen {
+    /// Velocity scale U.
+    pub u0: f64,
+    /// Reynolds number U L/ν (L = 1).
+    pub reynolds: f64,
+    /// Reference density.
+    pub rho0: f64,
+    /// Mach number U/c₀ (0.1: the usual "c₀ ≥ 10 U" rule).
+    pub mach: f64,
+}
+
+impl Default for TaylorGreen {
+    fn default() -> Self {
+        TaylorGreen {
+            u0: 1.0,
+            reynolds: 100.0,
+            rho0: 1.0,
+            mach: 0.1,
+        }
+    }
+}
+
+impl TaylorGreen {
+    /// Kinematic viscosity ν = U/Re.
+    pub fn nu(&self) -> f64 {
+        self.u0 / self.reynolds
+    }
+    /// Decay rate b = −8π²ν of the velocity.
+    pub fn decay(&self) -> f64 {
+        -8.0 * PI * PI * self.nu()
+    }
+    /// Equation of state (no background pressure).
+    pub fn eos(&self) -> Eos<f64> {
+        Eos {
+            rho0: self.rho0,
+            c0: self.u0 / self.mach,
+            p_background: 0.0,
+        }
+    }
+    /// The periodic unit square.
+    pub fn domain(&self) -> Domain<f64, 2> {
+        Domain::unit_periodic()
+    }
+    /// Exact velocity at `x`, time `t`.
+    pub fn velocity(&self, x: &Vector2<f64>, t: f64) -> Vector2<f64> {
+        let (s, c) = ((2.0 * PI * x.x).sin(), (2.0 * PI * x.x).cos());
+        let (sy, cy) = ((2.0 * PI * x.y).sin(), (2.0 * PI * x.y).cos());
+        Vector2::new(s * cy, -c * sy) * (self.u0 * (self.decay() * t).exp())
+    }
+    /// Exact pressure at `x`, time `t`.
+    pub fn pressure(&self, x: &Vector2<f64>, t: f64) -> f64 {
+        self.rho0 * self.u0 * self.u0 / 4.0
+            * ((4.0 * PI * x.x).cos() + (4.0 * PI * x.y).cos())
+            * (2.0 * self.decay() * t).exp()
+    }
+    /// Kinetic energy at t relative to t = 0: e^{2bt} = e^{−16π²νt}.
+    pub fn energy_ratio(&self, t: f64) -> f64 {
+        (2.0 * self.decay() * t).exp()
+    }
+    /// `n × n` particles on a regular lattice, with the exact fields at t = 0.
+    pub fn particles(&self, n: usize) -> Result<ModelParticles<f64, 2>, Error> {
+        check_resolution(n)?;
+        let dx = 1.0 / n as f64;
+        let eos = self.eos();
+        let mut p = ModelParticles::<f64, 2>::default();
+        for k in 0..n * n {
+            let x = Vector2::new((k % n) as f64 + 0.5, (k / n) as f64 + 0.5) * dx;
+            let pr = self.pressure(&x, 0.0);
+            let rho = eos.density(pr);
+            p.push(x, self.velocity(&x, 0.0), rho * dx * dx, rho, pr)?;
+        }
+        Ok(p)
+    }
+}
+
+/// Plane Poiseuille flow between walls at y = 0 and y = L, driven by a body force F along x,
+/// started from rest (Morris, Fox & Zhu, J. Comput. Phys. 136 (1997) 214–226: L = 10⁻³ m,
+/// ν = 10⁻⁶ m²/s, ρ = 10³ kg/m³, F = 2·10⁻⁴ m/s²). Periodic along x.
+#[derive(Clone, Copy, Debug)]
+pub struct Poiseuille {
+    /// Channel width L.
+    pub width: f64,
+    /// Kinematic viscosity ν.
+    pub nu: f64,
+    /// Density.
+    pub rho0: f64,
+    /// Driving body force per unit mass F.
+    pub force: f64,
+    /// Mach number of the steady peak velocity.
+    pub mach: f64,
+}
+
+impl Default for Poiseuille {
+    fn default() -> Self {
+        Poiseuille {
+            width: 1e-3,
+            nu: 1e-6,
+            rho0: 1e3,
+            force: 2e-4,
+            mach: 0.1,
+        }
+    }
+}
+
+impl Poiseuille {
+    /// Steady centreline velocity F L²/(8ν).
+    pub fn u_max(&self) -> f64 {
+        self.force * self.width * self.width / (8.0 * self.nu)
+    }
+    /// Equation of state.
+    pub fn eos(&self) -> Eos<f64> {
+        Eos {
+            rho0: self.rho0,
+            c0: self.u_max() / self.mach,
+            p_background: 0.0,
+        }
+    }
+    /// Length of the periodic channel section (half the width).
+    pub fn length(&self) -> f64 {
+        0.5 * self.width
+    }
+    /// Wall layers needed for a support radius of `radius_over_dx` particle spacings.
+    pub fn layers(radius_over_dx: f64) -> usize {
+        radius_over_dx.ceil() as usize + 1
+    }
+    /// Domain: periodic along x, walls included along y.
+    pub fn domain(&self, n: usize, layers: usize) -> Domain<f64, 2> {
+        let dx = self.width / n as f64;
+        let t = layers as f64 * dx;
+        Domain::new([0.0, -t], [self.length(), self.width + t], [true, false])
+            .expect("positive lengths")
+    }
+    /// The analytic series solution u_x(y, t) (40 terms: error below 1e-6 of u_max for t > 0).
+    pub fn velocity(&self, y: f64, t: f64) -> f64 {
+        let (l, nu, f) = (self.width, self.nu, self.force);
+        let mut u = f / (2.0 * nu) * y * (l - y);
+        for k in 0..40 {
+            let m = (2 * k + 1) as f64;
+            u -= 4.0 * f * l * l / (nu * PI.powi(3) * m.powi(3))
+                * (PI * y * m / l).sin()
+                * (-m * m * PI * PI * nu * t / (l * l)).exp();
+        }
+        u
+    }
+    /// `n` particles across the channel, `layers` wall layers on each side.
+    pub fn particles(&self, n: usize, layers: usize) -> Result<ModelParticles<f64, 2>, Error> {
+        check_resolution(n)?;
+        let dx = self.width / n as f64;
+        let nx = (self.length() / dx).round() as usize;
+        let mut p = ModelParticles::<f64, 2>::default();
+        let m = self.rho0 * dx * dx;
+        for iy in 0..n + 2 * layers {
+            let y = (iy as f64 - layers as f64 + 0.5) * dx;
+            let wall = iy < layers || iy >= n + layers;
+            for ix in 0..nx {
+                let x = Vector2::new((ix as f64 + 0.5) * dx, y);
+                p.push_with(
+                    x,
+                    Vector2::zeros(),
+                    m,
+                    self.rho0,
+                    0.0,
+                    Tag {
+                        wall,
+                        wall_velocity: Vector2::zeros(),
+                    },
+                )?;
+            }
+        }
+        Ok(p)
+    }
+}
+
+/// The lid-driven cavity: the unit square, no-slip walls, the lid y = 1 moving at U along x.
+#[derive(Clone, Copy, Debug)]
+pub struct Cavity {
+    /// Lid velocity U.
+    pub lid: f64,
+    /// Reynolds number U/ν.
+    pub reynolds: f64,
+    /// Density.
+    pub rho0: f64,
+    /// Mach number U/c₀.
+    pub mach: f64,
+}
+
+impl Default for Cavity {
+    fn default() -> Self {
+        Cavity {
+            lid: 1.0,
+            reynolds: 100.0,
+            rho0: 1.0,
+            mach: 0.1,
+        }
+    }
+}
+
+/// Ghia, Ghia & Shin (J. Comput. Phys. 48 (1982) 387–411), Re = 100: u on the vertical
+/// centreline x = ½, as (y, u/U).
+pub const GHIA_U_RE100: [(f64, f64); 17] = [
+    (0.0000, 0.00000),
+    (0.0547, -0.03717),
+    (0.0625, -0.04192),
+    (0.0703, -0.04775),
+    (0.1016, -0.06434),
+    (0.1719, -0.10150),
+    (0.2813, -0.15662),
+    (0.4531, -0.21090),
+    (0.5000, -0.20581),
+    (0.6172, -0.13641),
+    (0.7344, 0.00332),
+    (0.8516, 0.23151),
+    (0.9531, 0.68717),
+    (0.9609, 0.73722),
+    (0.9688, 0.78871),
+    (0.9766, 0.84123),
+    (1.0000, 1.00000),
+];
+
+/// Ghia, Ghia & Shin (1982), Re = 100: v on the horizontal centreline y = ½, as (x, v/U).
+pub const GHIA_V_RE100: [(f64, f64); 17] = [
+    (0.0000, 0.00000),
+    (0.0625, 0.09233),
+    (0.0703, 0.10091),
+    (0.0781, 0.10890),
+    (0.0938, 0.12317),
+    (0.1563, 0.16077),
+    (0.2266, 0.17507),
+    (0.2344, 0.17527),
+    (0.5000, 0.05454),
+    (0.8047, -0.24533),
+    (0.8594, -0.22445),
+    (0.9063, -0.16914),
+    (0.9453, -0.10313),
+    (0.9531, -0.08864),
+    (0.9609, -0.07391),
+    (0.9688, -0.05906),
+    (1.0000, 0.00000),
+];
+
+impl Cavity {
+    /// Kinematic viscosity.
+    pub fn nu(&self) -> f64 {
+        self.lid / self.reynolds
+    }
+    /// Equation of state.
+    pub fn eos(&self) -> Eos<f64> {
+        Eos {
+            rho0: self.rho0,
+            c0: self.lid / self.mach,
+            p_background: 0.0,
+        }
+    }
+    /// The box including `layers` wall layers of spacing 1/n.
+    pub fn domain(&self, n: usize, layers: usize) -> Domain<f64, 2> {
+        let t = layers as f64 / n as f64;
+        Domain::new([-t, -t], [1.0 + t, 1.0 + t], [false, false]).expect("positive lengths")
+    }
+    /// `n × n` fluid particles and `layers` wall layers (the top ones moving with the lid).
+    pub fn particles(&self, n: usize, layers: usize) -> Result<ModelParticles<f64, 2>, Error> {
+        check_resolution(n)?;
+        let dx = 1.0 / n as f64;
+        let m = self.rho0 * dx * dx;
+        let mut p = ModelParticles::<f64, 2>::default();
+        let total = n + 2 * layers;
+        let mut cells: Vec<(usize, usize)> = Vec::new();
+        for iy in 0..total {
+            for ix in 0..total {
+                cells.push((ix, iy));
+            }
+        }
+        for (ix, iy) in cells {
+            let x = Vector2::new(
+                (ix as f64 - layers as f64 + 0.5) * dx,
+                (iy as f64 - layers as f64 + 0.5) * dx,
+            );
+            let inside = |i: usize| i >= layers && i < n + layers;
+            let wall = !(inside(ix) && inside(iy));
+            // The lid: wall particles above the cavity (corners included).
+            let lid = wall && iy >= n + layers;
+            let wall_velocity = if lid {
+                Vector2::new(self.lid, 0.0)
+            } else {
+                Vector2::zeros()
+            };
+            p.push_with(
+                x,
+                Vector2::zeros(),
+                m,
+                self.rho0,
+                0.0,
+                Tag {
+                    wall,
+                    wall_velocity,
+                },
+            )?;
+        }
+        Ok(p)
+    }
+}

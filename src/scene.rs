@@ -142,9 +142,14 @@ impl Poiseuille {
             p_background: 0.0,
         }
     }
-    /// Length of the periodic channel section (half the width).
-    pub fn length(&self) -> f64 {
-        0.5 * self.width
+    /// Particle columns of the periodic channel section: half the width, or enough for the
+    /// periodic axis to hold the support (with margin) at wide kernels.
+    pub fn columns(n: usize, layers: usize) -> usize {
+        (n / 2).max(3 * layers)
+    }
+    /// Length of the periodic channel section.
+    pub fn length(&self, n: usize, layers: usize) -> f64 {
+        Self::columns(n, layers) as f64 * self.width / n as f64
     }
     /// Wall layers needed for a support radius of `radius_over_dx` particle spacings.
     pub fn layers(radius_over_dx: f64) -> usize {
@@ -154,8 +159,12 @@ impl Poiseuille {
     pub fn domain(&self, n: usize, layers: usize) -> Domain<f64, 2> {
         let dx = self.width / n as f64;
         let t = layers as f64 * dx;
-        Domain::new([0.0, -t], [self.length(), self.width + t], [true, false])
-            .expect("positive lengths")
+        Domain::new(
+            [0.0, -t],
+            [self.length(n, layers), self.width + t],
+            [true, false],
+        )
+        .expect("positive lengths")
     }
     /// The analytic series solution u_x(y, t) (40 terms: error below 1e-6 of u_max for t > 0).
     pub fn velocity(&self, y: f64, t: f64) -> f64 {
@@ -173,7 +182,7 @@ impl Poiseuille {
     pub fn particles(&self, n: usize, layers: usize) -> Result<ModelParticles<f64, 2>, Error> {
         check_resolution(n)?;
         let dx = self.width / n as f64;
-        let nx = (self.length() / dx).round() as usize;
+        let nx = Self::columns(n, layers);
         let mut p = ModelParticles::<f64, 2>::default();
         let m = self.rho0 * dx * dx;
         for iy in 0..n + 2 * layers {

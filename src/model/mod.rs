@@ -8,7 +8,8 @@
 //! ```
 //!
 //! with the weakly compressible equation of state p = p_b + c₀²(ρ − ρ₀), κ_s = 1/(ρc₀²),
-//! σ the Newtonian deviatoric stress of the de-filtered velocity gradient, and the filtered
+//! σ the Newtonian deviatoric stress of the de-filtered velocity gradient (or the viscous term
+//! in Laplacian form, see [`Viscosity`]), and the filtered
 //! fields from the FIT at every stage. Which terms a scene has is fixed at compile time by
 //! [`Terms`]; a term that is off costs no memory and no pass over the neighbours.
 //!
@@ -33,8 +34,8 @@ pub mod terms;
 
 pub use stepper::{Diagnostics, Model};
 pub use terms::{
-    BodyForce, Diffusion, FickianShifting, Inviscid, Newtonian, NoBodyForce, NoDiffusion,
-    NoShifting, Shifting, Terms, ThermalDiffusion, UniformBody, Viscosity,
+    BodyForce, Diffusion, FickianShifting, Inviscid, LaplacianViscosity, Newtonian, NoBodyForce,
+    NoDiffusion, NoShifting, Shifting, Terms, ThermalDiffusion, UniformBody, Viscosity,
 };
 
 use crate::error::Error;

@@ -272,7 +272,7 @@ where
         w.du.resize(n, z);
         w.wall_p.resize(n, zt);
         w.wall_u.resize(n, z);
-        if V::ON {
+        if V::ON && !V::LAPLACIAN {
             w.grad_u.resize(n, SMatrix::zeros());
             w.sigma.resize(n, SMatrix::zeros());
         }
@@ -386,7 +386,7 @@ where
                 sph.fit_scalar(par, cells, form, &fields, &w.inv_rho, &mut w.inv_rho_f)?;
             }
         }
-        if V::ON {
+        if V::ON && !V::LAPLACIAN {
             sph.velocity_gradient(par, cells, &fields, &mut w.grad_u)?;
             let mu = self.terms.viscosity.mu();
             let third = T::of(2.0 / D as f64);
@@ -395,6 +395,7 @@ where
             }
         }
         let tag = particles.extra();
+        let mu = self.terms.viscosity.mu();
         let b = self.terms.body.acceleration();
         let (alpha, gamma) = (self.terms.diffusion.alpha(), self.terms.diffusion.gamma());
         let half = T::of(0.5);
@@ -424,20 +425,26 @@ where
                         continue;
                     }
                     let (ui, ai, bi) = (u[i], p[i] / rho[i], rho_f[i]);
-                    let si = if V::ON {
+                    let si = if V::ON && !V::LAPLACIAN {
                         sigma[i] / rho[i]
                     } else {
                         SMatrix::zeros()
                     };
+                    let uf_i = u_f[i];
                     let (mut sd, mut lp, mut lr) = (T::zero(), T::zero(), T::zero());
                     let (mut sg, mut ss) = (SVector::<T, D>::zeros(), SVector::<T, D>::zeros());
+                    let mut lu = SVector::<T, D>::zeros();
                     cells.for_each(x, i, |j, rij, r| {
                         if r > T::zero() {
                             let gv = sph.grad_factor(r) * vol[j];
                             sd += (ui - u_f[j]).dot(&rij) * (gv * rho_f[j]);
                             sg += rij * ((ai * rho_f[j] + p[j] / rho[j] * bi) * gv);
-                            if V::ON {
+                            if V::ON && !V::LAPLACIAN {
                                 ss += (si * rho_f[j] + sigma[j] * (bi / rho[j])) * rij * gv;
+                            }
+                            if V::ON && V::LAPLACIAN {
+                                // constant μ: ⟨μ⟩ = μ, so the pair term is 2μ[(u_i−u_j) + (ũ_i−ũ_j)]/2
+                                lu += ((ui - u[j]) + (uf_i - u_f[j])) * gv;
                             }
                             if H::ON {
                                 lp += ((kap_f[i] + kap_f[j]) * (p[i] - p[j])
@@ -456,6 +463,9 @@ where
                         pr += gamma * alpha * half * lp - alpha * half * lr;
                     }
                     dp[k] = rho[i] * c2 * pr;
+                    if V::ON && V::LAPLACIAN {
+                        ss = lu * mu;
+                    }
                     let mut a = (ss - sg) / rho[i];
                     if B::ON {
                         a += b;

@@ -8,11 +8,21 @@
 use crate::real::Real;
 use nalgebra::SVector;
 
-/// Deviatoric (Newtonian) viscous stress σ = μ(∇u + ∇uᵀ − (2/ν)(∇·u)I), from the de-filtered
-/// velocity gradient, entering the momentum equation through D(σ|φ).
+/// The viscous term of the momentum equation, in one of two forms:
+///
+/// * [`Newtonian`]: the deviatoric stress σ = μ(∇u + ∇uᵀ − (2/ν)(∇·u)I) of the de-filtered
+///   velocity gradient, entering through D(σ|φ), as (4.8) writes it. Two first derivatives in
+///   sequence cannot see the particle-scale (checkerboard) velocity mode, so this form does not
+///   damp particle noise.
+/// * [`LaplacianViscosity`]: μΔu by the Brookshaw/Morris-type sum of L(κ,p|φ) (3.27) applied to
+///   each velocity component, ½Σ_j V_j[(⟨μ⟩_i+⟨μ⟩_j)(u_i−u_j) + (μ_i+μ_j)(ũ_i−ũ_j)] r_ij·∇φ_ij/r²,
+///   the form of Morris, Fox & Zhu (J. Comput. Phys. 136 (1997)); it damps particle noise and
+///   conserves momentum. It drops the (weakly compressible) μ(1 − 2/ν)∇(∇·u) part of ∇·σ.
 pub trait Viscosity<T: Real>: Copy + Send + Sync {
     /// Whether the term is present.
     const ON: bool;
+    /// Whether it is the Laplacian form (else the stress-divergence form).
+    const LAPLACIAN: bool = false;
     /// Dynamic viscosity μ.
     fn mu(&self) -> T;
 }
@@ -37,6 +47,21 @@ pub struct Newtonian<T> {
 
 impl<T: Real> Viscosity<T> for Newtonian<T> {
     const ON: bool = true;
+    fn mu(&self) -> T {
+        self.mu
+    }
+}
+
+/// μΔu in the Laplacian (Morris) form, with dynamic viscosity `mu`; see [`Viscosity`].
+#[derive(Clone, Copy, Debug)]
+pub struct LaplacianViscosity<T> {
+    /// Dynamic viscosity μ.
+    pub mu: T,
+}
+
+impl<T: Real> Viscosity<T> for LaplacianViscosity<T> {
+    const ON: bool = true;
+    const LAPLACIAN: bool = true;
     fn mu(&self) -> T {
         self.mu
     }

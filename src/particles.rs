@@ -218,6 +218,25 @@ impl<T: Real, const D: usize, S: Store, X: Copy + Default + Send + Sync> Default
     }
 }
 
+impl<T: Real, const D: usize, S: Store, X: Copy + Default + Send + Sync> Clone
+    for Particles<T, D, S, X>
+{
+    fn clone(&self) -> Self {
+        Particles {
+            x: self.x.clone(),
+            u: self.u.clone(),
+            m: self.m.clone(),
+            vol: self.vol.clone(),
+            rho: self.rho.clone(),
+            p: self.p.clone(),
+            rho_f: self.rho_f.clone(),
+            p_f: self.p_f.clone(),
+            u_f: self.u_f.clone(),
+            extra: self.extra.clone(),
+        }
+    }
+}
+
 fn finite_vec<T: Real, const D: usize>(v: &SVector<T, D>) -> bool {
     v.iter().all(|x| x.is_finite())
 }

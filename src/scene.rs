@@ -7,7 +7,6 @@
 use crate::error::Error;
 use crate::model::{Eos, ModelParticles, Tag};
 use crate::particles::Domain;
-use alloc::vec::Vec;
 use core::f64::consts::PI;
 use nalgebra::Vector2;
 
@@ -84,6 +83,28 @@ impl TaylorGreen {
     pub fn energy_ratio(&self, t: f64) -> f64 {
         (2.0 * self.decay() * t).exp()
     }
+    /// Velocity errors of the fluid particles against the exact solution at time `t`.
+    pub fn errors(&self, t: f64, particles: &ModelParticles<f64, 2>) -> TaylorGreenErrors {
+        let (mut l2, mut norm, mut linf, mut umax, mut l1, mut l1n) =
+            (0.0, 0.0, 0.0f64, 0.0f64, 0.0, 0.0);
+        for (x, u) in fluid(particles) {
+            let ex = self.velocity(x, t);
+            let e = (u - ex).norm();
+            l2 += e * e;
+            norm += ex.norm_squared();
+            linf = linf.max(e);
+            umax = umax.max(u.norm());
+            l1 += (u.norm() - ex.norm()).abs();
+            l1n += ex.norm();
+        }
+        let amp = self.u0 * (self.decay() * t).exp();
+        TaylorGreenErrors {
+            l2: (l2 / norm.max(f64::MIN_POSITIVE)).sqrt(),
+            linf: linf / amp,
+            decay_amplitude: (umax - amp).abs() / amp,
+            l1_speed: l1 / l1n.max(f64::MIN_POSITIVE),
+        }
+    }
     /// `n × n` particles on a regular lattice, with the exact fields at t = 0.
     pub fn particles(&self, n: usize) -> Result<ModelParticles<f64, 2>, Error> {
         check_resolution(n)?;
@@ -98,6 +119,42 @@ impl TaylorGreen {
         }
         Ok(p)
     }
+}
+
+/// The fluid particles' (position, velocity).
+fn fluid(p: &ModelParticles<f64, 2>) -> impl Iterator<Item = (&Vector2<f64>, &Vector2<f64>)> + '_ {
+    p.x()
+        .iter()
+        .zip(p.u())
+        .zip(p.extra())
+        .filter(|(_, t)| !t.wall)
+        .map(|(xu, _)| xu)
+}
+
+/// Taylor–Green velocity errors, the metrics SPH codes report for this case.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TaylorGreenErrors {
+    /// ‖u − u_exact‖₂ / ‖u_exact‖₂ over the particles.
+    pub l2: f64,
+    /// max |u − u_exact| / (U e^{bt}).
+    pub linf: f64,
+    /// Decay-amplitude error |max|u| − U e^{bt}| / (U e^{bt}).
+    pub decay_amplitude: f64,
+    /// L1 speed error mean(| |u| − |u_exact| |) / mean(|u_exact|).
+    pub l1_speed: f64,
+}
+
+/// Poiseuille profile errors.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ProfileErrors {
+    /// RMS of u_x − u_exact over the fluid particles, relative to the steady peak u_max.
+    pub l2: f64,
+    /// max |u_x − u_exact| / u_max.
+    pub linf: f64,
+    /// Mean u_x of the particles within one spacing of the centreline.
+    pub centre: f64,
+    /// Exact centreline velocity.
+    pub centre_exact: f64,
 }
 
 /// Plane Poiseuille flow between walls at y = 0 and y = L, driven by a body force F along x,
@@ -156,7 +213,8 @@ impl Poiseuille {
         radius_over_dx.ceil() as usize + 1
     }
     /// Domain: periodic along x, walls included along y.
-    pub fn domain(&self, n: usize, layers: usize) -> Domain<f64, 2> {
+    pub fn domain(&self, n: usize, layers: usize) -> Result<Domain<f64, 2>, Error> {
+        check_resolution(n)?;
         let dx = self.width / n as f64;
         let t = layers as f64 * dx;
         Domain::new(
@@ -164,7 +222,6 @@ impl Poiseuille {
             [self.length(n, layers), self.width + t],
             [true, false],
         )
-        .expect("positive lengths")
     }
     /// The analytic series solution u_x(y, t) (40 terms: error below 1e-6 of u_max for t > 0).
     pub fn velocity(&self, y: f64, t: f64) -> f64 {
@@ -177,6 +234,29 @@ impl Poiseuille {
                 * (-m * m * PI * PI * nu * t / (l * l)).exp();
         }
         u
+    }
+    /// Profile errors of the fluid particles at time `t`, `n` particles across the channel.
+    pub fn errors(&self, n: usize, t: f64, particles: &ModelParticles<f64, 2>) -> ProfileErrors {
+        let (mut l2, mut linf, mut count) = (0.0, 0.0f64, 0usize);
+        let (mut centre, mut cn) = (0.0, 0usize);
+        let dy = self.width / n.max(1) as f64;
+        for (x, u) in fluid(particles) {
+            let e = u.x - self.velocity(x.y, t);
+            l2 += e * e;
+            linf = linf.max(e.abs());
+            count += 1;
+            if (x.y - 0.5 * self.width).abs() < dy {
+                centre += u.x;
+                cn += 1;
+            }
+        }
+        let umax = self.u_max();
+        ProfileErrors {
+            l2: (l2 / count.max(1) as f64).sqrt() / umax,
+            linf: linf / umax,
+            centre: centre / cn.max(1) as f64,
+            centre_exact: self.velocity(0.5 * self.width, t),
+        }
     }
     /// `n` particles across the channel, `layers` wall layers on each side.
     pub fn particles(&self, n: usize, layers: usize) -> Result<ModelParticles<f64, 2>, Error> {
@@ -288,9 +368,10 @@ impl Cavity {
         }
     }
     /// The box including `layers` wall layers of spacing 1/n.
-    pub fn domain(&self, n: usize, layers: usize) -> Domain<f64, 2> {
+    pub fn domain(&self, n: usize, layers: usize) -> Result<Domain<f64, 2>, Error> {
+        check_resolution(n)?;
         let t = layers as f64 / n as f64;
-        Domain::new([-t, -t], [1.0 + t, 1.0 + t], [false, false]).expect("positive lengths")
+        Domain::new([-t, -t], [1.0 + t, 1.0 + t], [false, false])
     }
     /// `n × n` fluid particles and `layers` wall layers (the top ones moving with the lid).
     pub fn particles(&self, n: usize, layers: usize) -> Result<ModelParticles<f64, 2>, Error> {
@@ -299,13 +380,7 @@ impl Cavity {
         let m = self.rho0 * dx * dx;
         let mut p = ModelParticles::<f64, 2>::default();
         let total = n + 2 * layers;
-        let mut cells: Vec<(usize, usize)> = Vec::new();
-        for iy in 0..total {
-            for ix in 0..total {
-                cells.push((ix, iy));
-            }
-        }
-        for (ix, iy) in cells {
+        for (ix, iy) in (0..total * total).map(|k| (k % total, k / total)) {
             let x = Vector2::new(
                 (ix as f64 - layers as f64 + 0.5) * dx,
                 (iy as f64 - layers as f64 + 0.5) * dx,

@@ -9,7 +9,7 @@ use core::ops::{Deref, DerefMut};
 
 /// A resizable column of `E`.
 pub trait Column<E: Copy + Send + Sync>:
-    Deref<Target = [E]> + DerefMut + Default + Send + Sync
+    Deref<Target = [E]> + DerefMut + Default + Clone + Send + Sync
 {
     /// Largest length the column can hold (`usize::MAX` when growable).
     fn max_len(&self) -> usize;

@@ -1,4 +1,4 @@
-//! The explicit midpoint stepper for the SPH-i model.
+//! The position-Verlet stepper for the SPH-i model.
 
 use super::terms::{BodyForce, Diffusion, Shifting, Terms, Viscosity};
 use super::{Eos, ModelParticles, Params};
@@ -230,8 +230,11 @@ where
     }
 
     /// Advances the particles by `dt`. The particle set is reordered by cell at the start of
-    /// the step (see [`CellList::rebuild`]). An unstable step is reported with its step number,
-    /// time, particle and quantity.
+    /// the step (see [`CellList::rebuild`]). An unstable step (a non-finite value, a density
+    /// outside [`Params::density_band`], a particle leaving a non-periodic domain) is reported
+    /// with its step number, time, particle and quantity, and leaves positions, velocities,
+    /// densities and pressures as they were at the start of the step (in cell order; the
+    /// filtered columns are scratch).
     pub fn step(&mut self, particles: &mut ModelParticles<T, D>, dt: T) -> Result<(), Error> {
         if !(dt.is_finite() && dt > T::zero()) {
             return Err(bad("dt", dt, "finite and positive"));
@@ -246,6 +249,21 @@ where
             self.work.rho0.copy_from_slice(c.rho);
             self.work.p0.copy_from_slice(c.p);
         }
+        if let Err(e) = self.stages(particles, dt) {
+            // Leave the caller the state the step started from (in cell order).
+            let c = particles.columns_mut();
+            c.x.copy_from_slice(&self.work.x0);
+            c.u.copy_from_slice(&self.work.u0);
+            c.rho.copy_from_slice(&self.work.rho0);
+            c.p.copy_from_slice(&self.work.p0);
+            return Err(e);
+        }
+        self.time += dt;
+        self.steps += 1;
+        Ok(())
+    }
+
+    fn stages(&mut self, particles: &mut ModelParticles<T, D>, dt: T) -> Result<(), Error> {
         self.rates(particles)?;
         self.advance(particles, dt * T::of(0.5), false);
         self.rates(particles)?;
@@ -253,10 +271,7 @@ where
         if S::ON {
             self.shift(particles);
         }
-        self.check(particles)?;
-        self.time += dt;
-        self.steps += 1;
-        Ok(())
+        self.check(particles)
     }
 
     fn resize(&mut self, n: usize) {
@@ -560,6 +575,9 @@ where
             let x = particles.x()[i];
             if let Some(v) = x.iter().find(|v| !v.is_finite()) {
                 return Err(unstable(i, Quantity::Position, *v));
+            }
+            if let Err(Error::OutsideDomain { coordinate, .. }) = self.domain.check(i, &x) {
+                return Err(unstable(i, Quantity::Position, T::of(coordinate)));
             }
             if let Some(v) = particles.u()[i].iter().find(|v| !v.is_finite()) {
                 return Err(unstable(i, Quantity::Velocity, *v));

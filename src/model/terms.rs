@@ -172,7 +172,9 @@ impl<T: Real> Shifting<T> for NoShifting {
 /// Fickian shifting δr = −A h² ∇C, with |δr| capped at 0.1 h per step.
 #[derive(Clone, Copy, Debug)]
 pub struct FickianShifting<T> {
-    /// The dimensionless coefficient A (about 0.01–0.1).
+    /// The dimensionless coefficient A. δ⁺-SPH's δr = −C·Ma·(2h)²∇C is A = 4·C·Ma (0.1 at
+    /// C = 0.25, Ma = 0.1); the `sph2d` driver defaults to 0.3 (see
+    /// `docs/validation.md` for what it does to the Taylor–Green errors).
     pub coefficient: T,
 }
 

@@ -1,0 +1,421 @@
+//! Short runs of the SPH-i model against analytic solutions, conservation laws, rejected
+//! configurations and the instability report.
+//!
+//! The error bounds are the values measured at these resolutions (`cargo test --release --test
+//! model -- --nocapture` prints them) with a margin of about 1.5×; they guard against
+//! regressions, while the analytic reference (not the code) supplies every expected value.
+
+use nalgebra::Vector2;
+use sphi::model::{
+    Eos, FickianShifting, Inviscid, LaplacianViscosity, Model, ModelParticles, Newtonian,
+    NoBodyForce, NoDiffusion, NoShifting, Params, Shifting, Terms, ThermalDiffusion, UniformBody,
+    Viscosity,
+};
+use sphi::scene::{Cavity, Poiseuille, TaylorGreen};
+use sphi::{Error, Filter, Par, Quantity, WendlandC6};
+
+type M<const N: usize, V, H, B, S> = Model<WendlandC6, 2, N, f64, V, H, B, S>;
+
+/// Steps `model` to `t_end` with its own stable time step.
+fn advance<const N: usize, V, H, B, S>(
+    model: &mut M<N, V, H, B, S>,
+    p: &mut ModelParticles<f64, 2>,
+    t_end: f64,
+) -> Result<(), Error>
+where
+    V: Viscosity<f64>,
+    H: sphi::model::Diffusion<f64>,
+    B: sphi::model::BodyForce<f64, 2>,
+    S: Shifting<f64>,
+{
+    while model.time() < t_end * (1.0 - 1e-12) {
+        let dt = model.dt(p).min(t_end - model.time());
+        model.step(p, dt)?;
+    }
+    Ok(())
+}
+
+fn params(textbook: bool) -> Params<f64> {
+    Params {
+        textbook,
+        ..Params::default()
+    }
+}
+
+/// The Taylor–Green vortex at `n` per unit length, h/Δx = `hdx`, Laplacian viscosity and
+/// shifting 0.3 (the driver's defaults), to `t_end`.
+fn taylor_green<const N: usize>(
+    n: usize,
+    hdx: f64,
+    textbook: bool,
+    t_end: f64,
+) -> (sphi::scene::TaylorGreenErrors, f64) {
+    let tg = TaylorGreen::default();
+    let mut p = tg.particles(n).unwrap();
+    let terms = Terms {
+        viscosity: LaplacianViscosity {
+            mu: tg.nu() * tg.rho0,
+        },
+        diffusion: NoDiffusion,
+        body: NoBodyForce,
+        shifting: FickianShifting { coefficient: 0.3 },
+    };
+    let h = hdx / n as f64;
+    let mut model =
+        M::<N, _, _, _, _>::new(h, tg.eos(), terms, params(textbook), tg.domain(), Par::Seq)
+            .unwrap();
+    let ke0 = model.diagnostics(&p).kinetic_energy;
+    advance(&mut model, &mut p, t_end).unwrap();
+    let ke = model.diagnostics(&p).kinetic_energy / ke0;
+    (tg.errors(t_end, &p), ke / tg.energy_ratio(t_end))
+}
+
+#[test]
+fn taylor_green_textbook_baseline_decays_at_the_viscous_rate() {
+    // Textbook WCSPH, Wendland C6 at h/Δx = 3, 24² particles, t = 0.5 (KE falls to 0.45).
+    let (e, ke) = taylor_green::<0>(24, 3.0, true, 0.5);
+    eprintln!("textbook: {e:?}, KE/exact {ke}");
+    // Measured: KE/exact 1.032 (the energy decays 3 % slower than exp(−16π²νt)), L2 0.047,
+    // decay-amplitude error 0.025.
+    assert!((ke - 1.0).abs() < 0.05, "KE/exact = {ke}");
+    assert!(e.l2 < 0.07, "{e:?}");
+    assert!(e.decay_amplitude < 0.04, "{e:?}");
+}
+
+#[test]
+fn taylor_green_sph_i_order_one_short_run() {
+    // Measured: KE/exact 0.736, L2 0.37. SPH-i at order 1 dissipates far more than the
+    // textbook baseline on this case (docs/validation.md); the bounds guard that finding.
+    let (e, ke) = taylor_green::<1>(24, 3.0, false, 0.5);
+    eprintln!("SPH-i n=1: {e:?}, KE/exact {ke}");
+    assert!((ke - 1.0).abs() < 0.4, "KE/exact = {ke}");
+    assert!(e.l2 < 0.55, "{e:?}");
+}
+
+#[test]
+fn taylor_green_sph_i_order_zero_short_run() {
+    // Measured: KE/exact 0.725, L2 0.19 (order 0 filters twice: FIT then DIT).
+    let (e, ke) = taylor_green::<0>(24, 1.5, false, 0.5);
+    eprintln!("SPH-i n=0: {e:?}, KE/exact {ke}");
+    assert!((ke - 1.0).abs() < 0.4, "KE/exact = {ke}");
+    assert!(e.l2 < 0.3, "{e:?}");
+}
+
+/// Mass exactly and momentum to round-off, for every viscous form and with thermal diffusion.
+fn conserves<const N: usize, V: Viscosity<f64>, H: sphi::model::Diffusion<f64>>(
+    viscosity: V,
+    diffusion: H,
+    textbook: bool,
+) {
+    let tg = TaylorGreen::default();
+    let n = 20;
+    let mut p = tg.particles(n).unwrap();
+    let terms = Terms {
+        viscosity,
+        diffusion,
+        body: NoBodyForce,
+        shifting: FickianShifting { coefficient: 0.3 },
+    };
+    let mut model = M::<N, _, _, _, _>::new(
+        3.0 / n as f64,
+        tg.eos(),
+        terms,
+        params(textbook),
+        tg.domain(),
+        Par::Seq,
+    )
+    .unwrap();
+    let d0 = model.diagnostics(&p);
+    let m0 = sorted_bits(p.m());
+    let scale: f64 = p.m().iter().zip(p.u()).map(|(m, u)| m * u.norm()).sum();
+    for _ in 0..40 {
+        let dt = model.dt(&p);
+        model.step(&mut p, dt).unwrap();
+    }
+    let d = model.diagnostics(&p);
+    // Mass exactly: the same multiset of particle masses (the sum's rounding depends on order).
+    assert_eq!(sorted_bits(p.m()), m0, "masses changed");
+    let drift = (d.momentum - d0.momentum).norm() / scale;
+    eprintln!("momentum drift {drift:e} (N = {N}, textbook {textbook})");
+    // Measured 2e-17 – 1.3e-16: round-off (40 steps of sums over ~100 neighbours).
+    assert!(drift < 1e-14, "momentum drift {drift:e}");
+}
+
+fn sorted_bits(v: &[f64]) -> Vec<u64> {
+    let mut b: Vec<u64> = v.iter().map(|x| x.to_bits()).collect();
+    b.sort_unstable();
+    b
+}
+
+#[test]
+fn mass_and_momentum_are_conserved_in_periodic_taylor_green() {
+    let mu = TaylorGreen::default().nu();
+    conserves::<1, _, _>(LaplacianViscosity { mu }, NoDiffusion, false);
+    conserves::<2, _, _>(Newtonian { mu }, NoDiffusion, false);
+    conserves::<0, _, _>(LaplacianViscosity { mu }, NoDiffusion, true);
+    conserves::<1, _, _>(
+        Inviscid,
+        ThermalDiffusion {
+            alpha: 1e-3,
+            gamma: 1.0,
+        },
+        false,
+    );
+}
+
+/// Poiseuille flow from rest at `n` across the channel: profile errors at `t`.
+fn poiseuille<const N: usize>(n: usize, hdx: f64, textbook: bool, t: f64) -> f64 {
+    let pf = Poiseuille::default();
+    let layers = Poiseuille::layers(hdx * WendlandC6::SUPPORT);
+    let mut p = pf.particles(n, layers).unwrap();
+    let terms = Terms {
+        viscosity: LaplacianViscosity {
+            mu: pf.nu * pf.rho0,
+        },
+        diffusion: NoDiffusion,
+        body: UniformBody {
+            b: Vector2::new(pf.force, 0.0),
+        },
+        shifting: NoShifting,
+    };
+    let dx = pf.width / n as f64;
+    let mut model = M::<N, _, _, _, _>::new(
+        hdx * dx,
+        pf.eos(),
+        terms,
+        params(textbook),
+        pf.domain(n, layers).unwrap(),
+        Par::Seq,
+    )
+    .unwrap();
+    advance(&mut model, &mut p, t).unwrap();
+    let e = pf.errors(n, t, &p);
+    eprintln!("Poiseuille N={N} textbook {textbook} t={t}: {e:?}");
+    e.l2
+}
+
+#[test]
+fn poiseuille_transient_and_steady_profiles_match_the_series_solution() {
+    // Transient (t = 0.1: centre at 0.6 u_max) and nearly steady (t = 0.5). RMS error over
+    // u_max, measured: textbook 0.014, 0.021; SPH-i n = 1 0.0076, 0.026.
+    for t in [0.1, 0.5] {
+        assert!(poiseuille::<0>(12, 3.0, true, t) < 0.03);
+        assert!(poiseuille::<1>(12, 3.0, false, t) < 0.04);
+    }
+}
+
+#[test]
+fn cavity_reaches_a_bounded_steady_state() {
+    // Re = 10: the viscous spin-up time L²/ν is 10, so a steady state comes within t ≈ 10 at a
+    // resolution a test can afford (the driver runs Re = 100 at 40²; see docs/validation.md).
+    let cav = Cavity {
+        reynolds: 10.0,
+        ..Cavity::default()
+    };
+    let (n, hdx) = (20, 1.5);
+    let layers = Poiseuille::layers(hdx * WendlandC6::SUPPORT);
+    let mut p = cav.particles(n, layers).unwrap();
+    let terms = Terms {
+        viscosity: LaplacianViscosity {
+            mu: cav.nu() * cav.rho0,
+        },
+        diffusion: NoDiffusion,
+        body: NoBodyForce,
+        shifting: FickianShifting { coefficient: 0.3 },
+    };
+    let mut model = M::<0, _, _, _, _>::new(
+        hdx / n as f64,
+        cav.eos(),
+        terms,
+        params(true),
+        cav.domain(n, layers).unwrap(),
+        Par::Seq,
+    )
+    .unwrap();
+    // Steady: the mean kinetic energy over a window of 2 time units changes by less than 1 %
+    // from one window to the next. (With 20² particles a single particle next to the lid
+    // carries a few per cent of the energy, so the instantaneous energy never settles to 1e-3.)
+    let window = |model: &mut M<0, _, _, _, _>, p: &mut ModelParticles<f64, 2>| {
+        let t0 = model.time();
+        let mut sum = 0.0;
+        for k in 1..=20 {
+            advance(model, p, t0 + 0.1 * k as f64).unwrap();
+            sum += model.diagnostics(p).kinetic_energy;
+        }
+        sum / 20.0
+    };
+    let mut last = window(&mut model, &mut p);
+    let mut steady = false;
+    while model.time() < 30.0 {
+        let mean = window(&mut model, &mut p);
+        eprintln!("cavity t = {:.1}: mean KE {mean:.5e}", model.time());
+        if ((mean - last) / mean).abs() < 1e-2 {
+            steady = true;
+            break;
+        }
+        last = mean;
+    }
+    let d = model.diagnostics(&p);
+    eprintln!("cavity: steady {steady} at t = {}, {d:?}", model.time());
+    assert!(steady, "no steady state by t = 30");
+    assert!(d.max_speed.is_finite() && d.max_speed <= cav.lid, "{d:?}");
+    // The primary vortex: u < 0 on the lower vertical centreline, v > 0 left and v < 0 right
+    // on the horizontal one (the fluid turns with the lid).
+    let (mut u_low, mut v_left, mut v_right) = (0.0, 0.0, 0.0);
+    for ((x, u), t) in p.x().iter().zip(p.u()).zip(p.extra()) {
+        if t.wall {
+            continue;
+        }
+        if (x.x - 0.5).abs() < 0.1 && x.y < 0.4 {
+            u_low += u.x;
+        }
+        if (x.y - 0.7).abs() < 0.1 {
+            if x.x < 0.3 {
+                v_left += u.y;
+            } else if x.x > 0.7 {
+                v_right += u.y;
+            }
+        }
+    }
+    assert!(
+        u_low < 0.0 && v_left > 0.0 && v_right < 0.0,
+        "{u_low} {v_left} {v_right}"
+    );
+}
+
+#[test]
+fn configurations_that_cannot_run_are_refused() {
+    let tg = TaylorGreen::default();
+    let eos = tg.eos();
+    let terms = Terms {
+        viscosity: Newtonian { mu: 0.01 },
+        diffusion: NoDiffusion,
+        body: NoBodyForce,
+        shifting: NoShifting,
+    };
+    let new = |h: f64, params: Params<f64>| {
+        M::<1, _, _, _, _>::new(h, eos, terms, params, tg.domain(), Par::Seq).map(|_| ())
+    };
+    let name = |r: Result<(), Error>| match r {
+        Err(Error::InvalidParameter { name, .. }) => name,
+        Err(Error::InvalidSmoothingLength { .. }) => "h",
+        other => panic!("expected a refusal, got {other:?}"),
+    };
+    for cfl in [0.0, -0.1, 1.5, f64::NAN] {
+        let p = Params {
+            cfl,
+            ..Params::default()
+        };
+        assert_eq!(name(new(0.1, p)), "cfl");
+    }
+    assert_eq!(name(new(0.0, Params::default())), "h");
+    assert_eq!(name(new(f64::INFINITY, Params::default())), "h");
+    assert_eq!(
+        name(new(0.1, params(true))),
+        "order",
+        "textbook needs order 0"
+    );
+    let band = Params {
+        density_band: (1.2, 2.0),
+        ..Params::default()
+    };
+    assert_eq!(name(new(0.1, band)), "density_band");
+    let bad_mu = Terms {
+        viscosity: Newtonian { mu: -1.0 },
+        ..terms
+    };
+    let r = M::<1, _, _, _, _>::new(0.1, eos, bad_mu, Params::default(), tg.domain(), Par::Seq);
+    assert!(matches!(r, Err(Error::InvalidParameter { name: "mu", .. })));
+    let bad_body = Terms {
+        viscosity: Newtonian { mu: 0.01 },
+        diffusion: NoDiffusion,
+        body: UniformBody {
+            b: Vector2::new(f64::NAN, 0.0),
+        },
+        shifting: NoShifting,
+    };
+    let r = M::<1, _, _, _, _>::new(0.1, eos, bad_body, Params::default(), tg.domain(), Par::Seq);
+    assert!(matches!(
+        r,
+        Err(Error::InvalidParameter { name: "body", .. })
+    ));
+    assert!(Eos::new(1.0, 0.0, 0.0).is_err());
+    assert!(Eos::new(f64::NAN, 10.0, 0.0).is_err());
+    assert!(matches!(
+        tg.particles(0),
+        Err(Error::InvalidParameter {
+            name: "resolution",
+            ..
+        })
+    ));
+    assert!(Poiseuille::default().domain(0, 3).is_err());
+    assert!(Cavity::default().domain(2, 3).is_err());
+}
+
+/// Sorted (x, u, ρ, p) records: the state independent of the particle order.
+fn state(p: &ModelParticles<f64, 2>) -> Vec<[u64; 6]> {
+    let mut s: Vec<[u64; 6]> = (0..p.len())
+        .map(|i| {
+            let (x, u) = (p.x()[i], p.u()[i]);
+            [x.x, x.y, u.x, u.y, p.rho()[i], p.p()[i]].map(f64::to_bits)
+        })
+        .collect();
+    s.sort_unstable();
+    s
+}
+
+#[test]
+fn an_unstable_step_names_step_time_and_particle_and_keeps_the_state() {
+    let tg = TaylorGreen::default();
+    let n = 16;
+    let mut p = tg.particles(n).unwrap();
+    let terms = Terms {
+        viscosity: LaplacianViscosity { mu: tg.nu() },
+        diffusion: NoDiffusion,
+        body: NoBodyForce,
+        shifting: NoShifting,
+    };
+    let mut model = M::<1, _, _, _, _>::new(
+        3.0 / n as f64,
+        tg.eos(),
+        terms,
+        Params::default(),
+        tg.domain(),
+        Par::Seq,
+    )
+    .unwrap();
+    for _ in 0..3 {
+        let dt = model.dt(&p);
+        model.step(&mut p, dt).unwrap();
+    }
+    let (t, before) = (model.time(), state(&p));
+    // Fifty times the stable step: the density leaves its band in the first stage.
+    let dt = 50.0 * model.dt(&p);
+    let err = model.step(&mut p, dt).unwrap_err();
+    match err {
+        Error::Unstable {
+            step,
+            time,
+            index,
+            quantity,
+            ..
+        } => {
+            assert_eq!(step, 3);
+            assert_eq!(time, t);
+            assert!(index < p.len());
+            assert!(matches!(
+                quantity,
+                Quantity::Density | Quantity::Position | Quantity::Velocity | Quantity::Pressure
+            ));
+        }
+        e => panic!("expected Unstable, got {e:?}"),
+    }
+    let msg = err.to_string();
+    assert!(msg.contains("step 3") && msg.contains("particle"), "{msg}");
+    assert_eq!(state(&p), before, "a failed step changed the particles");
+    assert_eq!(model.steps(), 3);
+    assert!(matches!(
+        model.step(&mut p, f64::NAN),
+        Err(Error::InvalidParameter { name: "dt", .. })
+    ));
+}

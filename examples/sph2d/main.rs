@@ -53,7 +53,7 @@ impl Scene {
 
 /// The 2D SPH-i driver: Taylor–Green vortex, Poiseuille flow, lid-driven cavity.
 #[derive(Parser, Debug)]
-#[command(name = "sph2d")]
+#[command(name = "sph2d", allow_negative_numbers = true)]
 struct Cli {
     /// Scene to run.
     #[arg(value_enum)]
@@ -98,18 +98,37 @@ struct Cli {
     serial: bool,
 }
 
-const FILTERS: &str =
-    "gaussian, wendland-c2, wendland-c4, wendland-c6, cubic-spline, quintic-spline, rational-9";
+/// The filters the driver compiles, with the orders it monomorphises for each (every
+/// admissible order, except the Gaussian's, which stops at 3 to bound the build time).
+macro_rules! filters {
+    ($($name:literal => $f:ty: [$($n:literal)*];)*) => {
+        const FILTER_NAMES: &[&str] = &[$($name),*];
 
-fn max_order(filter: &str) -> Option<usize> {
-    Some(match filter {
-        "gaussian" => 3,
-        "wendland-c2" | "cubic-spline" => 1,
-        "wendland-c4" | "quintic-spline" => 2,
-        "wendland-c6" => 3,
-        "rational-9" => 4,
-        _ => return None,
-    })
+        /// The highest order the driver runs for `filter`.
+        fn max_order(filter: &str) -> Option<usize> {
+            match filter {
+                $($name => [$($n),*].last().copied(),)*
+                _ => None,
+            }
+        }
+
+        fn dispatch(cfg: &Config) -> Result<String, String> {
+            match (cfg.filter.as_str(), cfg.order) {
+                $($(($name, $n) => run::<$f, $n>(cfg),)*)*
+                (f, n) => Err(format!("order {n} is not admissible for {f}")),
+            }
+        }
+    };
+}
+
+filters! {
+    "gaussian" => sphi::Gaussian<4>: [0 1 2 3];
+    "wendland-c2" => sphi::WendlandC2: [0 1];
+    "wendland-c4" => sphi::WendlandC4: [0 1 2];
+    "wendland-c6" => sphi::WendlandC6: [0 1 2 3];
+    "cubic-spline" => sphi::CubicSpline: [0 1];
+    "quintic-spline" => sphi::QuinticSpline: [0 1 2];
+    "rational-9" => sphi::Rational<9>: [0 1 2 3 4];
 }
 
 /// Default h/Δx per order, from `docs/accuracy.md` ("where deconvolution pays", 2D): order 0
@@ -145,8 +164,12 @@ struct Config {
 fn config(cli: Cli) -> Result<Config, String> {
     let scene = cli.scene;
     let filter = cli.filter.unwrap_or_else(|| "wendland-c6".into());
-    let max =
-        max_order(&filter).ok_or_else(|| format!("unknown filter '{filter}': choose {FILTERS}"))?;
+    let max = max_order(&filter).ok_or_else(|| {
+        format!(
+            "unknown filter '{filter}': choose {}",
+            FILTER_NAMES.join(", ")
+        )
+    })?;
     let order = match (cli.order, cli.baseline) {
         (Some(n), true) if n != 0 => {
             return Err(format!(
@@ -421,9 +444,15 @@ fn run_with<F: Filter, const N: usize, V: WithMu, S: Shifting<f64>>(
             };
             let mut e0 = None;
             let mut diag = |t: f64, p: &ModelParticles<f64, 2>, row: &mut Vec<f64>| {
-                let e = tg_errors(&tg, t, p);
+                let e = tg.errors(t, p);
                 let ke0 = *e0.get_or_insert(row[2]);
-                row.extend([ke0 * tg.energy_ratio(t), e[0], e[1], e[2], e[3]]);
+                row.extend([
+                    ke0 * tg.energy_ratio(t),
+                    e.l2,
+                    e.linf,
+                    e.decay_amplitude,
+                    e.l1_speed,
+                ]);
             };
             let mu = setup.mu;
             let o = simulate::<F, N, _, _>(
@@ -449,7 +478,7 @@ fn run_with<F: Filter, const N: usize, V: WithMu, S: Shifting<f64>>(
             let pf = Poiseuille::default();
             let setup = Setup {
                 particles: pf.particles(n, layers).map_err(|e| e.to_string())?,
-                domain: pf.domain(n, layers),
+                domain: pf.domain(n, layers).map_err(|e| e.to_string())?,
                 eos: pf.eos(),
                 mu: pf.nu * pf.rho0,
                 body: UniformBody {
@@ -464,7 +493,8 @@ fn run_with<F: Filter, const N: usize, V: WithMu, S: Shifting<f64>>(
                 ],
             };
             let mut diag = |t: f64, p: &ModelParticles<f64, 2>, row: &mut Vec<f64>| {
-                row.extend(poiseuille_errors(&pf, n, t, p));
+                let e = pf.errors(n, t, p);
+                row.extend([e.l2, e.linf, e.centre, e.centre_exact]);
             };
             let mu = setup.mu;
             let o = simulate::<F, N, _, _>(
@@ -487,7 +517,7 @@ fn run_with<F: Filter, const N: usize, V: WithMu, S: Shifting<f64>>(
             let cav = Cavity::default();
             let setup = Setup {
                 particles: cav.particles(n, layers).map_err(|e| e.to_string())?,
-                domain: cav.domain(n, layers),
+                domain: cav.domain(n, layers).map_err(|e| e.to_string())?,
                 eos: cav.eos(),
                 mu: cav.nu() * cav.rho0,
                 body: UniformBody {
@@ -527,7 +557,7 @@ fn run_with<F: Filter, const N: usize, V: WithMu, S: Shifting<f64>>(
                 &mut diag,
                 &mut steady,
             )?;
-            summary = cavity_report(cfg, &cav, &o)?;
+            summary = cavity_report(cfg, &cav, layers, &o)?;
             o
         }
     };
@@ -559,56 +589,6 @@ fn run_with<F: Filter, const N: usize, V: WithMu, S: Shifting<f64>>(
     }
 }
 
-/// [L2 relative, Linf relative to U e^{bt}, decay-amplitude error, L1 speed error].
-fn tg_errors(tg: &TaylorGreen, t: f64, p: &ModelParticles<f64, 2>) -> [f64; 4] {
-    let (mut l2, mut norm, mut linf, mut umax, mut l1, mut l1n) =
-        (0.0, 0.0, 0.0f64, 0.0f64, 0.0, 0.0);
-    for (x, u) in p.x().iter().zip(p.u()) {
-        let ex = tg.velocity(x, t);
-        let e = (u - ex).norm();
-        l2 += e * e;
-        norm += ex.norm_squared();
-        linf = linf.max(e);
-        umax = umax.max(u.norm());
-        l1 += (u.norm() - ex.norm()).abs();
-        l1n += ex.norm();
-    }
-    let amp = tg.u0 * (tg.decay() * t).exp();
-    [
-        (l2 / norm.max(1e-300)).sqrt(),
-        linf / amp,
-        (umax - amp).abs() / amp,
-        l1 / l1n.max(1e-300),
-    ]
-}
-
-/// [L2, Linf (both relative to u_max), centre velocity, exact centre velocity].
-fn poiseuille_errors(pf: &Poiseuille, n: usize, t: f64, p: &ModelParticles<f64, 2>) -> [f64; 4] {
-    let (mut l2, mut linf, mut count) = (0.0, 0.0f64, 0);
-    let (mut centre, mut cn) = (0.0, 0);
-    let dy = pf.width / n as f64; // the rows within one spacing of the centreline
-    for ((x, u), tag) in p.x().iter().zip(p.u()).zip(p.extra()) {
-        if tag.wall {
-            continue;
-        }
-        let e = u.x - pf.velocity(x.y, t);
-        l2 += e * e;
-        linf = linf.max(e.abs());
-        count += 1;
-        if (x.y - 0.5 * pf.width).abs() < dy {
-            centre += u.x;
-            cn += 1;
-        }
-    }
-    let umax = pf.u_max();
-    [
-        (l2 / count.max(1) as f64).sqrt() / umax,
-        linf / umax,
-        centre / cn.max(1) as f64,
-        pf.velocity(0.5 * pf.width, t),
-    ]
-}
-
 fn write_profile(cfg: &Config, pf: &Poiseuille, o: &Outcome) -> Result<(), String> {
     let mut csv = Csv::create(&cfg.out.join("profile.csv"), &["y", "u_sph", "u_exact"])
         .map_err(|e| e.to_string())?;
@@ -629,47 +609,34 @@ fn write_profile(cfg: &Config, pf: &Poiseuille, o: &Outcome) -> Result<(), Strin
     Ok(())
 }
 
-/// Centreline profiles by the library's Shepard interpolation, against Ghia et al. (1982).
-fn cavity_report(cfg: &Config, cav: &Cavity, o: &Outcome) -> Result<String, String> {
-    let p = &o.particles;
+/// Centreline profiles by the library's Shepard interpolation (Wendland C4 at the run's h,
+/// fluid particles only), against Ghia et al. (1982).
+fn cavity_report(cfg: &Config, cav: &Cavity, layers: usize, o: &Outcome) -> Result<String, String> {
     let h = cfg.hdx / cfg.resolution as f64;
     let sph = sphi::Sph::<sphi::WendlandC4, 2, 0, f64>::new(h).map_err(|e| e.to_string())?;
     let mut cells = sphi::CellList::new();
-    let mut q = p.x().to_vec();
-    // A private copy of the particle set for the query structure (the run's set is final).
-    let mut copy = ModelParticles::<f64, 2>::default();
-    for (i, &x) in q.iter().enumerate() {
-        copy.push_with(x, p.u()[i], p.m()[i], p.rho()[i], p.p()[i], p.extra()[i])
-            .map_err(|e| e.to_string())?;
-    }
-    let layers = Poiseuille::layers(cfg.hdx * sphi::WendlandC4::SUPPORT).max(1);
-    cells
-        .rebuild(
-            &mut copy,
-            &cav.domain(cfg.resolution, layers.max(8)),
-            sph.radius(),
-        )
+    // A private copy for the query structure (rebuilding reorders it).
+    let mut copy = o.particles.clone();
+    let domain = cav
+        .domain(cfg.resolution, layers)
         .map_err(|e| e.to_string())?;
-    q.clear();
-    let fluid = |c: &ModelParticles<f64, 2>, f: &dyn Fn(usize) -> f64| -> Vec<f64> {
-        (0..c.len())
-            .map(|i| if c.extra()[i].wall { f64::NAN } else { f(i) })
+    cells
+        .rebuild(&mut copy, &domain, sph.radius())
+        .map_err(|e| e.to_string())?;
+    // Walls get zero volume: the profiles interpolate the fluid only.
+    let fluid_only = |f: fn(f64, &Vector2<f64>) -> f64| -> Vec<f64> {
+        copy.vol()
+            .iter()
+            .zip(copy.u())
+            .zip(copy.extra())
+            .map(|((&v, u), t)| if t.wall { 0.0 } else { f(v, u) })
             .collect()
     };
-    let mut vol: Vec<f64> = copy.vol().to_vec();
-    for (v, t) in vol.iter_mut().zip(copy.extra()) {
-        if t.wall {
-            *v = 0.0; // interpolate from the fluid only
-        }
-    }
-    let ux: Vec<f64> = fluid(&copy, &|i| copy.u()[i].x)
-        .iter()
-        .map(|v| if v.is_nan() { 0.0 } else { *v })
-        .collect();
-    let uy: Vec<f64> = fluid(&copy, &|i| copy.u()[i].y)
-        .iter()
-        .map(|v| if v.is_nan() { 0.0 } else { *v })
-        .collect();
+    let (vol, ux, uy) = (
+        fluid_only(|v, _| v),
+        fluid_only(|_, u| u.x),
+        fluid_only(|_, u| u.y),
+    );
     let k = 101;
     let ys: Vec<Vector2<f64>> = (0..k)
         .map(|i| Vector2::new(0.5, i as f64 / (k - 1) as f64))
@@ -760,15 +727,6 @@ fn finish(cfg: &Config, o: &Outcome) -> Result<(), String> {
     .map_err(|e| e.to_string())
 }
 
-macro_rules! dispatch {
-    ($cfg:expr; $($name:literal => $f:ty: [$($n:literal)*];)*) => {
-        match ($cfg.filter.as_str(), $cfg.order) {
-            $( $( ($name, $n) => run::<$f, $n>($cfg), )* )*
-            (f, n) => Err(format!("order {n} is not admissible for {f}")),
-        }
-    };
-}
-
 fn one_line(e: &clap::Error) -> String {
     e.to_string()
         .lines()
@@ -805,15 +763,7 @@ fn main() -> ExitCode {
             return ExitCode::FAILURE;
         }
     };
-    let result = dispatch!(&cfg;
-        "gaussian" => sphi::Gaussian<4>: [0 1 2 3];
-        "wendland-c2" => sphi::WendlandC2: [0 1];
-        "wendland-c4" => sphi::WendlandC4: [0 1 2];
-        "wendland-c6" => sphi::WendlandC6: [0 1 2 3];
-        "cubic-spline" => sphi::CubicSpline: [0 1];
-        "quintic-spline" => sphi::QuinticSpline: [0 1 2];
-        "rational-9" => sphi::Rational<9>: [0 1 2 3 4];
-    );
+    let result = dispatch(&cfg);
     match result {
         Ok(line) => {
             println!("{line}");
@@ -823,5 +773,71 @@ fn main() -> ExitCode {
             eprintln!("sph2d: {e}");
             ExitCode::FAILURE
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(args: &str) -> Result<Config, String> {
+        let tmp = std::env::temp_dir().join("sph2d-config-test");
+        let argv = format!("sph2d {args} --out {}", tmp.display());
+        let cli = Cli::try_parse_from(argv.split_whitespace()).map_err(|e| one_line(&e))?;
+        config(cli)
+    }
+
+    fn refused(args: &str, needle: &str) {
+        match parse(args) {
+            Ok(c) => panic!("'{args}' was accepted: {c:?}"),
+            Err(e) => assert!(e.contains(needle), "'{args}': '{e}' lacks '{needle}'"),
+        }
+    }
+
+    #[test]
+    fn defaults_are_the_documented_ones() {
+        let c = parse("taylor-green").unwrap();
+        assert_eq!(
+            (c.filter.as_str(), c.order, c.resolution),
+            ("wendland-c6", 1, 32)
+        );
+        assert_eq!((c.hdx, c.cfl, c.t_end, c.shifting), (3.0, 0.25, 1.0, 0.3));
+        let c = parse("cavity --baseline").unwrap();
+        assert_eq!((c.order, c.hdx, c.resolution), (0, 1.5, 40));
+    }
+
+    #[test]
+    fn configurations_that_cannot_run_are_refused_before_the_run() {
+        refused("taylor-green --resolution 0", "resolution");
+        refused("taylor-green --t-end 0", "t-end");
+        refused("taylor-green --t-end -1", "t-end");
+        refused("taylor-green --t-end NaN", "t-end");
+        refused("taylor-green --cfl 0", "cfl");
+        refused("taylor-green --cfl 1.5", "cfl");
+        refused("taylor-green --hdx 0.5", "hdx");
+        refused("taylor-green --order 4", "choose 0..=3");
+        refused(
+            "taylor-green --filter wendland-c2 --order 2",
+            "choose 0..=1",
+        );
+        refused("taylor-green --baseline --order 1", "--order 0");
+        refused("taylor-green --filter nope", "wendland-c4");
+        refused("taylor-green --shifting -1", "shifting");
+        refused("vortex", "taylor-green");
+    }
+
+    #[test]
+    fn an_output_directory_that_cannot_be_written_is_refused() {
+        let file = std::env::temp_dir().join("sph2d-not-a-directory");
+        std::fs::write(&file, b"").unwrap();
+        let cli = Cli::try_parse_from([
+            "sph2d",
+            "poiseuille",
+            "--out",
+            file.join("sub").to_str().unwrap(),
+        ])
+        .unwrap();
+        let e = config(cli).unwrap_err();
+        assert!(e.contains("cannot write to output directory"), "{e}");
     }
 }

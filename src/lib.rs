@@ -86,6 +86,11 @@
 //! * [`ops`]: [`Sph`], the FIT, DIT and de-filtered operators D, G, D(σ), L of section 4, and
 //!   their fused pass; [`par`]: the execution policy [`Par`] (sequential or rayon, a value
 //!   branched on once per loop).
+//! * [`model`] (feature `alloc`): the SPH-i model (4.6)–(4.9) as a time stepper whose physical
+//!   terms are compile-time components ([`model::Terms`]): a term a scene leaves out is a
+//!   zero-sized type, so it has no field, no scratch and no neighbour pass. [`scene`]: the 2D
+//!   validation scenes (Taylor–Green, Poiseuille, lid-driven cavity) with their analytic
+//!   solutions and error metrics; `examples/sph2d` is the driver built on both.
 //!
 //! Why gathers: every particle sums only its own neighbours in a fixed order, so parallel runs
 //! need no atomics or reductions and reproduce the sequential result bit for bit.

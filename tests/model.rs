@@ -82,23 +82,25 @@ fn taylor_green_textbook_baseline_decays_at_the_viscous_rate() {
     assert!(e.decay_amplitude < 0.04, "{e:?}");
 }
 
+/// 24² to t = 0.5; asserts |KE/exact − 1| < `ke_margin` and L2 < `l2_max`.
+fn taylor_green_bounded<const N: usize>(hdx: f64, ke_margin: f64, l2_max: f64) {
+    let (e, ke) = taylor_green::<N>(24, hdx, false, 0.5);
+    eprintln!("SPH-i n={N} h/dx={hdx}: {e:?}, KE/exact {ke}");
+    assert!((ke - 1.0).abs() < ke_margin, "KE/exact = {ke}");
+    assert!(e.l2 < l2_max, "{e:?}");
+}
+
 #[test]
 fn taylor_green_sph_i_order_one_short_run() {
     // Measured: KE/exact 0.736, L2 0.37. SPH-i at order 1 dissipates far more than the
     // textbook baseline on this case (docs/validation.md); the bounds guard that finding.
-    let (e, ke) = taylor_green::<1>(24, 3.0, false, 0.5);
-    eprintln!("SPH-i n=1: {e:?}, KE/exact {ke}");
-    assert!((ke - 1.0).abs() < 0.4, "KE/exact = {ke}");
-    assert!(e.l2 < 0.55, "{e:?}");
+    taylor_green_bounded::<1>(3.0, 0.4, 0.55);
 }
 
 #[test]
 fn taylor_green_sph_i_order_zero_short_run() {
     // Measured: KE/exact 0.725, L2 0.19 (order 0 filters twice: FIT then DIT).
-    let (e, ke) = taylor_green::<0>(24, 1.5, false, 0.5);
-    eprintln!("SPH-i n=0: {e:?}, KE/exact {ke}");
-    assert!((ke - 1.0).abs() < 0.4, "KE/exact = {ke}");
-    assert!(e.l2 < 0.3, "{e:?}");
+    taylor_green_bounded::<0>(1.5, 0.4, 0.3);
 }
 
 /// Mass exactly and momentum to round-off, for every viscous form and with thermal diffusion.
@@ -320,6 +322,13 @@ fn configurations_that_cannot_run_are_refused() {
         ..Params::default()
     };
     assert_eq!(name(new(0.1, band)), "density_band");
+    for max_mach in [0.0, f64::NAN] {
+        let mach = Params {
+            max_mach,
+            ..Params::default()
+        };
+        assert_eq!(name(new(0.1, mach)), "max_mach");
+    }
     let bad_mu = Terms {
         viscosity: Newtonian { mu: -1.0 },
         ..terms
@@ -418,4 +427,77 @@ fn an_unstable_step_names_step_time_and_particle_and_keeps_the_state() {
         model.step(&mut p, f64::NAN),
         Err(Error::InvalidParameter { name: "dt", .. })
     ));
+}
+
+#[test]
+fn a_runaway_velocity_is_reported_even_with_a_sane_density() {
+    let tg = TaylorGreen::default();
+    let n = 16;
+    let mut p = tg.particles(n).unwrap();
+    // One particle at 0.6 c₀, above the default Mach limit 0.5; the density band cannot see
+    // it within one step.
+    let c0 = tg.eos().c0;
+    let k = 37;
+    p.columns_mut().u[k] = Vector2::new(0.6 * c0, 0.0);
+    let terms = Terms {
+        viscosity: LaplacianViscosity { mu: tg.nu() },
+        diffusion: NoDiffusion,
+        body: NoBodyForce,
+        shifting: NoShifting,
+    };
+    let mut model = M::<1, _, _, _, _>::new(
+        3.0 / n as f64,
+        tg.eos(),
+        terms,
+        Params::default(),
+        tg.domain(),
+        Par::Seq,
+    )
+    .unwrap();
+    let dt = model.dt(&p);
+    match model.step(&mut p, dt).unwrap_err() {
+        Error::Unstable {
+            index,
+            quantity: Quantity::Velocity,
+            value,
+            ..
+        } => {
+            // The state is restored (in cell order), so the culprit still has its speed.
+            assert!((p.u()[index].norm() - 0.6 * c0).abs() < 1e-12 * c0);
+            assert!(value > 0.5 * c0, "{value}");
+        }
+        e => panic!("expected a velocity instability, got {e:?}"),
+    }
+}
+
+#[test]
+fn strong_thermal_diffusion_is_stable_at_the_reported_time_step() {
+    // α = δ h c₀/(γ − 1) with δ = 1: the net density diffusion of (4.7) is δ-SPH's δ h c₀ at
+    // δ = 1, ten times its usual value. At the acoustic step alone this ran away in 4 steps;
+    // the time step must include the diffusion limit.
+    let tg = TaylorGreen::default();
+    let n = 20;
+    let h = 3.0 / n as f64;
+    let mut p = tg.particles(n).unwrap();
+    let gamma = 1.4;
+    let terms = Terms {
+        viscosity: LaplacianViscosity { mu: tg.nu() },
+        diffusion: ThermalDiffusion {
+            alpha: h * tg.eos().c0 / (gamma - 1.0),
+            gamma,
+        },
+        body: NoBodyForce,
+        shifting: FickianShifting { coefficient: 0.3 },
+    };
+    let mut model =
+        M::<1, _, _, _, _>::new(h, tg.eos(), terms, Params::default(), tg.domain(), Par::Seq)
+            .unwrap();
+    let ke0 = model.diagnostics(&p).kinetic_energy;
+    for _ in 0..60 {
+        let dt = model.dt(&p);
+        model.step(&mut p, dt).unwrap();
+    }
+    // Diffusion acts on p and ρ only: the energy still decays, never grows.
+    let ke = model.diagnostics(&p).kinetic_energy;
+    assert!(ke < ke0 && ke > 0.5 * ke0, "{ke} vs {ke0}");
 }

@@ -123,6 +123,11 @@ pub struct Params<T> {
     pub fit_form: crate::ops::FitForm,
     /// Sane density band (ρ_min/ρ₀, ρ_max/ρ₀): a step leaving it is reported as unstable.
     pub density_band: (T, T),
+    /// Largest sane Mach number |u|/c₀: a step that exceeds it is reported as unstable. A
+    /// weakly compressible run is meant to stay near Ma = 0.1 (c₀ ≥ 10 U), and its density
+    /// error grows like Ma², so a particle at Ma 0.5 means the flow has run away even when
+    /// the density is still in its band.
+    pub max_mach: T,
 }
 
 impl<T: Real> Default for Params<T> {
@@ -132,6 +137,7 @@ impl<T: Real> Default for Params<T> {
             textbook: false,
             fit_form: crate::ops::FitForm::Direct,
             density_band: (T::of(0.5), T::of(2.0)),
+            max_mach: T::of(0.5),
         }
     }
 }

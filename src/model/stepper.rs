@@ -129,6 +129,9 @@ where
         if !(lo > T::zero() && lo < T::one() && hi > T::one() && hi.is_finite()) {
             return Err(bad("density_band", lo, "0 < low < 1 < high"));
         }
+        if !(params.max_mach > T::zero() && params.max_mach.is_finite()) {
+            return Err(bad("max_mach", params.max_mach, "finite and positive"));
+        }
         let mu = terms.viscosity.mu();
         if !(mu.is_finite() && mu >= T::zero()) {
             return Err(bad("mu", mu, "finite and non-negative"));
@@ -182,7 +185,9 @@ where
         &self.cells
     }
 
-    /// The stable time step: min(C h/(c₀ + |u|max), 0.125 h²/ν, 0.25 √(h/|b|)).
+    /// The stable time step: min(C h/(c₀ + |u|max), 0.125 h²/ν, 0.125 h²/((1 + γ)α),
+    /// 0.25 √(h/|b|)). The diffusion limit counts both terms of (4.7): γα L(κ_s,p|φ) diffuses p
+    /// with diffusivity γα, and α L(1/ρ,ρ|φ)/κ_s ≈ α c₀²∇²ρ acts on p like a diffusivity α.
     pub fn dt(&self, particles: &ModelParticles<T, D>) -> T {
         let h = self.sph.h();
         let umax = self.diagnostics(particles).max_speed;
@@ -190,6 +195,12 @@ where
         if V::ON && self.terms.viscosity.mu() > T::zero() {
             let nu = self.terms.viscosity.mu() / self.eos.rho0;
             dt = dt.min(T::of(0.125) * h * h / nu);
+        }
+        if H::ON {
+            let (alpha, gamma) = (self.terms.diffusion.alpha(), self.terms.diffusion.gamma());
+            if alpha > T::zero() {
+                dt = dt.min(T::of(0.125) * h * h / ((T::one() + gamma) * alpha));
+            }
         }
         if B::ON {
             let b = norm(&self.terms.body.acceleration());
@@ -231,7 +242,8 @@ where
 
     /// Advances the particles by `dt`. The particle set is reordered by cell at the start of
     /// the step (see [`CellList::rebuild`]). An unstable step (a non-finite value, a density
-    /// outside [`Params::density_band`], a particle leaving a non-periodic domain) is reported
+    /// outside [`Params::density_band`], a speed above [`Params::max_mach`] c₀, a particle
+    /// leaving a non-periodic domain) is reported
     /// with its step number, time, particle and quantity, and leaves positions, velocities,
     /// densities and pressures as they were at the start of the step (in cell order; the
     /// filtered columns are scratch).
@@ -555,12 +567,17 @@ where
         }
     }
 
-    /// The first fluid particle with a non-finite field or a density outside the band.
+    /// The first fluid particle with a non-finite field, a density outside the band, a speed
+    /// above the Mach limit or a position outside a non-periodic domain.
     fn check(&self, particles: &ModelParticles<T, D>) -> Result<(), Error> {
         let (lo, hi) = (
             self.params.density_band.0 * self.eos.rho0,
             self.params.density_band.1 * self.eos.rho0,
         );
+        let max_speed2 = {
+            let v = self.params.max_mach * self.eos.c0;
+            v * v
+        };
         let unstable = |index, quantity, value: T| Error::Unstable {
             step: self.steps,
             time: self.time.as_f64(),
@@ -579,8 +596,13 @@ where
             if let Err(Error::OutsideDomain { coordinate, .. }) = self.domain.check(i, &x) {
                 return Err(unstable(i, Quantity::Position, T::of(coordinate)));
             }
-            if let Some(v) = particles.u()[i].iter().find(|v| !v.is_finite()) {
+            let u = particles.u()[i];
+            if let Some(v) = u.iter().find(|v| !v.is_finite()) {
                 return Err(unstable(i, Quantity::Velocity, *v));
+            }
+            let speed2 = u.dot(&u);
+            if speed2 > max_speed2 {
+                return Err(unstable(i, Quantity::Velocity, speed2.sqrt()));
             }
             let rho = particles.rho()[i];
             if !(rho >= lo && rho <= hi) {

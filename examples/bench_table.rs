@@ -5,6 +5,8 @@
 //! cargo run --release --example bench_table -- filters
 //! ```
 //!
+//! and likewise `operators` and `steps`.
+//!
 //! Reads `target/criterion/**/benchmark.json` and the matching `new/estimates.json` (median
 //! time per iteration) for every benchmark whose group starts with the given prefix, and prints
 //! nanoseconds per element plus, for the `filters` benchmarks, the cost of φ_n relative to w
@@ -221,6 +223,58 @@ fn operators_table(entries: &[Entry]) {
     }
 }
 
+fn steps_table(entries: &[Entry]) {
+    let rate = |ns: Option<f64>| ns.map_or("—".into(), |ns| format!("{:.2}", 1e3 / ns));
+    let ratio = |a: Option<f64>, b: Option<f64>| match (a, b) {
+        (Some(a), Some(b)) => format!("{:.2}", a / b),
+        _ => "—".into(),
+    };
+    println!("One full time step (million particle-steps per second):\n");
+    println!("| scene | particles | n | 1 thread | rayon | rayon speedup | cost / cost at n = 0 |");
+    println!("|---|---|---|---|---|---|---|");
+    for size in ["1e4", "1e5"] {
+        for scene in ["taylor-green", "poiseuille", "cavity"] {
+            let g = format!("steps/{scene}/{size}");
+            for n in ["n0", "n3"] {
+                let (s, p) = (get(entries, &g, n, "seq"), get(entries, &g, n, "par"));
+                if s.is_none() {
+                    continue;
+                }
+                println!(
+                    "| {scene} | {size} | {} | {} | {} | {}× | {} |",
+                    &n[1..],
+                    rate(s),
+                    rate(p),
+                    ratio(s, p),
+                    ratio(s, get(entries, &g, "n0", "seq"))
+                );
+            }
+        }
+    }
+    println!("\nWhat a physical term costs (Taylor–Green, n = 1, one thread):\n");
+    println!("| particles | terms | ns per particle-step | cost / inviscid | rayon speedup |");
+    println!("|---|---|---|---|---|");
+    for size in ["1e4", "1e5"] {
+        let g = format!("steps/tg-terms/{size}");
+        let base = get(entries, &g, "inviscid", "seq");
+        for t in [
+            "inviscid",
+            "laplacian",
+            "stress",
+            "laplacian+body",
+            "laplacian+shifting",
+        ] {
+            let (s, p) = (get(entries, &g, t, "seq"), get(entries, &g, t, "par"));
+            let Some(ns) = s else { continue };
+            println!(
+                "| {size} | {t} | {ns:.0} | {} | {}× |",
+                ratio(s, base),
+                ratio(s, p)
+            );
+        }
+    }
+}
+
 fn main() -> ExitCode {
     let prefix = std::env::args().nth(1).unwrap_or_else(|| "filters".into());
     let target = std::env::var_os("CARGO_TARGET_DIR")
@@ -239,6 +293,8 @@ fn main() -> ExitCode {
         filters_table(&entries);
     } else if prefix == "operators" {
         operators_table(&entries);
+    } else if prefix == "steps" {
+        steps_table(&entries);
     } else {
         entries.sort_by(|a, b| {
             (&a.group, &a.function, &a.value).cmp(&(&b.group, &b.function, &b.value))

@@ -19,8 +19,8 @@ use indicatif::{ProgressBar, ProgressStyle};
 use nalgebra::Vector2;
 use output::{Csv, Frame, VtkSeries};
 use sphi::model::{
-    Eos, FickianShifting, LaplacianViscosity, Model, ModelParticles, Newtonian, NoDiffusion,
-    NoShifting, Params, Shifting, Terms, UniformBody, Viscosity,
+    Diffusion, Eos, FickianShifting, LaplacianViscosity, Model, ModelParticles, Newtonian,
+    NoDiffusion, NoShifting, Params, Shifting, Terms, ThermalDiffusion, UniformBody, Viscosity,
 };
 use sphi::scene::{Cavity, GHIA_U_RE100, GHIA_V_RE100, Poiseuille, TaylorGreen};
 use sphi::{Domain, Filter, Par};
@@ -83,6 +83,11 @@ struct Cli {
     /// Fickian shifting coefficient A (0 turns shifting off).
     #[arg(long)]
     shifting: Option<f64>,
+    /// Thermal diffusion of (4.7) as δ-SPH's δ: α = δ h c₀/(γ − 1) with γ = 1.4, so that the net
+    /// density diffusion is δ h c₀ ∇²ρ (0, the default, turns the terms off; 0.1–1 damps
+    /// pressure noise, at a smaller time step).
+    #[arg(long, default_value_t = 0.0)]
+    diffusion: f64,
     /// Viscous term: laplacian (Morris form, damps particle noise) or stress (D(σ|φ) of the
     /// de-filtered velocity gradient, as (4.8) writes it).
     #[arg(long, value_enum, default_value_t = ViscousForm::Laplacian)]
@@ -155,6 +160,7 @@ struct Config {
     cfl: f64,
     hdx: f64,
     shifting: f64,
+    diffusion: f64,
     viscosity: ViscousForm,
     outputs: usize,
     out: PathBuf,
@@ -220,6 +226,9 @@ fn config(cli: Cli) -> Result<Config, String> {
             "--shifting {shifting} must be finite and non-negative"
         ));
     }
+    if !(cli.diffusion.is_finite() && (0.0..=10.0).contains(&cli.diffusion)) {
+        return Err(format!("--diffusion {} must be in [0, 10]", cli.diffusion));
+    }
     if cli.outputs == 0 || cli.outputs > 10_000 {
         return Err(format!("--outputs {} must be in 1..=10000", cli.outputs));
     }
@@ -247,6 +256,7 @@ fn config(cli: Cli) -> Result<Config, String> {
         cfl,
         hdx,
         shifting,
+        diffusion: cli.diffusion,
         viscosity: cli.viscosity,
         outputs: cli.outputs,
         out,
@@ -281,10 +291,11 @@ struct Outcome {
 }
 
 /// The run loop shared by every scene.
-fn simulate<F: Filter, const N: usize, V: Viscosity<f64>, S: Shifting<f64>>(
+fn simulate<F: Filter, const N: usize, V: Viscosity<f64>, H: WithAlpha, S: Shifting<f64>>(
     cfg: &Config,
     setup: Setup<UniformBody<f64, 2>>,
     viscosity: V,
+    diffusion: H,
     shifting: S,
     diag: &mut Diag<'_>,
     steady: &mut dyn FnMut(&[Vec<f64>]) -> bool,
@@ -292,7 +303,7 @@ fn simulate<F: Filter, const N: usize, V: Viscosity<f64>, S: Shifting<f64>>(
     let h = cfg.hdx * setup.dx;
     let terms = Terms {
         viscosity,
-        diffusion: NoDiffusion,
+        diffusion: diffusion.with_alpha(cfg.diffusion * h * setup.eos.c0 / (GAMMA - 1.0)),
         body: setup.body,
         shifting,
     };
@@ -316,7 +327,7 @@ fn simulate<F: Filter, const N: usize, V: Viscosity<f64>, S: Shifting<f64>>(
             .unwrap(),
     );
     let mut rows = Vec::new();
-    let mut record = |model: &Model<F, 2, N, f64, V, NoDiffusion, UniformBody<f64, 2>, S>,
+    let mut record = |model: &Model<F, 2, N, f64, V, H, UniformBody<f64, 2>, S>,
                       p: &ModelParticles<f64, 2>,
                       vtk: &mut VtkSeries,
                       rows: &mut Vec<Vec<f64>>|
@@ -390,11 +401,43 @@ fn run<F: Filter, const N: usize>(cfg: &Config) -> Result<String, String> {
         coefficient: cfg.shifting,
     };
     let (lap, stress) = (LaplacianViscosity { mu: 0.0 }, Newtonian { mu: 0.0 });
-    match (cfg.viscosity, cfg.shifting > 0.0) {
-        (ViscousForm::Laplacian, true) => run_with::<F, N, _, _>(cfg, lap, shift),
-        (ViscousForm::Laplacian, false) => run_with::<F, N, _, _>(cfg, lap, NoShifting),
-        (ViscousForm::Stress, true) => run_with::<F, N, _, _>(cfg, stress, shift),
-        (ViscousForm::Stress, false) => run_with::<F, N, _, _>(cfg, stress, NoShifting),
+    let thermal = ThermalDiffusion {
+        alpha: 0.0,
+        gamma: GAMMA,
+    };
+    // Every (viscosity, diffusion, shifting) is its own monomorphisation: a term that is off
+    // is absent from the compiled step.
+    macro_rules! with_terms {
+        ($v:expr) => {
+            match (cfg.diffusion > 0.0, cfg.shifting > 0.0) {
+                (true, true) => run_with::<F, N, _, _, _>(cfg, $v, thermal, shift),
+                (true, false) => run_with::<F, N, _, _, _>(cfg, $v, thermal, NoShifting),
+                (false, true) => run_with::<F, N, _, _, _>(cfg, $v, NoDiffusion, shift),
+                (false, false) => run_with::<F, N, _, _, _>(cfg, $v, NoDiffusion, NoShifting),
+            }
+        };
+    }
+    match cfg.viscosity {
+        ViscousForm::Laplacian => with_terms!(lap),
+        ViscousForm::Stress => with_terms!(stress),
+    }
+}
+
+/// Adiabatic index γ of the thermal-diffusion terms.
+const GAMMA: f64 = 1.4;
+
+/// A thermal diffusion of the chosen kind with the run's α.
+trait WithAlpha: Diffusion<f64> {
+    fn with_alpha(self, alpha: f64) -> Self;
+}
+impl WithAlpha for NoDiffusion {
+    fn with_alpha(self, _: f64) -> Self {
+        self
+    }
+}
+impl WithAlpha for ThermalDiffusion<f64> {
+    fn with_alpha(self, alpha: f64) -> Self {
+        ThermalDiffusion { alpha, ..self }
     }
 }
 
@@ -413,9 +456,10 @@ impl WithMu for Newtonian<f64> {
     }
 }
 
-fn run_with<F: Filter, const N: usize, V: WithMu, S: Shifting<f64>>(
+fn run_with<F: Filter, const N: usize, V: WithMu, H: WithAlpha, S: Shifting<f64>>(
     cfg: &Config,
     visc: V,
+    diffusion: H,
     shift: S,
 ) -> Result<String, String> {
     let n = cfg.resolution;
@@ -455,10 +499,11 @@ fn run_with<F: Filter, const N: usize, V: WithMu, S: Shifting<f64>>(
                 ]);
             };
             let mu = setup.mu;
-            let o = simulate::<F, N, _, _>(
+            let o = simulate::<F, N, _, _, _>(
                 cfg,
                 setup,
                 visc.with_mu(mu),
+                diffusion,
                 shift,
                 &mut diag,
                 &mut |_| false,
@@ -497,10 +542,11 @@ fn run_with<F: Filter, const N: usize, V: WithMu, S: Shifting<f64>>(
                 row.extend([e.l2, e.linf, e.centre, e.centre_exact]);
             };
             let mu = setup.mu;
-            let o = simulate::<F, N, _, _>(
+            let o = simulate::<F, N, _, _, _>(
                 cfg,
                 setup,
                 visc.with_mu(mu),
+                diffusion,
                 shift,
                 &mut diag,
                 &mut |_| false,
@@ -549,10 +595,11 @@ fn run_with<F: Filter, const N: usize, V: WithMu, S: Shifting<f64>>(
                 rows.len() > 3 && rows[rows.len() - 2..].iter().all(|r| r[4] < 1e-3)
             };
             let mu = setup.mu;
-            let o = simulate::<F, N, _, _>(
+            let o = simulate::<F, N, _, _, _>(
                 cfg,
                 setup,
                 visc.with_mu(mu),
+                diffusion,
                 shift,
                 &mut diag,
                 &mut steady,
@@ -566,12 +613,14 @@ fn run_with<F: Filter, const N: usize, V: WithMu, S: Shifting<f64>>(
     let rate =
         outcome.particles.len() as f64 * outcome.steps as f64 / outcome.wall_seconds.max(1e-9);
     let line = format!(
-        "{} | {} n={}{} h/dx={} | {} particles ({} fluid) | {} steps to t={:.4} | {} | {:.1} s, {:.3e} particle-steps/s",
+        "{} | {} n={}{} h/dx={} shifting={} diffusion={} | {} particles ({} fluid) | {} steps to t={:.4} | {} | {:.1} s, {:.3e} particle-steps/s",
         cfg.scene.name(),
         F::NAME,
         N,
         if cfg.baseline { " (textbook SPH)" } else { "" },
         cfg.hdx,
+        cfg.shifting,
+        cfg.diffusion,
         outcome.particles.len(),
         fluid,
         outcome.steps,
@@ -823,6 +872,8 @@ mod tests {
         refused("taylor-green --baseline --order 1", "--order 0");
         refused("taylor-green --filter nope", "wendland-c4");
         refused("taylor-green --shifting -1", "shifting");
+        refused("taylor-green --diffusion -0.1", "diffusion");
+        refused("taylor-green --diffusion nan", "diffusion");
         refused("vortex", "taylor-green");
     }
 

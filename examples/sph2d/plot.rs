@@ -143,7 +143,8 @@ impl Canvas {
     /// Text at scale `s` (glyph cell 4s × 6s), top-left corner at (x, y).
     pub fn text(&mut self, x: i64, y: i64, s: i64, text: &str, c: [u8; 3]) {
         for (k, ch) in text.chars().enumerate() {
-            let g = glyph(ch);
+            // One case: the 3×5 font has lower-case letters only.
+            let g = glyph(ch.to_ascii_lowercase());
             for (row, bits) in g.iter().enumerate() {
                 for col in 0..3 {
                     if bits & (4 >> col) != 0 {
@@ -261,7 +262,15 @@ pub fn lines(
     log_y: bool,
     title: &str,
 ) -> std::io::Result<()> {
-    let (w, h, m) = (760usize, 480usize, 70usize);
+    // The legend sits in its own column right of the plot area.
+    let legend_w = 8 * series
+        .iter()
+        .map(|s| s.0.chars().count())
+        .max()
+        .unwrap_or(0)
+        + 60;
+    let (pw, h, m) = (760usize, 480usize, 70usize);
+    let w = pw + legend_w;
     let mut c = Canvas::new(w, h);
     let tr = |y: f64| {
         if log_y {
@@ -288,12 +297,12 @@ pub fn lines(
     }
     let pad = 0.05 * (ymax - ymin);
     let (ymin, ymax) = (ymin - pad, ymax + pad);
-    let px = |x: f64| m as f64 + (x - xmin) / (xmax - xmin) * (w - 2 * m) as f64;
+    let px = |x: f64| m as f64 + (x - xmin) / (xmax - xmin) * (pw - 2 * m) as f64;
     let py = |y: f64| (h - m) as f64 - (tr(y) - ymin) / (ymax - ymin) * (h - 2 * m) as f64;
     c.line(
         m as f64,
         (h - m) as f64,
-        (w - m) as f64,
+        (pw - m) as f64,
         (h - m) as f64,
         BLACK,
     );
@@ -305,10 +314,14 @@ pub fn lines(
         c.line(sx, (h - m) as f64, sx, (h - m + 5) as f64, BLACK);
         c.text(sx as i64 - 12, (h - m + 10) as i64, 2, &label(x), BLACK);
         c.line((m - 5) as f64, sy, m as f64, sy, BLACK);
-        let yl = if log_y { format!("1e{y:.1}") } else { label(y) };
+        let yl = if log_y {
+            format!("{:.1e}", 10f64.powf(y))
+        } else {
+            label(y)
+        };
         c.text(4, sy as i64 - 5, 2, &yl, BLACK);
     }
-    c.text((w / 2) as i64 - 30, (h - 25) as i64, 2, x_label, BLACK);
+    c.text((pw / 2) as i64 - 30, (h - 25) as i64, 2, x_label, BLACK);
     c.text(m as i64, 20, 2, title, BLACK);
     for (k, (name, s, col)) in series.iter().enumerate() {
         for win in s.windows(2) {
@@ -323,8 +336,9 @@ pub fn lines(
             }
         }
         let ly = (m + 10 + 16 * k) as i64;
-        c.rect((w - m - 170) as i64, ly, (w - m - 155) as i64, ly + 8, *col);
-        c.text((w - m - 150) as i64, ly, 2, name, BLACK);
+        let lx = (pw - m + 20) as i64;
+        c.rect(lx, ly, lx + 15, ly + 8, *col);
+        c.text(lx + 20, ly, 2, name, BLACK);
     }
     c.save(path)
 }

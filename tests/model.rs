@@ -373,18 +373,18 @@ fn state(p: &ModelParticles<f64, 2>) -> Vec<[u64; 6]> {
     s
 }
 
-#[test]
-fn an_unstable_step_names_step_time_and_particle_and_keeps_the_state() {
+/// SPH-i n = 1 at h/Δx = 3 with Laplacian viscosity and nothing else, for `n` per unit length.
+fn plain_taylor_green(
+    n: usize,
+) -> M<1, LaplacianViscosity<f64>, NoDiffusion, NoBodyForce, NoShifting> {
     let tg = TaylorGreen::default();
-    let n = 16;
-    let mut p = tg.particles(n).unwrap();
     let terms = Terms {
         viscosity: LaplacianViscosity { mu: tg.nu() },
         diffusion: NoDiffusion,
         body: NoBodyForce,
         shifting: NoShifting,
     };
-    let mut model = M::<1, _, _, _, _>::new(
+    M::new(
         3.0 / n as f64,
         tg.eos(),
         terms,
@@ -392,7 +392,15 @@ fn an_unstable_step_names_step_time_and_particle_and_keeps_the_state() {
         tg.domain(),
         Par::Seq,
     )
-    .unwrap();
+    .unwrap()
+}
+
+#[test]
+fn an_unstable_step_names_step_time_and_particle_and_keeps_the_state() {
+    let tg = TaylorGreen::default();
+    let n = 16;
+    let mut p = tg.particles(n).unwrap();
+    let mut model = plain_taylor_green(n);
     for _ in 0..3 {
         let dt = model.dt(&p);
         model.step(&mut p, dt).unwrap();
@@ -439,21 +447,7 @@ fn a_runaway_velocity_is_reported_even_with_a_sane_density() {
     let c0 = tg.eos().c0;
     let k = 37;
     p.columns_mut().u[k] = Vector2::new(0.6 * c0, 0.0);
-    let terms = Terms {
-        viscosity: LaplacianViscosity { mu: tg.nu() },
-        diffusion: NoDiffusion,
-        body: NoBodyForce,
-        shifting: NoShifting,
-    };
-    let mut model = M::<1, _, _, _, _>::new(
-        3.0 / n as f64,
-        tg.eos(),
-        terms,
-        Params::default(),
-        tg.domain(),
-        Par::Seq,
-    )
-    .unwrap();
+    let mut model = plain_taylor_green(n);
     let dt = model.dt(&p);
     match model.step(&mut p, dt).unwrap_err() {
         Error::Unstable {

@@ -24,7 +24,14 @@
 //! y* = yⁿ + Δt/2 f(yⁿ); uⁿ⁺¹ = uⁿ + Δt a(y*), ρ and p likewise, xⁿ⁺¹ = xⁿ + Δt(uⁿ + uⁿ⁺¹)/2
 //! (symplectic for the mechanics; the explicit midpoint rule is not, and amplifies the acoustic
 //! modes), one neighbour rebuild per step at a radius enlarged by a skin, and
-//! Δt = min(C h/(c₀ + |u|max), 0.125 h²/ν, 0.25 √(h/|b|)), C the CFL number.
+//! Δt = min(C h/(c₀ + |u|max), 0.125 h²/ν, 0.125 h²/((1 + γ)α), 0.25 √(h/|b|)), C the CFL
+//! number. A step is refused as unstable when a fluid particle gets a non-finite value, a
+//! density outside [`Params::density_band`], a speed above [`Params::max_mach`] c₀ or a
+//! position outside a non-periodic domain.
+//!
+//! **What it delivers**: `docs/validation.md` (Taylor–Green, N = 20–80): with particle
+//! shifting, textbook SPH converges to L2 = 1.1e-2 at N = 80 (h/Δx = 3), SPH-i n = 1 reaches
+//! 1.2e-1, n = 3 runs away. The orders' static accuracy does not survive particle disorder.
 //!
 //! **Textbook SPH** ([`Params::textbook`], order 0 only) skips the FIT: the filtered fields are
 //! the particle's own, which gives standard weakly compressible SPH with the same filter.

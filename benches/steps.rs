@@ -13,14 +13,15 @@
 //!
 //! `tg-terms` isolates what a physical term costs: the Taylor–Green step inviscid without
 //! shifting (nothing but pressure and continuity), with Laplacian viscosity, with the stress
-//! form (velocity gradient and D(σ|φ)), and with a zero body force that is switched on.
+//! form (velocity gradient and D(σ|φ)), with a zero body force that is switched on, with
+//! shifting, and with the thermal diffusion of (4.7).
 
 use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use nalgebra::Vector2;
 use sphi::model::{
     BodyForce, Diffusion, FickianShifting, Inviscid, LaplacianViscosity, Model, ModelParticles,
-    Newtonian, NoBodyForce, NoDiffusion, NoShifting, Params, Shifting, Terms, UniformBody,
-    Viscosity,
+    Newtonian, NoBodyForce, NoDiffusion, NoShifting, Params, Shifting, Terms, ThermalDiffusion,
+    UniformBody, Viscosity,
 };
 use sphi::scene::{Cavity, Poiseuille, TaylorGreen};
 use sphi::{Domain, Filter, Par, WendlandC6};
@@ -198,6 +199,19 @@ fn terms(c: &mut Criterion, scene: &Scene, size: &str) {
         scene,
         with(lap, NoBodyForce, shift),
     );
+    // δ = 0.3 as in docs/validation.md. This is the cost per step; the diffusion limit also
+    // makes the steps about 3.4× shorter, which a per-step benchmark does not show.
+    let thermal = ThermalDiffusion {
+        alpha: 0.3 * HDX * scene.dx * scene.eos.c0 / 0.4,
+        gamma: 1.4,
+    };
+    let terms = Terms {
+        viscosity: lap,
+        diffusion: thermal,
+        body: NoBodyForce,
+        shifting: NoShifting,
+    };
+    step::<1, _, _, _, _>(c, &g, "laplacian+diffusion", scene, terms);
 }
 
 fn all(c: &mut Criterion) {

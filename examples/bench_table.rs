@@ -263,6 +263,7 @@ fn steps_table(entries: &[Entry]) {
             "stress",
             "laplacian+body",
             "laplacian+shifting",
+            "laplacian+diffusion",
         ] {
             let (s, p) = (get(entries, &g, t, "seq"), get(entries, &g, t, "par"));
             let Some(ns) = s else { continue };

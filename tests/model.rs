@@ -35,6 +35,18 @@ where
     Ok(())
 }
 
+/// The driver's physics: Laplacian viscosity μ and shifting 0.3, nothing else.
+fn driver_terms(
+    mu: f64,
+) -> Terms<LaplacianViscosity<f64>, NoDiffusion, NoBodyForce, FickianShifting<f64>> {
+    Terms {
+        viscosity: LaplacianViscosity { mu },
+        diffusion: NoDiffusion,
+        body: NoBodyForce,
+        shifting: FickianShifting { coefficient: 0.3 },
+    }
+}
+
 fn params(textbook: bool) -> Params<f64> {
     Params {
         textbook,
@@ -52,14 +64,7 @@ fn taylor_green<const N: usize>(
 ) -> (sphi::scene::TaylorGreenErrors, f64) {
     let tg = TaylorGreen::default();
     let mut p = tg.particles(n).unwrap();
-    let terms = Terms {
-        viscosity: LaplacianViscosity {
-            mu: tg.nu() * tg.rho0,
-        },
-        diffusion: NoDiffusion,
-        body: NoBodyForce,
-        shifting: FickianShifting { coefficient: 0.3 },
-    };
+    let terms = driver_terms(tg.nu() * tg.rho0);
     let h = hdx / n as f64;
     let mut model =
         M::<N, _, _, _, _>::new(h, tg.eos(), terms, params(textbook), tg.domain(), Par::Seq)
@@ -217,14 +222,7 @@ fn cavity_reaches_a_bounded_steady_state() {
     let (n, hdx) = (20, 1.5);
     let layers = Poiseuille::layers(hdx * WendlandC6::SUPPORT);
     let mut p = cav.particles(n, layers).unwrap();
-    let terms = Terms {
-        viscosity: LaplacianViscosity {
-            mu: cav.nu() * cav.rho0,
-        },
-        diffusion: NoDiffusion,
-        body: NoBodyForce,
-        shifting: FickianShifting { coefficient: 0.3 },
-    };
+    let terms = driver_terms(cav.nu() * cav.rho0);
     let mut model = M::<0, _, _, _, _>::new(
         hdx / n as f64,
         cav.eos(),

@@ -5,7 +5,10 @@ use super::{Eos, ModelParticles, Params};
 use crate::error::{Error, Quantity};
 use crate::filter::Filter;
 use crate::neighbors::{CellList, Neighbours};
-use crate::ops::{Fields, FluidOutputs, Sph};
+use crate::ops::{
+    Fields, FluidOutputs, LaplacianInputs, Sph, divergence_term, gradient_term, laplacian_pair,
+    stress_term,
+};
 use crate::par::{Par, for_blocks};
 use crate::particles::Domain;
 use crate::real::Real;
@@ -436,8 +439,20 @@ where
             p_f,
             u_f,
         } = fields;
-        let (sigma, kap, kap_f, ir, ir_f) =
-            (&w.sigma, &w.kappa, &w.kappa_f, &w.inv_rho, &w.inv_rho_f);
+        let sigma = &w.sigma;
+        // L(κ_s, p|φ) and L(1/ρ, ρ|φ) of (4.7).
+        let l_p = LaplacianInputs {
+            kappa: &w.kappa,
+            kappa_f: &w.kappa_f,
+            p,
+            p_f,
+        };
+        let l_rho = LaplacianInputs {
+            kappa: &w.inv_rho,
+            kappa_f: &w.inv_rho_f,
+            p: rho,
+            p_f: rho_f,
+        };
         let outs = (&mut w.drho[..], &mut w.dp[..], &mut w.du[..]);
         for_blocks(
             par,
@@ -464,22 +479,18 @@ where
                     cells.for_each(x, i, |j, rij, r| {
                         if r > T::zero() {
                             let gv = sph.grad_factor(r) * vol[j];
-                            sd += (ui - u_f[j]).dot(&rij) * (gv * rho_f[j]);
-                            sg += rij * ((ai * rho_f[j] + p[j] / rho[j] * bi) * gv);
+                            sd += divergence_term(ui, u_f[j], rho_f[j], &rij, gv);
+                            sg += gradient_term(ai, bi, p[j] / rho[j], rho_f[j], &rij, gv);
                             if V::ON && !V::LAPLACIAN {
-                                ss += (si * rho_f[j] + sigma[j] * (bi / rho[j])) * rij * gv;
+                                ss += stress_term(&si, bi, &sigma[j], rho[j], rho_f[j], &rij, gv);
                             }
                             if V::ON && V::LAPLACIAN {
                                 // constant μ: ⟨μ⟩ = μ, so the pair term is 2μ[(u_i−u_j) + (ũ_i−ũ_j)]/2
                                 lu += ((ui - u[j]) + (uf_i - u_f[j])) * gv;
                             }
                             if H::ON {
-                                lp += ((kap_f[i] + kap_f[j]) * (p[i] - p[j])
-                                    + (kap[i] + kap[j]) * (p_f[i] - p_f[j]))
-                                    * gv;
-                                lr += ((ir_f[i] + ir_f[j]) * (rho[i] - rho[j])
-                                    + (ir[i] + ir[j]) * (rho_f[i] - rho_f[j]))
-                                    * gv;
+                                lp += laplacian_pair(&l_p, i, j) * gv;
+                                lr += laplacian_pair(&l_rho, i, j) * gv;
                             }
                         }
                     });

@@ -63,7 +63,7 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
                 nb.for_each(x, i, |j, rij, r| {
                     if r > T::zero() {
                         let gv = self.grad_factor(r) * vol[j];
-                        s += (ui - u_f[j]).dot(&rij) * (gv * rho_f[j]);
+                        s += divergence_term(ui, u_f[j], rho_f[j], &rij, gv);
                     }
                 });
                 *ok = -s / rho[i];
@@ -140,7 +140,7 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
                 nb.for_each(x, i, |j, rij, r| {
                     if r > T::zero() {
                         let gv = self.grad_factor(r) * vol[j];
-                        s += rij * ((ai * rho_f[j] + p[j] / rho[j] * bi) * gv);
+                        s += gradient_term(ai, bi, p[j] / rho[j], rho_f[j], &rij, gv);
                     }
                 });
                 *ok = s;
@@ -174,7 +174,7 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
                 nb.for_each(x, i, |j, rij, r| {
                     if r > T::zero() {
                         let gv = self.grad_factor(r) * vol[j];
-                        s += (si * rho_f[j] + sigma[j] * (bi / rho[j])) * rij * gv;
+                        s += stress_term(&si, bi, &sigma[j], rho[j], rho_f[j], &rij, gv);
                     }
                 });
                 *ok = s;
@@ -270,9 +270,9 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
                 nb.for_each(x, i, |j, rij, r| {
                     if r > T::zero() {
                         let gv = self.grad_factor(r) * vol[j];
-                        sd += (ui - u_f[j]).dot(&rij) * (gv * rho_f[j]);
-                        sg += rij * ((ai * rho_f[j] + p[j] / rho[j] * bi) * gv);
-                        ss += (si * rho_f[j] + sigma[j] * (bi / rho[j])) * rij * gv;
+                        sd += divergence_term(ui, u_f[j], rho_f[j], &rij, gv);
+                        sg += gradient_term(ai, bi, p[j] / rho[j], rho_f[j], &rij, gv);
+                        ss += stress_term(&si, bi, &sigma[j], rho[j], rho_f[j], &rij, gv);
                         sl += laplacian_pair(l, i, j) * gv;
                     }
                 });
@@ -289,7 +289,49 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
 /// (⟨κ⟩_i + ⟨κ⟩_j)(p_i − p_j) + (κ_i + κ_j)(⟨p⟩_i − ⟨p⟩_j); with ∇φ_ij = g r_ij the pair term
 /// of (3.27) is this times g (since r_ij·∇φ_ij/r_ij² = g).
 #[inline(always)]
-fn laplacian_pair<T: Real>(l: &LaplacianInputs<'_, T>, i: usize, j: usize) -> T {
+pub(crate) fn laplacian_pair<T: Real>(l: &LaplacianInputs<'_, T>, i: usize, j: usize) -> T {
     (l.kappa_f[i] + l.kappa_f[j]) * (l.p[i] - l.p[j])
         + (l.kappa[i] + l.kappa[j]) * (l.p_f[i] - l.p_f[j])
+}
+
+// The pair terms of (3.24)–(3.26), one place for the separate operators, the fused pass and
+// the model's momentum pass. `gv` is g V_j with ∇φ_ij = g r_ij.
+
+/// D(u|φ): (u_i − ũ_j)·r_ij g V_j ⟨ρ⟩_j (the sum is scaled by −1/ρ_i).
+#[inline(always)]
+pub(crate) fn divergence_term<T: Real, const D: usize>(
+    u_i: SVector<T, D>,
+    u_f_j: SVector<T, D>,
+    rho_f_j: T,
+    rij: &SVector<T, D>,
+    gv: T,
+) -> T {
+    (u_i - u_f_j).dot(rij) * (gv * rho_f_j)
+}
+
+/// G(p|φ): r_ij (a_i ⟨ρ⟩_j + a_j ⟨ρ⟩_i) g V_j with a = p/ρ.
+#[inline(always)]
+pub(crate) fn gradient_term<T: Real, const D: usize>(
+    a_i: T,
+    rho_f_i: T,
+    a_j: T,
+    rho_f_j: T,
+    rij: &SVector<T, D>,
+    gv: T,
+) -> SVector<T, D> {
+    rij * ((a_i * rho_f_j + a_j * rho_f_i) * gv)
+}
+
+/// D(σ|φ): (s_i ⟨ρ⟩_j + σ_j ⟨ρ⟩_i/ρ_j) r_ij g V_j with s_i = σ_i/ρ_i.
+#[inline(always)]
+pub(crate) fn stress_term<T: Real, const D: usize>(
+    s_i: &SMatrix<T, D, D>,
+    rho_f_i: T,
+    sigma_j: &SMatrix<T, D, D>,
+    rho_j: T,
+    rho_f_j: T,
+    rij: &SVector<T, D>,
+    gv: T,
+) -> SVector<T, D> {
+    (s_i * rho_f_j + sigma_j * (rho_f_i / rho_j)) * rij * gv
 }

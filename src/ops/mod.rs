@@ -35,6 +35,7 @@ mod defiltered;
 mod filtering;
 
 pub use defiltered::{LaplacianInputs, OperatorOutputs};
+pub(crate) use defiltered::{divergence_term, gradient_term, laplacian_pair, stress_term};
 pub use filtering::{FitForm, FluidOutputs};
 
 use crate::adf::Adf;

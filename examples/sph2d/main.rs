@@ -290,8 +290,9 @@ struct Outcome {
     stopped: Option<String>,
 }
 
-/// The run loop shared by every scene.
-fn simulate<F: Filter, const N: usize, V: Viscosity<f64>, H: WithAlpha, S: Shifting<f64>>(
+/// The run loop shared by every scene; the viscosity and diffusion get their coefficients
+/// from the scene (μ) and the run (α from `--diffusion`, h and c₀) here.
+fn simulate<F: Filter, const N: usize, V: WithMu, H: WithAlpha, S: Shifting<f64>>(
     cfg: &Config,
     setup: Setup<UniformBody<f64, 2>>,
     viscosity: V,
@@ -302,7 +303,7 @@ fn simulate<F: Filter, const N: usize, V: Viscosity<f64>, H: WithAlpha, S: Shift
 ) -> Result<Outcome, String> {
     let h = cfg.hdx * setup.dx;
     let terms = Terms {
-        viscosity,
+        viscosity: viscosity.with_mu(setup.mu),
         diffusion: diffusion.with_alpha(cfg.diffusion * h * setup.eos.c0 / (GAMMA - 1.0)),
         body: setup.body,
         shifting,
@@ -498,11 +499,10 @@ fn run_with<F: Filter, const N: usize, V: WithMu, H: WithAlpha, S: Shifting<f64>
                     e.l1_speed,
                 ]);
             };
-            let mu = setup.mu;
             let o = simulate::<F, N, _, _, _>(
                 cfg,
                 setup,
-                visc.with_mu(mu),
+                visc,
                 diffusion,
                 shift,
                 &mut diag,
@@ -541,11 +541,10 @@ fn run_with<F: Filter, const N: usize, V: WithMu, H: WithAlpha, S: Shifting<f64>
                 let e = pf.errors(n, t, p);
                 row.extend([e.l2, e.linf, e.centre, e.centre_exact]);
             };
-            let mu = setup.mu;
             let o = simulate::<F, N, _, _, _>(
                 cfg,
                 setup,
-                visc.with_mu(mu),
+                visc,
                 diffusion,
                 shift,
                 &mut diag,
@@ -594,11 +593,10 @@ fn run_with<F: Filter, const N: usize, V: WithMu, H: WithAlpha, S: Shifting<f64>
             let mut steady = |rows: &[Vec<f64>]| {
                 rows.len() > 3 && rows[rows.len() - 2..].iter().all(|r| r[4] < 1e-3)
             };
-            let mu = setup.mu;
             let o = simulate::<F, N, _, _, _>(
                 cfg,
                 setup,
-                visc.with_mu(mu),
+                visc,
                 diffusion,
                 shift,
                 &mut diag,

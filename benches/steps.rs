@@ -201,10 +201,7 @@ fn terms(c: &mut Criterion, scene: &Scene, size: &str) {
     );
     // δ = 0.3 as in docs/validation.md. This is the cost per step; the diffusion limit also
     // makes the steps about 3.4× shorter, which a per-step benchmark does not show.
-    let thermal = ThermalDiffusion {
-        alpha: 0.3 * HDX * scene.dx * scene.eos.c0 / 0.4,
-        gamma: 1.4,
-    };
+    let thermal = ThermalDiffusion::from_delta(0.3, HDX * scene.dx, scene.eos.c0, 1.4);
     let terms = Terms {
         viscosity: lap,
         diffusion: thermal,

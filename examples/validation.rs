@@ -99,10 +99,7 @@ fn no_diffusion(_: f64, _: f64) -> NoDiffusion {
 }
 
 fn thermal(h: f64, c0: f64) -> ThermalDiffusion<f64> {
-    ThermalDiffusion {
-        alpha: DELTA * h * c0 / (GAMMA - 1.0),
-        gamma: GAMMA,
-    }
+    ThermalDiffusion::from_delta(DELTA, h, c0, GAMMA)
 }
 
 fn run<F: Filter, const N: usize, S: Shifting<f64>, H: Diffusion<f64>>(

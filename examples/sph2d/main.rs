@@ -291,8 +291,8 @@ struct Outcome {
 }
 
 /// The run loop shared by every scene; the viscosity and diffusion get their coefficients
-/// from the scene (μ) and the run (α from `--diffusion`, h and c₀) here.
-fn simulate<F: Filter, const N: usize, V: WithMu, H: WithAlpha, S: Shifting<f64>>(
+/// from the scene (μ) and the run (`--diffusion` δ, with h and c₀) here.
+fn simulate<F: Filter, const N: usize, V: WithMu, H: WithDelta, S: Shifting<f64>>(
     cfg: &Config,
     setup: Setup<UniformBody<f64, 2>>,
     viscosity: V,
@@ -304,7 +304,7 @@ fn simulate<F: Filter, const N: usize, V: WithMu, H: WithAlpha, S: Shifting<f64>
     let h = cfg.hdx * setup.dx;
     let terms = Terms {
         viscosity: viscosity.with_mu(setup.mu),
-        diffusion: diffusion.with_alpha(cfg.diffusion * h * setup.eos.c0 / (GAMMA - 1.0)),
+        diffusion: diffusion.with_delta(cfg.diffusion, h, setup.eos.c0),
         body: setup.body,
         shifting,
     };
@@ -427,18 +427,18 @@ fn run<F: Filter, const N: usize>(cfg: &Config) -> Result<String, String> {
 /// Adiabatic index γ of the thermal-diffusion terms.
 const GAMMA: f64 = 1.4;
 
-/// A thermal diffusion of the chosen kind with the run's α.
-trait WithAlpha: Diffusion<f64> {
-    fn with_alpha(self, alpha: f64) -> Self;
+/// A thermal diffusion of the chosen kind with the run's δ.
+trait WithDelta: Diffusion<f64> {
+    fn with_delta(self, delta: f64, h: f64, c0: f64) -> Self;
 }
-impl WithAlpha for NoDiffusion {
-    fn with_alpha(self, _: f64) -> Self {
+impl WithDelta for NoDiffusion {
+    fn with_delta(self, _: f64, _: f64, _: f64) -> Self {
         self
     }
 }
-impl WithAlpha for ThermalDiffusion<f64> {
-    fn with_alpha(self, alpha: f64) -> Self {
-        ThermalDiffusion { alpha, ..self }
+impl WithDelta for ThermalDiffusion<f64> {
+    fn with_delta(self, delta: f64, h: f64, c0: f64) -> Self {
+        ThermalDiffusion::from_delta(delta, h, c0, self.gamma)
     }
 }
 
@@ -457,7 +457,7 @@ impl WithMu for Newtonian<f64> {
     }
 }
 
-fn run_with<F: Filter, const N: usize, V: WithMu, H: WithAlpha, S: Shifting<f64>>(
+fn run_with<F: Filter, const N: usize, V: WithMu, H: WithDelta, S: Shifting<f64>>(
     cfg: &Config,
     visc: V,
     diffusion: H,

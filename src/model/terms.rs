@@ -103,6 +103,18 @@ pub struct ThermalDiffusion<T> {
     pub gamma: T,
 }
 
+impl<T: Real> ThermalDiffusion<T> {
+    /// The diffusion whose net effect in (4.7) is δ-SPH's density diffusion δ h c₀ ∇²ρ: with
+    /// p = p_b + c₀²(ρ − ρ₀) the two terms combine to (γ − 1)α ∇·(∇ρ/ρ), so α = δ h c₀/(γ − 1).
+    /// γ must exceed 1 (at γ = 1 the terms cancel; the model refuses the infinite α).
+    pub fn from_delta(delta: T, h: T, c0: T, gamma: T) -> Self {
+        ThermalDiffusion {
+            alpha: delta * h * c0 / (gamma - T::one()),
+            gamma,
+        }
+    }
+}
+
 impl<T: Real> Diffusion<T> for ThermalDiffusion<T> {
     const ON: bool = true;
     fn alpha(&self) -> T {

@@ -35,6 +35,8 @@ mod defiltered;
 mod filtering;
 
 pub use defiltered::{LaplacianInputs, OperatorOutputs};
+// For the model (`alloc`), which fuses these pair terms with its own.
+#[cfg(feature = "alloc")]
 pub(crate) use defiltered::{divergence_term, gradient_term, laplacian_pair, stress_term};
 pub use filtering::{FitForm, FluidOutputs};
 

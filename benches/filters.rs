@@ -15,8 +15,8 @@
 //! cost of one evaluation in a neighbour loop, branch mispredictions at knots included.
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use sphi::poly::Poly;
-use sphi::radial::{Env, Var};
+use sphi::math::poly::Poly;
+use sphi::math::radial::{Env, Var};
 use sphi::{Adf, Filter, Real};
 use std::hint::black_box;
 use std::time::Duration;

@@ -18,13 +18,13 @@
 
 use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use nalgebra::Vector2;
+use sphi::model::Diffusion as _;
 use sphi::model::{
-    BodyForce, Diffusion, FickianShifting, Inviscid, LaplacianViscosity, Model, ModelParticles,
-    Newtonian, NoBodyForce, NoDiffusion, NoShifting, Params, Shifting, Terms, ThermalDiffusion,
-    UniformBody, Viscosity,
+    FickianShifting, Inviscid, LaplacianViscosity, Model, Newtonian, NoBodyForce, NoDiffusion,
+    NoShifting, Params, Physics, Terms, ThermalDiffusion, UniformBody,
 };
-use sphi::scene::{Cavity, Poiseuille, TaylorGreen};
-use sphi::{Domain, Filter, Par, WendlandC6};
+use sphi::scene::{Cavity, Poiseuille, Scene, Setup, TaylorGreen, wall_layers};
+use sphi::{Filter, Par, WendlandC6};
 use std::time::Duration;
 
 const HDX: f64 = 3.0;
@@ -37,80 +37,28 @@ fn pars() -> Vec<(&'static str, Par)> {
     v
 }
 
-/// A scene's particles, domain, equation of state and spacing.
-struct Scene {
-    name: &'static str,
-    particles: ModelParticles<f64, 2>,
-    domain: Domain<f64, 2>,
-    eos: sphi::model::Eos<f64>,
-    mu: f64,
-    force: f64,
-    dx: f64,
+/// A scene's set-up at resolution `n`, with the wall layers of Wendland C6 at h/Δx = 3.
+fn setup(scene: &dyn Scene, n: usize) -> Setup {
+    scene
+        .setup(n, wall_layers(HDX * WendlandC6::SUPPORT))
+        .unwrap()
 }
 
-fn taylor_green(n: usize) -> Scene {
-    let tg = TaylorGreen::default();
-    Scene {
-        name: "taylor-green",
-        particles: tg.particles(n).unwrap(),
-        domain: tg.domain(),
-        eos: tg.eos(),
-        mu: tg.nu() * tg.rho0,
-        force: 0.0,
-        dx: 1.0 / n as f64,
-    }
-}
-
-fn layers() -> usize {
-    Poiseuille::layers(HDX * WendlandC6::SUPPORT)
-}
-
-fn poiseuille(n: usize) -> Scene {
-    let pf = Poiseuille::default();
-    Scene {
-        name: "poiseuille",
-        particles: pf.particles(n, layers()).unwrap(),
-        domain: pf.domain(n, layers()).unwrap(),
-        eos: pf.eos(),
-        mu: pf.nu * pf.rho0,
-        force: pf.force,
-        dx: pf.width / n as f64,
-    }
-}
-
-fn cavity(n: usize) -> Scene {
-    let cav = Cavity::default();
-    Scene {
-        name: "cavity",
-        particles: cav.particles(n, layers()).unwrap(),
-        domain: cav.domain(n, layers()).unwrap(),
-        eos: cav.eos(),
-        mu: cav.nu() * cav.rho0,
-        force: 0.0,
-        dx: 1.0 / n as f64,
-    }
-}
-
-/// Benchmarks one step of `scene` with the given terms, as `group/id/par`.
-fn step<const N: usize, V, H, B, S>(
+/// Benchmarks one step of `scene` with the given physics, as `group/id/par`.
+fn step<const N: usize, P: Physics<f64, 2>>(
     c: &mut Criterion,
     group: &str,
     id: &str,
-    scene: &Scene,
-    terms: Terms<V, H, B, S>,
-) where
-    V: Viscosity<f64>,
-    H: Diffusion<f64>,
-    B: BodyForce<f64, 2>,
-    S: Shifting<f64>,
-{
+    scene: &Setup,
+    physics: P,
+) {
     let mut g = c.benchmark_group(group);
     g.throughput(Throughput::Elements(scene.particles.len() as u64));
     for (name, par) in pars() {
-        let mut model = Model::<WendlandC6, 2, N, f64, V, H, B, S>::new(
+        let mut model = Model::<WendlandC6, 2, N, f64, P>::new(
             HDX * scene.dx,
             scene.eos,
-            terms,
+            physics,
             Params::default(),
             scene.domain,
             par,
@@ -131,23 +79,18 @@ fn step<const N: usize, V, H, B, S>(
     g.finish();
 }
 
-fn scenes(c: &mut Criterion, scene: &Scene, size: &str) {
-    let g = format!("steps/{}/{size}", scene.name);
-    let lap = LaplacianViscosity { mu: scene.mu };
-    if scene.force != 0.0 {
-        let terms = with(
-            lap,
-            UniformBody {
-                b: Vector2::new(scene.force, 0.0),
-            },
-            NoShifting,
-        );
-        step::<0, _, _, _, _>(c, &g, "n0", scene, terms);
-        step::<3, _, _, _, _>(c, &g, "n3", scene, terms);
+fn scenes(c: &mut Criterion, scene: &dyn Scene, n: usize, size: &str) {
+    let g = format!("steps/{}/{size}", scene.name());
+    let s = setup(scene, n);
+    let lap = LaplacianViscosity { mu: s.mu };
+    if s.body != Vector2::zeros() {
+        let terms = with(lap, UniformBody { b: s.body }, NoShifting);
+        step::<0, _>(c, &g, "n0", &s, terms);
+        step::<3, _>(c, &g, "n3", &s, terms);
     } else {
         let terms = with(lap, NoBodyForce, FickianShifting { coefficient: 0.3 });
-        step::<0, _, _, _, _>(c, &g, "n0", scene, terms);
-        step::<3, _, _, _, _>(c, &g, "n3", scene, terms);
+        step::<0, _>(c, &g, "n0", &s, terms);
+        step::<3, _>(c, &g, "n3", &s, terms);
     }
 }
 
@@ -162,7 +105,7 @@ fn with<V, B, S>(viscosity: V, body: B, shifting: S) -> Terms<V, NoDiffusion, B,
 }
 
 /// The cost of each physical term, Taylor–Green at n = 1.
-fn terms(c: &mut Criterion, scene: &Scene, size: &str) {
+fn terms(c: &mut Criterion, scene: &Setup, size: &str) {
     let g = format!("steps/tg-terms/{size}");
     let lap = LaplacianViscosity { mu: scene.mu };
     let zero = UniformBody {
@@ -170,29 +113,29 @@ fn terms(c: &mut Criterion, scene: &Scene, size: &str) {
     };
     let shift = FickianShifting { coefficient: 0.3 };
     let stress = Newtonian { mu: scene.mu };
-    step::<1, _, _, _, _>(
+    step::<1, _>(
         c,
         &g,
         "inviscid",
         scene,
         with(Inviscid, NoBodyForce, NoShifting),
     );
-    step::<1, _, _, _, _>(
+    step::<1, _>(
         c,
         &g,
         "laplacian",
         scene,
         with(lap, NoBodyForce, NoShifting),
     );
-    step::<1, _, _, _, _>(
+    step::<1, _>(
         c,
         &g,
         "stress",
         scene,
         with(stress, NoBodyForce, NoShifting),
     );
-    step::<1, _, _, _, _>(c, &g, "laplacian+body", scene, with(lap, zero, NoShifting));
-    step::<1, _, _, _, _>(
+    step::<1, _>(c, &g, "laplacian+body", scene, with(lap, zero, NoShifting));
+    step::<1, _>(
         c,
         &g,
         "laplacian+shifting",
@@ -208,17 +151,17 @@ fn terms(c: &mut Criterion, scene: &Scene, size: &str) {
         body: NoBodyForce,
         shifting: NoShifting,
     };
-    step::<1, _, _, _, _>(c, &g, "laplacian+diffusion", scene, terms);
+    step::<1, _>(c, &g, "laplacian+diffusion", scene, terms);
 }
 
 fn all(c: &mut Criterion) {
     // about 10⁴ and 10⁵ particles, walls included
     for (size, tg, pf, cav) in [("1e4", 100, 128, 86), ("1e5", 316, 448, 302)] {
-        let t = taylor_green(tg);
-        scenes(c, &t, size);
-        terms(c, &t, size);
-        scenes(c, &poiseuille(pf), size);
-        scenes(c, &cavity(cav), size);
+        let tgv = TaylorGreen::default();
+        scenes(c, &tgv, tg, size);
+        terms(c, &setup(&tgv, tg), size);
+        scenes(c, &Poiseuille::default(), pf, size);
+        scenes(c, &Cavity::default(), cav, size);
     }
 }
 

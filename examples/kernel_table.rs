@@ -29,7 +29,7 @@ use std::process::ExitCode;
 
 /// ∫_a^b f by Gauss–Legendre on `panels` panels (the crate's 24-point rule).
 fn gl(f: &dyn Fn(f64) -> f64, a: f64, b: f64, panels: usize) -> f64 {
-    let (x, w) = sphi::quad::RULE;
+    let (x, w) = sphi::math::quad::RULE;
     let h = (b - a) / panels as f64 / 2.0;
     (0..panels)
         .map(|p| {

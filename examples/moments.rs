@@ -84,7 +84,7 @@ fn table<F: Filter, const D: usize>(n: usize) -> Result<(), String> {
             Moments::<F, D>::J[k],
             Moments::<F, D>::C[k],
             Moments::<F, D>::M[k],
-            Moments::<F, D>::MT[k],
+            Moments::<F, D>::SQUARE[k],
             Moments::<F, D>::L[k],
             l_adf
         );

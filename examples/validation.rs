@@ -8,16 +8,13 @@
 //!
 //! `--quick` runs the two coarse resolutions only (for a check that the study still runs).
 
-#[allow(dead_code)]
-#[path = "sph2d/plot.rs"]
-mod plot;
-
 use sphi::model::{
     Diffusion, FickianShifting, LaplacianViscosity, Model, NoBodyForce, NoDiffusion, NoShifting,
     Params, Shifting, Terms, ThermalDiffusion,
 };
 use sphi::scene::{TaylorGreen, TaylorGreenErrors};
 use sphi::{Filter, Par};
+use sphi_support::plot::{self, Axis, Figure, Series, Style};
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -126,14 +123,8 @@ fn run<F: Filter, const N: usize, S: Shifting<f64>, H: Diffusion<f64>>(
         textbook: c.textbook,
         ..Params::default()
     };
-    let model = Model::<F, 2, N, f64, _, _, _, _>::new(
-        c.hdx / n as f64,
-        tg.eos(),
-        terms,
-        params,
-        tg.domain(),
-        par,
-    );
+    let model =
+        Model::<F, 2, N, f64, _>::new(c.hdx / n as f64, tg.eos(), terms, params, tg.domain(), par);
     let mut model = match model {
         Ok(m) => m,
         Err(e) => return Run::Refused(e.to_string()),
@@ -155,33 +146,27 @@ fn run<F: Filter, const N: usize, S: Shifting<f64>, H: Diffusion<f64>>(
     }
 }
 
-/// `fn $name(n, case, shifting, par)`: runs a case with filter `$f`, its order dispatched to
-/// a monomorphised model (only the listed orders are compiled).
-macro_rules! runner {
-    ($name:ident, $f:ty, [$($k:literal)*]) => {
-        fn $name(n: usize, c: Case, reg: Reg, par: Par) -> Run {
+/// `fn run_case(filter, n, case, reg, par)`: runs a case with the named filter, its order
+/// dispatched to a monomorphised model.
+macro_rules! runners {
+    ($($name:literal => $f:ty: [$($k:literal)*];)*) => {
+        fn run_case(filter: &str, n: usize, c: Case, reg: Reg, par: Par) -> Run {
             let shift = FickianShifting { coefficient: 0.3 };
-            match (c.order, reg) {
-                $(
-                    ($k, Reg::Shifting) => run::<$f, $k, _, _>(n, c, shift, no_diffusion, par),
-                    ($k, Reg::None) => run::<$f, $k, _, _>(n, c, NoShifting, no_diffusion, par),
-                    ($k, Reg::ShiftingAndDiffusion) => {
+            match (filter, c.order, reg) {
+                $($(
+                    ($name, $k, Reg::Shifting) => run::<$f, $k, _, _>(n, c, shift, no_diffusion, par),
+                    ($name, $k, Reg::None) => run::<$f, $k, _, _>(n, c, NoShifting, no_diffusion, par),
+                    ($name, $k, Reg::ShiftingAndDiffusion) => {
                         run::<$f, $k, _, _>(n, c, shift, thermal, par)
                     }
-                )*
-                (k, _) => Run::Refused(format!("order {k} is not built for {}", <$f>::NAME)),
+                )*)*
+                (f, k, _) => Run::Refused(format!("order {k} is not built for {f}")),
             }
         }
     };
 }
 
-/// A filter's runner: (resolution, case, regularisation, execution) → result.
-type Runner = fn(usize, Case, Reg, Par) -> Run;
-
-runner!(wendland_c6, sphi::WendlandC6, [0 1 3]);
-runner!(wendland_c4, sphi::WendlandC4, [0 1]);
-runner!(quintic_spline, sphi::QuinticSpline, [0 1]);
-runner!(rational_9, sphi::Rational<9>, [1 2]);
+sphi::filters! {runners: "wendland-c6", "wendland-c4", "quintic-spline", "rational-9"}
 
 fn main() -> ExitCode {
     let mut out = PathBuf::from("docs/validation.md");
@@ -280,22 +265,21 @@ fn main() -> ExitCode {
             let mut pts: Vec<(f64, f64)> = Vec::new();
             for &n in resolutions {
                 eprintln!("validation: {} N = {n} {}", c.label, reg.name());
-                let r = wendland_c6(n, c, reg, par);
-                let (lx, e) = ((n as f64).log2(), r.l2());
+                let r = run_case("wendland-c6", n, c, reg, par);
+                let (lx, e) = (n as f64, r.l2());
                 // Observed order from the previous resolution: −Δlog e / Δlog N.
                 let order = pts
                     .last()
-                    .map(|&(x0, e0)| (e0.log2() - e.log2()) / (lx - x0))
+                    .map(|&(x0, e0)| (e0.log2() - e.log2()) / (lx.log2() - x0.log2()))
                     .filter(|o| o.is_finite())
                     .map_or(String::new(), |o| format!("{o:.2}"));
                 let _ = writeln!(md, "| {} | {n} | {order} | {} |", c.label, r.cells());
                 pts.push((lx, e));
             }
             match reg {
-                // The plot's font is ASCII.
-                Reg::Shifting => series.push((c.label.replace('Δ', "d"), pts)),
+                Reg::Shifting => series.push((c.label.to_string(), pts)),
                 Reg::ShiftingAndDiffusion if !c.textbook => {
-                    series.push((format!("{} + diffusion", c.label.replace('Δ', "d")), pts))
+                    series.push((format!("{} + diffusion", c.label), pts))
                 }
                 _ => {}
             }
@@ -310,7 +294,7 @@ fn main() -> ExitCode {
          | case | N | L2 order | L2 | L∞ | decay amplitude | L1 speed | KE/exact | steps | wall s |\n\
          |---|---|---|---|---|---|---|---|---|---|"
     );
-    let others: [(&str, Case, Runner); 6] = [
+    let others: [(&str, Case); 6] = [
         (
             "wendland-c4",
             Case {
@@ -319,7 +303,6 @@ fn main() -> ExitCode {
                 hdx: 3.0,
                 textbook: false,
             },
-            wendland_c4,
         ),
         (
             "wendland-c4",
@@ -329,7 +312,6 @@ fn main() -> ExitCode {
                 hdx: 3.0,
                 textbook: true,
             },
-            wendland_c4,
         ),
         (
             "quintic-spline",
@@ -339,7 +321,6 @@ fn main() -> ExitCode {
                 hdx: 3.0,
                 textbook: false,
             },
-            quintic_spline,
         ),
         (
             "quintic-spline",
@@ -349,7 +330,6 @@ fn main() -> ExitCode {
                 hdx: 1.5,
                 textbook: true,
             },
-            quintic_spline,
         ),
         (
             "rational-9",
@@ -359,7 +339,6 @@ fn main() -> ExitCode {
                 hdx: 2.5,
                 textbook: false,
             },
-            rational_9,
         ),
         (
             "rational-9",
@@ -369,48 +348,37 @@ fn main() -> ExitCode {
                 hdx: 3.0,
                 textbook: false,
             },
-            rational_9,
         ),
     ];
-    for (name, c, f) in others {
+    for (name, c) in others {
         eprintln!("validation: {name} {} N = {n}", c.label);
-        let r = f(n, c, Reg::Shifting, par);
+        let r = run_case(name, n, c, Reg::Shifting, par);
         let _ = writeln!(md, "| {name} {} | {n} | | {} |", c.label, r.cells());
     }
     md.push('\n');
     md.push_str(include_str!("validation_notes.md"));
     let png = out.with_extension("png");
-    let plotted: Vec<plot::Series<'_>> = series
-        .iter()
-        .enumerate()
-        .map(|(k, (name, pts))| {
-            (
-                name.as_str(),
-                pts.as_slice(),
-                plot::colormap(k as f64 / (series.len() - 1).max(1) as f64),
-            )
-        })
-        .collect();
+    let ns: Vec<f64> = resolutions.iter().map(|&n| n as f64).collect();
+    let fig = Figure {
+        title: "Taylor–Green vortex: L2 velocity error at t = 1".into(),
+        x: Axis::log("particles per unit length N").ticks(&ns),
+        y: Axis::log("L2 error"),
+        series: series
+            .iter()
+            .enumerate()
+            .map(|(k, (name, pts))| Series {
+                label: name.clone(),
+                points: pts,
+                style: Style::nth(k),
+            })
+            .collect(),
+    };
     let parent = out.parent().filter(|d| !d.as_os_str().is_empty());
     let written = parent
         .map_or(Ok(()), std::fs::create_dir_all)
         .and_then(|()| std::fs::write(&out, &md))
-        .and_then(|()| {
-            plot::lines(
-                &png,
-                &plotted,
-                &format!(
-                    "log2 n (n = {})",
-                    resolutions
-                        .iter()
-                        .map(|n| n.to_string())
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
-                true,
-                "taylor-green l2 error at t = 1",
-            )
-        });
+        .map_err(|e| e.to_string())
+        .and_then(|()| plot::lines(&png, &fig).map_err(|e| e.to_string()));
     match written {
         Ok(()) => {
             println!("wrote {} and {}", out.display(), png.display());

@@ -168,7 +168,15 @@ pub enum Error {
         /// Its value.
         value: f64,
     },
-    /// A neighbour structure was built for a different particle set or smoothing length.
+    /// A neighbour structure's search radius is smaller than the kernel's support radius (it
+    /// would drop pairs).
+    NeighbourRadiusTooSmall {
+        /// The structure's search radius, as `f64`.
+        radius: f64,
+        /// The support radius the operator needs, as `f64`.
+        support: f64,
+    },
+    /// A neighbour structure was built for a different particle set.
     StaleNeighbours {
         /// Particles the structure was built for.
         built_for: usize,
@@ -245,6 +253,10 @@ impl fmt::Display for Error {
             } => write!(
                 f,
                 "unstable at step {step} (t = {time}): particle {index} has {quantity} = {value}"
+            ),
+            Error::NeighbourRadiusTooSmall { radius, support } => write!(
+                f,
+                "neighbour search radius {radius} is smaller than the kernel support radius {support}: rebuild the neighbour structure with a larger radius"
             ),
             Error::StaleNeighbours { built_for, given } => write!(
                 f,

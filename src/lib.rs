@@ -68,29 +68,28 @@
 //! # Ok::<(), sphi::Error>(())
 //! ```
 //!
-//! ## Architecture
+//! ## Layers
 //!
-//! * [`poly`] and [`radial`]: a small `const fn` algebra of closed-form radial functions,
-//!   "envelope × q^m × polynomial" on each knot interval. It computes Laplacians exactly, so
-//!   φ_n is never differentiated numerically, and a singular Laplacian (an order the filter
-//!   cannot support) is detected by the same code that builds φ_n.
-//! * [`filter`]: the filters as data ([`Profile`]) behind zero-sized types.
-//! * [`moments`]: J_k, Θ_k, c_k, M_k, M̃_k, L_k as associated consts of [`Moments<F, D>`].
-//! * [`adf`]: [`Adf<F, D, N>`], the kernel the particle loops call, and [`Scaled`] for physical
-//!   units. `Adf<F, D, 0>` is w itself, so smoothing and deconvolution share one code path.
-//! * [`store`], [`particles`]: structure-of-arrays particles over `Vec` or `heapless::Vec`
-//!   columns (one generic type, chosen by a zero-sized [`store::Store`] marker), the
-//!   [`Domain`].
-//! * [`neighbors`]: the cell-linked list (counting-sort reordering, periodic images, no
-//!   allocation in steady state) and the cached pair list, behind [`Neighbours`].
-//! * [`ops`]: [`Sph`], the FIT, DIT and de-filtered operators D, G, D(σ), L of section 4, and
-//!   their fused pass; [`par`]: the execution policy [`Par`] (sequential or rayon, a value
-//!   branched on once per loop).
-//! * [`model`] (feature `alloc`): the SPH-i model (4.6)–(4.9) as a time stepper whose physical
-//!   terms are compile-time components ([`model::Terms`]): a term a scene leaves out is a
-//!   zero-sized type, so it has no field, no scratch and no neighbour pass. [`scene`]: the 2D
-//!   validation scenes (Taylor–Green, Poiseuille, lid-driven cavity) with their analytic
-//!   solutions and error metrics; `examples/sph2d` is the driver built on both.
+//! Each layer imports only from the layers above it in this list (a test checks it), and
+//! `ARCHITECTURE.md` explains why the crate is shaped this way:
+//!
+//! * [`math`]: scalars ([`Real`]), dimensions ([`Dim`]) and the `const fn` algebra of
+//!   closed-form radial functions the tables are built with.
+//! * [`kernel`]: the filters ([`Filter`], zero-sized types), their moment tables
+//!   ([`Moments<F, D>`]) and the deconvolution filters ([`Adf<F, D, N>`]), all computed at
+//!   compile time; [`filters!`] is the catalogue of every filter with its admissible orders.
+//! * [`particles`]: structure-of-arrays storage over `Vec` or `heapless::Vec` columns, the
+//!   [`Domain`], and the borrowed [`Fields`] view the operators read.
+//! * [`neighbours`]: the cell-linked list and the cached pair list, behind [`Neighbours`].
+//! * [`ops`]: [`Sph`], the FIT, DIT and de-filtered operators of section 4, each a
+//!   [`PairSum`](ops::PairSum) run by one gather loop, [`Sph::gather`].
+//! * [`model`] (feature `alloc`): the SPH-i flow model (4.6)–(4.9) as a time stepper whose
+//!   physical terms are compile-time components bundled in a [`model::Physics`].
+//! * [`scene`] (feature `alloc`): the 2D validation scenes with their analytic solutions;
+//!   `examples/sph2d` is the driver built on them.
+//!
+//! [`error`] and [`par`] (the execution policy [`Par`]) sit beside the layers and import
+//! nothing from them.
 //!
 //! Why gathers: every particle sums only its own neighbours in a fixed order, so parallel runs
 //! need no atomics or reductions and reproduce the sequential result bit for bit.
@@ -112,14 +111,12 @@
 //!
 //! * Moments of polynomial filters are computed from factored forms (Beta integrals with
 //!   positive terms), those of the Gaussian in closed form, those of the rational filter by
-//!   const Gauss–Legendre quadrature ([`quad`]); the test suite checks all of them against an
+//!   const Gauss–Legendre quadrature ([`math::quad`]); the test suite checks all of them against an
 //!   independent run-time quadrature to 1e-11 relative.
 //! * The Gaussian is cut off at run time (see [`Gaussian`]); its tables are those of the full
 //!   Gaussian, as in (5.25).
 //! * What the orders buy in the particle operators is measured in `docs/accuracy.md` and
-//!   summarised in [`ops`]: DIT∘FIT and D(u|φ) gain with n where smoothing error dominates
-//!   (large h/Δx, ordered particles); G(p|φ) and D(σ|φ) do not (their error is O(h²) for
-//!   every n, as the theory predicts); L gains about ten times at n ≥ 1.
+//!   summarised in [`ops`]; what they buy in a flow, in `docs/validation.md`.
 #![cfg_attr(not(feature = "std"), no_std)]
 #![warn(missing_docs)]
 #![deny(unsafe_code)]
@@ -132,39 +129,29 @@ compile_error!("sphi needs float maths: enable the `std` feature (default) or `l
 #[cfg(feature = "alloc")]
 extern crate alloc;
 
-pub mod adf;
-mod dd;
-pub mod dim;
 pub mod error;
-pub mod filter;
+pub mod kernel;
+pub mod math;
 #[cfg(feature = "alloc")]
 pub mod model;
-pub mod moments;
-pub mod neighbors;
+pub mod neighbours;
 pub mod ops;
 pub mod par;
 pub mod particles;
-pub mod poly;
-pub mod quad;
-pub mod radial;
-pub mod real;
 #[cfg(feature = "alloc")]
 pub mod scene;
-pub mod store;
 
-pub use adf::{Adf, AdfTable, Kernel, Scaled, Smoothing};
-pub use dim::Dim;
 pub use error::{Error, Quantity};
-pub use filter::{
-    CubicSpline, Filter, Gaussian, Profile, QuinticSpline, Rational, WendlandC2, WendlandC4,
-    WendlandC6,
+pub use kernel::{
+    Adf, CubicSpline, Filter, Gaussian, Kernel, Moments, Profile, QuinticSpline, Rational, Scaled,
+    Smoothing, WendlandC2, WendlandC4, WendlandC6,
 };
-pub use moments::{K, Moments, TABLE_LEN};
-pub use neighbors::{CellList, Neighbours, PairList};
-pub use ops::{Fields, FitForm, Sph};
+pub use math::tables::TABLE_LEN;
+pub use math::{Dim, Real};
+pub use neighbours::{CellList, Neighbours, PairList, PointNeighbours};
+pub use ops::{FitForm, Sph, VolumeElement};
 pub use par::Par;
-pub use particles::{Domain, Particles, VolumeElement};
-pub use real::Real;
+pub use particles::{Domain, Fields, Particles};
 
 /// The README's code blocks, compiled and run as doctests.
 #[cfg(doctest)]

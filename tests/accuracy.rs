@@ -23,7 +23,7 @@ fn transfer<F: Filter, const D: usize>(n: usize, kappa: f64) -> (f64, f64) {
         .map(|k| Moments::<F, D>::C[k] * x.powi(k as i32) / fact(2 * k))
         .sum();
     let s: f64 = (0..=n)
-        .map(|j| Moments::<F, D>::MT[j] * x.powi(j as i32) / fact(2 * j))
+        .map(|j| Moments::<F, D>::SQUARE[j] * x.powi(j as i32) / fact(2 * j))
         .sum();
     (w, w * s)
 }

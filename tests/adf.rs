@@ -46,7 +46,7 @@ fn adf_reproduces_exact_moments_up_to_its_order() {
                 by_parts *= a * (a + D as f64 - 2.0);
             }
             let (jm, _) = radial_moment(&w, D, k - j, end);
-            predicted += Moments::<F, D>::MT[j] / fact * by_parts * jm;
+            predicted += Moments::<F, D>::SQUARE[j] / fact * by_parts * jm;
         }
         let (v, scale) = radial_moment(&phi, D, k, end);
         assert!(
@@ -83,7 +83,8 @@ fn transfer_function_error_exponent() {
         let w = |q: f64| phi_full::<F, D, 0>(q);
         let phi = |q: f64| phi_full::<F, D, N>(q);
         let p = 2 * N + 2;
-        let lead = Moments::<F, D>::MT[N + 1].abs() / (1..=p).map(|i| i as f64).product::<f64>();
+        let lead =
+            Moments::<F, D>::SQUARE[N + 1].abs() / (1..=p).map(|i| i as f64).product::<f64>();
         let kappa = |target: f64| (target / lead).powf(1.0 / p as f64);
         // (1 − φ̂ŵ)/ŵ² = Σ_{j>n} M̃_j(−κ²)^j/(2j)!: same order, without the κ² bias of ŵ².
         let err = |k: f64| {

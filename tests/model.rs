@@ -8,26 +8,20 @@
 use nalgebra::Vector2;
 use sphi::model::{
     Eos, FickianShifting, Inviscid, LaplacianViscosity, Model, ModelParticles, Newtonian,
-    NoBodyForce, NoDiffusion, NoShifting, Params, Shifting, Terms, ThermalDiffusion, UniformBody,
-    Viscosity,
+    NoBodyForce, NoDiffusion, NoShifting, Params, Physics, ShiftedViscous, Terms, ThermalDiffusion,
+    UniformBody, Viscosity, Viscous,
 };
 use sphi::scene::{Cavity, Poiseuille, TaylorGreen};
 use sphi::{Error, Filter, Par, Quantity, WendlandC6};
 
-type M<const N: usize, V, H, B, S> = Model<WendlandC6, 2, N, f64, V, H, B, S>;
+type M<const N: usize, P> = Model<WendlandC6, 2, N, f64, P>;
 
 /// Steps `model` to `t_end` with its own stable time step.
-fn advance<const N: usize, V, H, B, S>(
-    model: &mut M<N, V, H, B, S>,
+fn advance<const N: usize, P: Physics<f64, 2>>(
+    model: &mut M<N, P>,
     p: &mut ModelParticles<f64, 2>,
     t_end: f64,
-) -> Result<(), Error>
-where
-    V: Viscosity<f64>,
-    H: sphi::model::Diffusion<f64>,
-    B: sphi::model::BodyForce<f64, 2>,
-    S: Shifting<f64>,
-{
+) -> Result<(), Error> {
     while model.time() < t_end * (1.0 - 1e-12) {
         let dt = model.dt(p).min(t_end - model.time());
         model.step(p, dt)?;
@@ -36,9 +30,7 @@ where
 }
 
 /// The driver's physics: Laplacian viscosity μ and shifting 0.3, nothing else.
-fn driver_terms(
-    mu: f64,
-) -> Terms<LaplacianViscosity<f64>, NoDiffusion, NoBodyForce, FickianShifting<f64>> {
+fn driver_terms(mu: f64) -> ShiftedViscous<f64> {
     Terms {
         viscosity: LaplacianViscosity { mu },
         diffusion: NoDiffusion,
@@ -67,8 +59,7 @@ fn taylor_green<const N: usize>(
     let terms = driver_terms(tg.nu() * tg.rho0);
     let h = hdx / n as f64;
     let mut model =
-        M::<N, _, _, _, _>::new(h, tg.eos(), terms, params(textbook), tg.domain(), Par::Seq)
-            .unwrap();
+        M::<N, _>::new(h, tg.eos(), terms, params(textbook), tg.domain(), Par::Seq).unwrap();
     let ke0 = model.diagnostics(&p).kinetic_energy;
     advance(&mut model, &mut p, t_end).unwrap();
     let ke = model.diagnostics(&p).kinetic_energy / ke0;
@@ -123,7 +114,7 @@ fn conserves<const N: usize, V: Viscosity<f64>, H: sphi::model::Diffusion<f64>>(
         body: NoBodyForce,
         shifting: FickianShifting { coefficient: 0.3 },
     };
-    let mut model = M::<N, _, _, _, _>::new(
+    let mut model = M::<N, _>::new(
         3.0 / n as f64,
         tg.eos(),
         terms,
@@ -173,7 +164,7 @@ fn mass_and_momentum_are_conserved_in_periodic_taylor_green() {
 /// Poiseuille flow from rest at `n` across the channel: profile errors at `t`.
 fn poiseuille<const N: usize>(n: usize, hdx: f64, textbook: bool, t: f64) -> f64 {
     let pf = Poiseuille::default();
-    let layers = Poiseuille::layers(hdx * WendlandC6::SUPPORT);
+    let layers = sphi::scene::wall_layers(hdx * WendlandC6::SUPPORT);
     let mut p = pf.particles(n, layers).unwrap();
     let terms = Terms {
         viscosity: LaplacianViscosity {
@@ -186,7 +177,7 @@ fn poiseuille<const N: usize>(n: usize, hdx: f64, textbook: bool, t: f64) -> f64
         shifting: NoShifting,
     };
     let dx = pf.width / n as f64;
-    let mut model = M::<N, _, _, _, _>::new(
+    let mut model = M::<N, _>::new(
         hdx * dx,
         pf.eos(),
         terms,
@@ -220,10 +211,10 @@ fn cavity_reaches_a_bounded_steady_state() {
         ..Cavity::default()
     };
     let (n, hdx) = (20, 1.5);
-    let layers = Poiseuille::layers(hdx * WendlandC6::SUPPORT);
+    let layers = sphi::scene::wall_layers(hdx * WendlandC6::SUPPORT);
     let mut p = cav.particles(n, layers).unwrap();
     let terms = driver_terms(cav.nu() * cav.rho0);
-    let mut model = M::<0, _, _, _, _>::new(
+    let mut model = M::<0, _>::new(
         hdx / n as f64,
         cav.eos(),
         terms,
@@ -235,7 +226,7 @@ fn cavity_reaches_a_bounded_steady_state() {
     // Steady: the mean kinetic energy over a window of 2 time units changes by less than 1 %
     // from one window to the next. (With 20² particles a single particle next to the lid
     // carries a few per cent of the energy, so the instantaneous energy never settles to 1e-3.)
-    let window = |model: &mut M<0, _, _, _, _>, p: &mut ModelParticles<f64, 2>| {
+    let window = |model: &mut M<0, _>, p: &mut ModelParticles<f64, 2>| {
         let t0 = model.time();
         let mut sum = 0.0;
         for k in 1..=20 {
@@ -294,7 +285,7 @@ fn configurations_that_cannot_run_are_refused() {
         shifting: NoShifting,
     };
     let new = |h: f64, params: Params<f64>| {
-        M::<1, _, _, _, _>::new(h, eos, terms, params, tg.domain(), Par::Seq).map(|_| ())
+        M::<1, _>::new(h, eos, terms, params, tg.domain(), Par::Seq).map(|_| ())
     };
     let name = |r: Result<(), Error>| match r {
         Err(Error::InvalidParameter { name, .. }) => name,
@@ -331,7 +322,7 @@ fn configurations_that_cannot_run_are_refused() {
         viscosity: Newtonian { mu: -1.0 },
         ..terms
     };
-    let r = M::<1, _, _, _, _>::new(0.1, eos, bad_mu, Params::default(), tg.domain(), Par::Seq);
+    let r = M::<1, _>::new(0.1, eos, bad_mu, Params::default(), tg.domain(), Par::Seq);
     assert!(matches!(r, Err(Error::InvalidParameter { name: "mu", .. })));
     let bad_body = Terms {
         viscosity: Newtonian { mu: 0.01 },
@@ -341,7 +332,7 @@ fn configurations_that_cannot_run_are_refused() {
         },
         shifting: NoShifting,
     };
-    let r = M::<1, _, _, _, _>::new(0.1, eos, bad_body, Params::default(), tg.domain(), Par::Seq);
+    let r = M::<1, _>::new(0.1, eos, bad_body, Params::default(), tg.domain(), Par::Seq);
     assert!(matches!(
         r,
         Err(Error::InvalidParameter { name: "body", .. })
@@ -372,9 +363,7 @@ fn state(p: &ModelParticles<f64, 2>) -> Vec<[u64; 6]> {
 }
 
 /// SPH-i n = 1 at h/Δx = 3 with Laplacian viscosity and nothing else, for `n` per unit length.
-fn plain_taylor_green(
-    n: usize,
-) -> M<1, LaplacianViscosity<f64>, NoDiffusion, NoBodyForce, NoShifting> {
+fn plain_taylor_green(n: usize) -> M<1, Viscous<f64>> {
     let tg = TaylorGreen::default();
     let terms = Terms {
         viscosity: LaplacianViscosity { mu: tg.nu() },
@@ -482,8 +471,7 @@ fn strong_thermal_diffusion_is_stable_at_the_reported_time_step() {
         shifting: FickianShifting { coefficient: 0.3 },
     };
     let mut model =
-        M::<1, _, _, _, _>::new(h, tg.eos(), terms, Params::default(), tg.domain(), Par::Seq)
-            .unwrap();
+        M::<1, _>::new(h, tg.eos(), terms, Params::default(), tg.domain(), Par::Seq).unwrap();
     let ke0 = model.diagnostics(&p).kinetic_energy;
     for _ in 0..60 {
         let dt = model.dt(&p);

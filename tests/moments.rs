@@ -26,7 +26,7 @@ fn gaussian_closed_forms_in_every_dimension() {
                 rel(Moments::<G, D>::M[k], sign * c) < 1e-12,
                 "M_{k} in {D}D"
             );
-            assert!(rel(Moments::<G, D>::MT[k], mt) < 1e-12, "M̃_{k} in {D}D");
+            assert!(rel(Moments::<G, D>::SQUARE[k], mt) < 1e-12, "M̃_{k} in {D}D");
         }
     }
     check::<1>();
@@ -47,10 +47,10 @@ fn moments_match_independent_quadrature() {
         let raw0 = integrate(&|q| q.powi(D as i32 - 1) * textbook(F::NAME, q), end);
         let alpha = 1.0 / (sphere(D) * raw0);
         assert!(
-            rel(Moments::<F, D>::NORM, alpha) < 1e-11,
+            rel(Moments::<F, D>::NORMALISATION, alpha) < 1e-11,
             "{} α_{D}: {} vs {alpha}",
             F::NAME,
-            Moments::<F, D>::NORM
+            Moments::<F, D>::NORMALISATION
         );
         assert!(rel(F::NORMALISATION[D - 1], alpha) < 1e-11);
         for k in 0..TABLE_LEN {
@@ -202,10 +202,7 @@ fn maximum_orders_match_the_smoothness_argument() {
     assert_eq!(sphi::WendlandC6::MAX_ORDER, 3);
     assert_eq!(sphi::CubicSpline::MAX_ORDER, 1);
     assert_eq!(sphi::QuinticSpline::MAX_ORDER, 2);
-    assert_eq!(
-        sphi::Gaussian::<3>::MAX_ORDER,
-        sphi::filter::GAUSSIAN_ORDER_CAP
-    );
+    assert_eq!(sphi::Gaussian::<3>::MAX_ORDER, sphi::kernel::ORDER_LIMIT);
     macro_rules! rational {
         ($($p:literal)*) => { $( assert_eq!(sphi::Rational::<$p>::MAX_ORDER, $p / 2, "p = {}", $p); )* };
     }

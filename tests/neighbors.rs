@@ -3,7 +3,7 @@
 
 use nalgebra::SVector;
 use proptest::prelude::*;
-use sphi::store::Fixed;
+use sphi::particles::Fixed;
 use sphi::{CellList, Domain, Error, Neighbours, PairList, Par, Particles, Quantity};
 
 /// Brute force with the minimum-image convention (unique for L ≥ 2R).

@@ -34,7 +34,7 @@ pub extern "C" fn sphi_rational_gauss(q: f64) -> f64 {
 /// A moment table entry, read at run time.
 #[unsafe(no_mangle)]
 pub extern "C" fn sphi_mt(k: usize) -> f64 {
-    Moments::<WendlandC6, 3>::MT.get(k).copied().unwrap_or(f64::NAN)
+    Moments::<WendlandC6, 3>::SQUARE.get(k).copied().unwrap_or(f64::NAN)
 }
 
 /// A fixed-capacity particle set, cell list and FIT + D(u|φ) on a 4 × 4 lattice: the whole
@@ -42,7 +42,7 @@ pub extern "C" fn sphi_mt(k: usize) -> f64 {
 #[unsafe(no_mangle)]
 pub extern "C" fn sphi_fixed_pipeline() -> f64 {
     use sphi::ops::FluidOutputs;
-    use sphi::store::Fixed;
+    use sphi::particles::Fixed;
     use sphi::{CellList, Domain, FitForm, Par, Particles, Sph};
     let run = || -> Result<f64, sphi::Error> {
         let mut p = Particles::<f64, 2, Fixed<16>>::default();

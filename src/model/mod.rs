@@ -29,25 +29,51 @@
 //! density outside [`Params::density_band`], a speed above [`Params::max_mach`] c₀ or a
 //! position outside a non-periodic domain.
 //!
-//! **What it delivers**: `docs/validation.md` (Taylor–Green, N = 20–80): with particle
-//! shifting, textbook SPH converges to L2 = 1.1e-2 at N = 80 (h/Δx = 3), SPH-i n = 1 reaches
-//! 1.2e-1, n = 3 runs away. The orders' static accuracy does not survive particle disorder.
+//! **What it delivers** is measured in `docs/validation.md` (the Taylor–Green vortex at
+//! several resolutions, SPH-i at every order beside textbook SPH).
 //!
-//! **Textbook SPH** ([`Params::textbook`], order 0 only) skips the FIT: the filtered fields are
-//! the particle's own, which gives standard weakly compressible SPH with the same filter.
+//! **Textbook SPH** ([`Params::textbook`], order 0 only; the alias [`Wcsph`]) skips the FIT:
+//! the filtered fields are the particle's own, which gives standard weakly compressible SPH with
+//! the same filter.
+//!
+//! ```
+//! use sphi::WendlandC6;
+//! use sphi::model::{Eos, FickianShifting, LaplacianViscosity, Params, ShiftedViscous, SphI, Terms};
+//! use sphi::scene::TaylorGreen;
+//!
+//! let tg = TaylorGreen::default();
+//! let physics: ShiftedViscous<f64> = Terms::new(
+//!     LaplacianViscosity { mu: tg.nu() * tg.rho0 },
+//!     Default::default(),
+//!     Default::default(),
+//!     FickianShifting { coefficient: 0.3 },
+//! );
+//! let h = 3.0 / 16.0;
+//! let mut model = SphI::<WendlandC6, 2, 1, f64>::new(
+//!     h, tg.eos(), physics, Params::default(), tg.domain(), sphi::Par::Seq,
+//! )?;
+//! let mut p = tg.particles(16)?;
+//! let dt = model.dt(&p);
+//! model.step(&mut p, dt)?;
+//! assert_eq!(model.steps(), 1);
+//! # let _: Eos<f64> = tg.eos();
+//! # Ok::<(), sphi::Error>(())
+//! ```
 
 mod stepper;
 pub mod terms;
 
-pub use stepper::{Diagnostics, Model};
+pub use stepper::{Diagnostics, Model, SphI, Wcsph};
 pub use terms::{
-    BodyForce, Diffusion, FickianShifting, Inviscid, LaplacianViscosity, Newtonian, NoBodyForce,
-    NoDiffusion, NoShifting, Shifting, Terms, ThermalDiffusion, UniformBody, Viscosity,
+    BodyForce, Diffusion, Driven, Euler, FickianShifting, Inviscid, LaplacianViscosity, Newtonian,
+    NoBodyForce, NoDiffusion, NoShifting, Physics, ShiftedViscous, Shifting, Terms,
+    ThermalDiffusion, UniformBody, Viscosity, Viscous,
 };
 
 use crate::error::Error;
-use crate::real::Real;
-use crate::store::Heap;
+use crate::math::real::Real;
+use crate::ops::FitForm;
+use crate::particles::{Heap, Particles};
 use nalgebra::SVector;
 
 /// Weakly compressible equation of state p = p_b + c₀²(ρ − ρ₀).
@@ -117,7 +143,7 @@ impl<T: Real, const D: usize> Default for Tag<T, D> {
 }
 
 /// A particle set for the model: fluid and wall particles, tagged.
-pub type ModelParticles<T, const D: usize> = crate::particles::Particles<T, D, Heap, Tag<T, D>>;
+pub type ModelParticles<T, const D: usize> = Particles<T, D, Heap, Tag<T, D>>;
 
 /// Run-time parameters of the stepper.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -127,7 +153,7 @@ pub struct Params<T> {
     /// Textbook weakly compressible SPH: skip the FIT (requires order 0).
     pub textbook: bool,
     /// Form of the FIT.
-    pub fit_form: crate::ops::FitForm,
+    pub fit_form: FitForm,
     /// Sane density band (ρ_min/ρ₀, ρ_max/ρ₀): a step leaving it is reported as unstable.
     pub density_band: (T, T),
     /// Largest sane Mach number |u|/c₀: a step that exceeds it is reported as unstable. A
@@ -137,12 +163,22 @@ pub struct Params<T> {
     pub max_mach: T,
 }
 
+impl<T: Real> Params<T> {
+    /// The defaults with the FIT skipped: textbook weakly compressible SPH (order 0 only).
+    pub fn textbook() -> Self {
+        Params {
+            textbook: true,
+            ..Params::default()
+        }
+    }
+}
+
 impl<T: Real> Default for Params<T> {
     fn default() -> Self {
         Params {
             cfl: T::of(0.25),
             textbook: false,
-            fit_form: crate::ops::FitForm::Direct,
+            fit_form: FitForm::Direct,
             density_band: (T::of(0.5), T::of(2.0)),
             max_mach: T::of(0.5),
         }

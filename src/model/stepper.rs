@@ -1,17 +1,15 @@
 //! The position-Verlet stepper for the SPH-i model.
 
-use super::terms::{BodyForce, Diffusion, Shifting, Terms, Viscosity};
+use super::terms::{BodyForce, Diffusion, Physics, ShiftedViscous, Shifting, Viscosity};
 use super::{Eos, ModelParticles, Params};
 use crate::error::{Error, Quantity};
-use crate::filter::Filter;
-use crate::neighbors::{CellList, Neighbours};
-use crate::ops::{
-    Fields, FluidOutputs, LaplacianInputs, Sph, divergence_term, gradient_term, laplacian_pair,
-    stress_term,
-};
-use crate::par::{Par, for_blocks};
-use crate::particles::Domain;
-use crate::real::Real;
+use crate::kernel::Filter;
+use crate::math::real::Real;
+use crate::neighbours::CellList;
+use crate::ops::defiltered::{divergence_term, gradient_term, laplacian_pair, stress_term};
+use crate::ops::{FluidOutputs, LaplacianInputs, Sph};
+use crate::par::Par;
+use crate::particles::{Domain, Fields};
 use alloc::vec::Vec;
 use nalgebra::{SMatrix, SVector};
 
@@ -30,6 +28,35 @@ pub struct Diagnostics<T: Real, const D: usize> {
     pub kinetic_energy: T,
     /// max |u|.
     pub max_speed: T,
+}
+
+/// The running sums of the momentum pass for one particle, with its own precomputed terms.
+struct Pair<T: Real, const D: usize> {
+    div: T,
+    grad: SVector<T, D>,
+    stress: SVector<T, D>,
+    lap_u: SVector<T, D>,
+    lap_p: T,
+    lap_rho: T,
+    /// p_i/ρ_i.
+    ai: T,
+    /// σ_i/ρ_i.
+    si: SMatrix<T, D, D>,
+}
+
+impl<T: Real, const D: usize> Default for Pair<T, D> {
+    fn default() -> Self {
+        Pair {
+            div: T::zero(),
+            grad: SVector::zeros(),
+            stress: SVector::zeros(),
+            lap_u: SVector::zeros(),
+            lap_p: T::zero(),
+            lap_rho: T::zero(),
+            ai: T::zero(),
+            si: SMatrix::zeros(),
+        }
+    }
 }
 
 /// Per-step scratch, allocated once; the fields of terms that are off stay empty.
@@ -75,12 +102,12 @@ impl<T: Real, const D: usize> Default for Work<T, D> {
     }
 }
 
-/// The SPH-i model with filter `F`, order `N` in `D` dimensions, and the physics `Terms<V, H,
-/// B, S>` (viscosity, thermal diffusion, body force, shifting).
-pub struct Model<F, const D: usize, const N: usize, T: Real, V, H, B, S> {
+/// The SPH-i model with filter `F`, order `N` in `D` dimensions, scalar `T` and the physics
+/// bundle `P` (viscosity, thermal diffusion, body force, shifting; see [`Physics`]).
+pub struct Model<F, const D: usize, const N: usize, T: Real, P = ShiftedViscous<T>> {
     sph: Sph<F, D, N, T>,
     eos: Eos<T>,
-    terms: Terms<V, H, B, S>,
+    physics: P,
     params: Params<T>,
     domain: Domain<T, D>,
     par: Par,
@@ -103,20 +130,23 @@ fn bad<T: Real>(name: &'static str, value: T, requirement: &'static str) -> Erro
     }
 }
 
-impl<F, const D: usize, const N: usize, T, V, H, B, S> Model<F, D, N, T, V, H, B, S>
+/// SPH-i at order `N` (the paper's model with its FIT), with the physics bundle `P`.
+pub type SphI<F, const D: usize, const N: usize, T, P = ShiftedViscous<T>> = Model<F, D, N, T, P>;
+
+/// Textbook weakly compressible SPH: order 0, built with [`Params::textbook`] (the FIT skipped).
+pub type Wcsph<F, const D: usize, T, P = ShiftedViscous<T>> = Model<F, D, 0, T, P>;
+
+impl<F, const D: usize, const N: usize, T, P> Model<F, D, N, T, P>
 where
     F: Filter,
     T: Real,
-    V: Viscosity<T>,
-    H: Diffusion<T>,
-    B: BodyForce<T, D>,
-    S: Shifting<T>,
+    P: Physics<T, D>,
 {
     /// A model at smoothing length `h`; every parameter is checked here, before any run.
     pub fn new(
         h: T,
         eos: Eos<T>,
-        terms: Terms<V, H, B, S>,
+        physics: P,
         params: Params<T>,
         domain: Domain<T, D>,
         par: Par,
@@ -135,28 +165,28 @@ where
         if !(params.max_mach > T::zero() && params.max_mach.is_finite()) {
             return Err(bad("max_mach", params.max_mach, "finite and positive"));
         }
-        let mu = terms.viscosity.mu();
+        let mu = physics.viscosity().mu();
         if !(mu.is_finite() && mu >= T::zero()) {
             return Err(bad("mu", mu, "finite and non-negative"));
         }
-        let (alpha, gamma) = (terms.diffusion.alpha(), terms.diffusion.gamma());
+        let (alpha, gamma) = (physics.diffusion().alpha(), physics.diffusion().gamma());
         if !(alpha.is_finite() && alpha >= T::zero()) {
             return Err(bad("alpha", alpha, "finite and non-negative"));
         }
         if !(gamma.is_finite() && gamma > T::zero()) {
             return Err(bad("gamma", gamma, "finite and positive"));
         }
-        let a = terms.shifting.coefficient();
+        let a = physics.shifting().coefficient();
         if !(a.is_finite() && a >= T::zero()) {
             return Err(bad("shifting", a, "finite and non-negative"));
         }
-        if terms.body.acceleration().iter().any(|b| !b.is_finite()) {
+        if physics.body().acceleration().iter().any(|b| !b.is_finite()) {
             return Err(bad("body", T::nan(), "finite"));
         }
         Ok(Model {
             sph,
             eos,
-            terms,
+            physics,
             params,
             domain,
             par,
@@ -195,18 +225,21 @@ where
         let h = self.sph.h();
         let umax = self.diagnostics(particles).max_speed;
         let mut dt = self.params.cfl * h / (self.eos.c0 + umax);
-        if V::ON && self.terms.viscosity.mu() > T::zero() {
-            let nu = self.terms.viscosity.mu() / self.eos.rho0;
+        if P::Viscosity::ON && self.physics.viscosity().mu() > T::zero() {
+            let nu = self.physics.viscosity().mu() / self.eos.rho0;
             dt = dt.min(T::of(0.125) * h * h / nu);
         }
-        if H::ON {
-            let (alpha, gamma) = (self.terms.diffusion.alpha(), self.terms.diffusion.gamma());
+        if P::Diffusion::ON {
+            let (alpha, gamma) = (
+                self.physics.diffusion().alpha(),
+                self.physics.diffusion().gamma(),
+            );
             if alpha > T::zero() {
                 dt = dt.min(T::of(0.125) * h * h / ((T::one() + gamma) * alpha));
             }
         }
-        if B::ON {
-            let b = norm(&self.terms.body.acceleration());
+        if P::Body::ON {
+            let b = norm(&self.physics.body().acceleration());
             if b > T::zero() {
                 dt = dt.min(T::of(0.25) * (h / b).sqrt());
             }
@@ -283,8 +316,8 @@ where
         self.advance(particles, dt * T::of(0.5), false);
         self.rates(particles)?;
         self.advance(particles, dt, true);
-        if S::ON {
-            self.shift(particles);
+        if P::Shifting::ON {
+            self.shift(particles)?;
         }
         self.check(particles)
     }
@@ -302,24 +335,24 @@ where
         w.du.resize(n, z);
         w.wall_p.resize(n, zt);
         w.wall_u.resize(n, z);
-        if V::ON && !V::LAPLACIAN {
+        if P::Viscosity::ON && !P::Viscosity::LAPLACIAN {
             w.grad_u.resize(n, SMatrix::zeros());
             w.sigma.resize(n, SMatrix::zeros());
         }
-        if H::ON {
+        if P::Diffusion::ON {
             w.kappa.resize(n, zt);
             w.kappa_f.resize(n, zt);
             w.inv_rho.resize(n, zt);
             w.inv_rho_f.resize(n, zt);
         }
-        if S::ON {
+        if P::Shifting::ON {
             w.shift.resize(n, z);
         }
     }
 
     /// Wall particles: Adami's extrapolated pressure and density, and the no-slip velocity.
-    fn walls(&mut self, particles: &mut ModelParticles<T, D>) {
-        let b = self.terms.body.acceleration();
+    fn walls(&mut self, particles: &mut ModelParticles<T, D>) -> Result<(), Error> {
+        let b = self.physics.body().acceleration();
         let sph = &self.sph;
         let cells = &self.cells;
         let eos = self.eos;
@@ -330,38 +363,32 @@ where
             particles.u(),
             particles.extra(),
         );
-        for_blocks(
-            self.par,
-            (&mut self.work.wall_p[..], &mut self.work.wall_u[..]),
-            |start, (wp, wu): (&mut [T], &mut [SVector<T, D>])| {
-                for k in 0..wp.len() {
-                    let i = start + k;
-                    if !tag[i].wall {
-                        continue;
-                    }
-                    let (mut sw, mut sp) = (T::zero(), T::zero());
-                    let mut su = SVector::<T, D>::zeros();
-                    let mut sr = SVector::<T, D>::zeros();
-                    cells.for_each(x, i, |j, rij, r| {
-                        if tag[j].wall {
-                            return;
-                        }
-                        let wv = sph.w(r);
-                        sw += wv;
-                        sp += p[j] * wv;
-                        su += u[j] * wv;
-                        sr += rij * (rho[j] * wv);
-                    });
-                    if sw > T::zero() {
-                        wp[k] = (sp + b.dot(&sr)) / sw;
-                        wu[k] = tag[i].wall_velocity * T::of(2.0) - su / sw;
-                    } else {
-                        wp[k] = eos.p_background;
-                        wu[k] = tag[i].wall_velocity;
-                    }
+        let zero = SVector::<T, D>::zeros();
+        let op = sph.sum_skipping(
+            |i| (!tag[i].wall).then_some((T::zero(), zero)),
+            |_| (T::zero(), T::zero(), zero, zero),
+            |(sw, sp, su, sr), _, j, rij, r| {
+                if !tag[j].wall {
+                    let wv = sph.w(r);
+                    *sw += wv;
+                    *sp += p[j] * wv;
+                    *su += u[j] * wv;
+                    *sr += rij * (rho[j] * wv);
+                }
+            },
+            |i, (sw, sp, su, sr)| {
+                if sw > T::zero() {
+                    (
+                        (sp + b.dot(&sr)) / sw,
+                        tag[i].wall_velocity * T::of(2.0) - su / sw,
+                    )
+                } else {
+                    (eos.p_background, tag[i].wall_velocity)
                 }
             },
         );
+        let outs = (&mut self.work.wall_p[..], &mut self.work.wall_u[..]);
+        sph.gather(self.par, cells, x, &op, outs)?;
         let c = particles.columns_mut();
         for i in 0..c.x.len() {
             if c.extra[i].wall {
@@ -370,11 +397,12 @@ where
                 c.u[i] = self.work.wall_u[i];
             }
         }
+        Ok(())
     }
 
     /// Rates dρ/dt, dp/dt, du/dt of every fluid particle at the current state.
     fn rates(&mut self, particles: &mut ModelParticles<T, D>) -> Result<(), Error> {
-        self.walls(particles);
+        self.walls(particles)?;
         {
             let c = particles.columns_mut();
             for ((v, &m), &rho) in c.vol.iter_mut().zip(c.m.iter()).zip(c.rho.iter()) {
@@ -402,7 +430,7 @@ where
         }
         let w = &mut self.work;
         let fields = particles.fields();
-        if H::ON {
+        if P::Diffusion::ON {
             for i in 0..fields.len() {
                 w.kappa[i] = (fields.rho[i] * c2).recip();
                 w.inv_rho[i] = fields.rho[i].recip();
@@ -416,18 +444,21 @@ where
                 sph.fit_scalar(par, cells, form, &fields, &w.inv_rho, &mut w.inv_rho_f)?;
             }
         }
-        if V::ON && !V::LAPLACIAN {
+        if P::Viscosity::ON && !P::Viscosity::LAPLACIAN {
             sph.velocity_gradient(par, cells, &fields, &mut w.grad_u)?;
-            let mu = self.terms.viscosity.mu();
+            let mu = self.physics.viscosity().mu();
             let third = T::of(2.0 / D as f64);
             for (s, g) in w.sigma.iter_mut().zip(&w.grad_u) {
                 *s = (g + g.transpose() - SMatrix::identity() * (g.trace() * third)) * mu;
             }
         }
         let tag = particles.extra();
-        let mu = self.terms.viscosity.mu();
-        let b = self.terms.body.acceleration();
-        let (alpha, gamma) = (self.terms.diffusion.alpha(), self.terms.diffusion.gamma());
+        let mu = self.physics.viscosity().mu();
+        let b = self.physics.body().acceleration();
+        let (alpha, gamma) = (
+            self.physics.diffusion().alpha(),
+            self.physics.diffusion().gamma(),
+        );
         let half = T::of(0.5);
         let Fields {
             x,
@@ -453,66 +484,57 @@ where
             p: rho,
             p_f: rho_f,
         };
-        let outs = (&mut w.drho[..], &mut w.dp[..], &mut w.du[..]);
-        for_blocks(
-            par,
-            outs,
-            |start, (drho, dp, du): (&mut [T], &mut [T], &mut [SVector<T, D>])| {
-                for k in 0..drho.len() {
-                    let i = start + k;
-                    if tag[i].wall {
-                        drho[k] = T::zero();
-                        dp[k] = T::zero();
-                        du[k] = SVector::zeros();
-                        continue;
+        let zero = SVector::<T, D>::zeros();
+        let stress = P::Viscosity::ON && !P::Viscosity::LAPLACIAN;
+        let laplacian = P::Viscosity::ON && P::Viscosity::LAPLACIAN;
+        let op = sph.sum_skipping(
+            |i| tag[i].wall.then(|| (T::zero(), T::zero(), zero)),
+            |i| Pair {
+                si: if stress {
+                    sigma[i] / rho[i]
+                } else {
+                    SMatrix::zeros()
+                },
+                ai: p[i] / rho[i],
+                ..Pair::default()
+            },
+            |s, i, j, rij, r| {
+                if r > T::zero() {
+                    let gv = sph.grad_factor(r) * vol[j];
+                    let bi = rho_f[i];
+                    s.div += divergence_term(u[i], u_f[j], rho_f[j], rij, gv);
+                    s.grad += gradient_term(s.ai, bi, p[j] / rho[j], rho_f[j], rij, gv);
+                    if stress {
+                        s.stress += stress_term(&s.si, bi, &sigma[j], rho[j], rho_f[j], rij, gv);
                     }
-                    let (ui, ai, bi) = (u[i], p[i] / rho[i], rho_f[i]);
-                    let si = if V::ON && !V::LAPLACIAN {
-                        sigma[i] / rho[i]
-                    } else {
-                        SMatrix::zeros()
-                    };
-                    let uf_i = u_f[i];
-                    let (mut sd, mut lp, mut lr) = (T::zero(), T::zero(), T::zero());
-                    let (mut sg, mut ss) = (SVector::<T, D>::zeros(), SVector::<T, D>::zeros());
-                    let mut lu = SVector::<T, D>::zeros();
-                    cells.for_each(x, i, |j, rij, r| {
-                        if r > T::zero() {
-                            let gv = sph.grad_factor(r) * vol[j];
-                            sd += divergence_term(ui, u_f[j], rho_f[j], &rij, gv);
-                            sg += gradient_term(ai, bi, p[j] / rho[j], rho_f[j], &rij, gv);
-                            if V::ON && !V::LAPLACIAN {
-                                ss += stress_term(&si, bi, &sigma[j], rho[j], rho_f[j], &rij, gv);
-                            }
-                            if V::ON && V::LAPLACIAN {
-                                // constant μ: ⟨μ⟩ = μ, so the pair term is 2μ[(u_i−u_j) + (ũ_i−ũ_j)]/2
-                                lu += ((ui - u[j]) + (uf_i - u_f[j])) * gv;
-                            }
-                            if H::ON {
-                                lp += laplacian_pair(&l_p, i, j) * gv;
-                                lr += laplacian_pair(&l_rho, i, j) * gv;
-                            }
-                        }
-                    });
-                    let div = -sd / rho[i];
-                    drho[k] = -rho[i] * div;
-                    let mut pr = -div;
-                    if H::ON {
-                        pr += gamma * alpha * half * lp - alpha * half * lr;
+                    if laplacian {
+                        // constant μ: ⟨μ⟩ = μ, so the pair term is 2μ[(u_i−u_j) + (ũ_i−ũ_j)]/2
+                        s.lap_u += ((u[i] - u[j]) + (u_f[i] - u_f[j])) * gv;
                     }
-                    dp[k] = rho[i] * c2 * pr;
-                    if V::ON && V::LAPLACIAN {
-                        ss = lu * mu;
+                    if P::Diffusion::ON {
+                        s.lap_p += laplacian_pair(&l_p, i, j) * gv;
+                        s.lap_rho += laplacian_pair(&l_rho, i, j) * gv;
                     }
-                    let mut a = (ss - sg) / rho[i];
-                    if B::ON {
-                        a += b;
-                    }
-                    du[k] = a;
                 }
             },
+            |i, s| {
+                let div = -s.div / rho[i];
+                let drho = -rho[i] * div;
+                let mut pr = -div;
+                if P::Diffusion::ON {
+                    pr += gamma * alpha * half * s.lap_p - alpha * half * s.lap_rho;
+                }
+                let dp = rho[i] * c2 * pr;
+                let visc = if laplacian { s.lap_u * mu } else { s.stress };
+                let mut a = (visc - s.grad) / rho[i];
+                if P::Body::ON {
+                    a += b;
+                }
+                (drho, dp, a)
+            },
         );
-        Ok(())
+        let outs = (&mut w.drho[..], &mut w.dp[..], &mut w.du[..]);
+        sph.gather(par, cells, x, &op, outs)
     }
 
     /// y = y⁰ + h·k for the fluid particles. The half step moves positions with uⁿ; the full
@@ -541,41 +563,35 @@ where
     }
 
     /// Fickian shifting δr = −A h² ∇C, ∇C_i = Σ_j V_j ∇w_ij, capped at 0.1 h.
-    fn shift(&mut self, particles: &mut ModelParticles<T, D>) {
+    fn shift(&mut self, particles: &mut ModelParticles<T, D>) -> Result<(), Error> {
         let h = self.sph.h();
-        let a = self.terms.shifting.coefficient() * h * h;
+        let a = self.physics.shifting().coefficient() * h * h;
         let cap = T::of(0.1) * h;
-        let (sph, cells) = (&self.sph, &self.cells);
-        {
-            let (x, vol, tag) = (particles.x(), particles.vol(), particles.extra());
-            for_blocks(
-                self.par,
-                &mut self.work.shift[..],
-                |start, out: &mut [SVector<T, D>]| {
-                    for (k, o) in out.iter_mut().enumerate() {
-                        let i = start + k;
-                        let mut g = SVector::<T, D>::zeros();
-                        if !tag[i].wall {
-                            cells.for_each(x, i, |j, rij, r| {
-                                if r > T::zero() {
-                                    g += rij * (sph.grad_factor_w(r) * vol[j]);
-                                }
-                            });
-                        }
-                        let mut d = g * (-a);
-                        let len = norm(&d);
-                        if len > cap {
-                            d *= cap / len;
-                        }
-                        *o = d;
-                    }
-                },
-            );
-        }
+        let (x, vol, tag) = (particles.x(), particles.vol(), particles.extra());
+        let sph = &self.sph;
+        let op = sph.sum_skipping(
+            |i| tag[i].wall.then(SVector::<T, D>::zeros),
+            |_| SVector::<T, D>::zeros(),
+            |g, _, j, rij, r| {
+                if r > T::zero() {
+                    *g += rij * (sph.grad_factor_w(r) * vol[j]);
+                }
+            },
+            |_, g| {
+                let mut d = g * (-a);
+                let len = norm(&d);
+                if len > cap {
+                    d *= cap / len;
+                }
+                d
+            },
+        );
+        sph.gather(self.par, &self.cells, x, &op, &mut self.work.shift[..])?;
         let c = particles.columns_mut();
         for (x, d) in c.x.iter_mut().zip(&self.work.shift) {
             *x += d;
         }
+        Ok(())
     }
 
     /// The first fluid particle with a non-finite field, a density outside the band, a speed

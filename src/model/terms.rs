@@ -3,9 +3,11 @@
 //! Each component is a trait with an associated `const ON: bool` and two implementations:
 //! a zero-sized "off" type and a parameterised "on" type. The stepper branches on `ON`, which
 //! is a constant, so a component that is off costs nothing: its storage is never allocated,
-//! its neighbour passes and its pair terms are removed by the compiler.
+//! its neighbour passes and its pair terms are removed by the compiler. [`Physics`] bundles the
+//! four components a model takes; [`Terms`] is the bundle of four chosen types, and the aliases
+//! below name the common ones.
 
-use crate::real::Real;
+use crate::math::real::Real;
 use nalgebra::SVector;
 
 /// The viscous term of the momentum equation, in one of two forms:
@@ -25,6 +27,8 @@ pub trait Viscosity<T: Real>: Copy + Send + Sync {
     const LAPLACIAN: bool = false;
     /// Dynamic viscosity μ.
     fn mu(&self) -> T;
+    /// The term of this kind with dynamic viscosity `mu` ([`Inviscid`] ignores it).
+    fn with_mu(mu: T) -> Self;
 }
 
 /// No viscous stress.
@@ -35,6 +39,9 @@ impl<T: Real> Viscosity<T> for Inviscid {
     const ON: bool = false;
     fn mu(&self) -> T {
         T::zero()
+    }
+    fn with_mu(_: T) -> Self {
+        Inviscid
     }
 }
 
@@ -49,6 +56,9 @@ impl<T: Real> Viscosity<T> for Newtonian<T> {
     const ON: bool = true;
     fn mu(&self) -> T {
         self.mu
+    }
+    fn with_mu(mu: T) -> Self {
+        Newtonian { mu }
     }
 }
 
@@ -65,6 +75,9 @@ impl<T: Real> Viscosity<T> for LaplacianViscosity<T> {
     fn mu(&self) -> T {
         self.mu
     }
+    fn with_mu(mu: T) -> Self {
+        LaplacianViscosity { mu }
+    }
 }
 
 /// The thermal-diffusion terms of the pressure equation (4.7): γα L(κ_s, p|φ) − α L(1/ρ, ρ|φ).
@@ -75,6 +88,18 @@ pub trait Diffusion<T: Real>: Copy + Send + Sync {
     fn alpha(&self) -> T;
     /// Adiabatic index γ.
     fn gamma(&self) -> T;
+    /// The term of this kind with diffusivity `alpha` and adiabatic index `gamma`
+    /// ([`NoDiffusion`] ignores them).
+    fn with_alpha(alpha: T, gamma: T) -> Self;
+    /// The term whose net effect in (4.7) is δ-SPH's density diffusion δ h c₀ ∇²ρ: with
+    /// p = p_b + c₀²(ρ − ρ₀) the two terms combine to (γ − 1)α ∇·(∇ρ/ρ), so α = δ h c₀/(γ − 1).
+    /// γ must exceed 1 (at γ = 1 the terms cancel; the model refuses the infinite α).
+    fn from_delta(delta: T, h: T, c0: T, gamma: T) -> Self
+    where
+        Self: Sized,
+    {
+        Self::with_alpha(delta * h * c0 / (gamma - T::one()), gamma)
+    }
 }
 
 /// No thermal diffusion.
@@ -88,6 +113,9 @@ impl<T: Real> Diffusion<T> for NoDiffusion {
     }
     fn gamma(&self) -> T {
         T::one()
+    }
+    fn with_alpha(_: T, _: T) -> Self {
+        NoDiffusion
     }
 }
 
@@ -103,18 +131,6 @@ pub struct ThermalDiffusion<T> {
     pub gamma: T,
 }
 
-impl<T: Real> ThermalDiffusion<T> {
-    /// The diffusion whose net effect in (4.7) is δ-SPH's density diffusion δ h c₀ ∇²ρ: with
-    /// p = p_b + c₀²(ρ − ρ₀) the two terms combine to (γ − 1)α ∇·(∇ρ/ρ), so α = δ h c₀/(γ − 1).
-    /// γ must exceed 1 (at γ = 1 the terms cancel; the model refuses the infinite α).
-    pub fn from_delta(delta: T, h: T, c0: T, gamma: T) -> Self {
-        ThermalDiffusion {
-            alpha: delta * h * c0 / (gamma - T::one()),
-            gamma,
-        }
-    }
-}
-
 impl<T: Real> Diffusion<T> for ThermalDiffusion<T> {
     const ON: bool = true;
     fn alpha(&self) -> T {
@@ -122,6 +138,9 @@ impl<T: Real> Diffusion<T> for ThermalDiffusion<T> {
     }
     fn gamma(&self) -> T {
         self.gamma
+    }
+    fn with_alpha(alpha: T, gamma: T) -> Self {
+        ThermalDiffusion { alpha, gamma }
     }
 }
 
@@ -131,6 +150,8 @@ pub trait BodyForce<T: Real, const D: usize>: Copy + Send + Sync {
     const ON: bool;
     /// b.
     fn acceleration(&self) -> SVector<T, D>;
+    /// The term of this kind with acceleration `b` ([`NoBodyForce`] ignores it).
+    fn with_acceleration(b: SVector<T, D>) -> Self;
 }
 
 /// No body force.
@@ -141,6 +162,9 @@ impl<T: Real, const D: usize> BodyForce<T, D> for NoBodyForce {
     const ON: bool = false;
     fn acceleration(&self) -> SVector<T, D> {
         SVector::zeros()
+    }
+    fn with_acceleration(_: SVector<T, D>) -> Self {
+        NoBodyForce
     }
 }
 
@@ -156,6 +180,9 @@ impl<T: Real, const D: usize> BodyForce<T, D> for UniformBody<T, D> {
     fn acceleration(&self) -> SVector<T, D> {
         self.b
     }
+    fn with_acceleration(b: SVector<T, D>) -> Self {
+        UniformBody { b }
+    }
 }
 
 /// Particle regularisation: after each step particles move by δr_i = −A h² ∇C_i, with the
@@ -168,6 +195,8 @@ pub trait Shifting<T: Real>: Copy + Send + Sync {
     const ON: bool;
     /// The dimensionless coefficient A.
     fn coefficient(&self) -> T;
+    /// The term of this kind with coefficient `a` ([`NoShifting`] ignores it).
+    fn with_coefficient(a: T) -> Self;
 }
 
 /// No shifting.
@@ -178,6 +207,9 @@ impl<T: Real> Shifting<T> for NoShifting {
     const ON: bool = false;
     fn coefficient(&self) -> T {
         T::zero()
+    }
+    fn with_coefficient(_: T) -> Self {
+        NoShifting
     }
 }
 
@@ -195,9 +227,36 @@ impl<T: Real> Shifting<T> for FickianShifting<T> {
     fn coefficient(&self) -> T {
         self.coefficient
     }
+    fn with_coefficient(coefficient: T) -> Self {
+        FickianShifting { coefficient }
+    }
 }
 
-/// The physics a scene models.
+/// The physics a model evolves: its four compile-time components, bundled (the way rstar
+/// bundles its tree parameters), so that a model is `Model<F, D, N, T, P>`.
+///
+/// [`Terms`] implements it for any four components; a downstream crate may implement it for its
+/// own bundle.
+pub trait Physics<T: Real, const D: usize>: Copy + Send + Sync {
+    /// The viscous term.
+    type Viscosity: Viscosity<T>;
+    /// The thermal-diffusion terms of (4.7).
+    type Diffusion: Diffusion<T>;
+    /// The body force.
+    type Body: BodyForce<T, D>;
+    /// Particle regularisation.
+    type Shifting: Shifting<T>;
+    /// The viscous term's parameters.
+    fn viscosity(&self) -> &Self::Viscosity;
+    /// The thermal diffusion's parameters.
+    fn diffusion(&self) -> &Self::Diffusion;
+    /// The body force's parameters.
+    fn body(&self) -> &Self::Body;
+    /// The shifting's parameters.
+    fn shifting(&self) -> &Self::Shifting;
+}
+
+/// Four physics components chosen by type: the usual [`Physics`] bundle.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Terms<V, H, B, S> {
     /// Viscous stress.
@@ -209,3 +268,58 @@ pub struct Terms<V, H, B, S> {
     /// Particle shifting.
     pub shifting: S,
 }
+
+impl<T, const D: usize, V, H, B, S> Physics<T, D> for Terms<V, H, B, S>
+where
+    T: Real,
+    V: Viscosity<T>,
+    H: Diffusion<T>,
+    B: BodyForce<T, D>,
+    S: Shifting<T>,
+{
+    type Viscosity = V;
+    type Diffusion = H;
+    type Body = B;
+    type Shifting = S;
+    fn viscosity(&self) -> &V {
+        &self.viscosity
+    }
+    fn diffusion(&self) -> &H {
+        &self.diffusion
+    }
+    fn body(&self) -> &B {
+        &self.body
+    }
+    fn shifting(&self) -> &S {
+        &self.shifting
+    }
+}
+
+impl<V, H, B, S> Terms<V, H, B, S> {
+    /// The bundle of the four components.
+    pub const fn new(viscosity: V, diffusion: H, body: B, shifting: S) -> Self {
+        Terms {
+            viscosity,
+            diffusion,
+            body,
+            shifting,
+        }
+    }
+}
+
+/// Laplacian (Morris) viscosity and Fickian shifting, nothing else: the physics of a periodic
+/// viscous flow such as the Taylor–Green vortex, and the default bundle of [`Model`](super::Model).
+pub type ShiftedViscous<T> =
+    Terms<LaplacianViscosity<T>, NoDiffusion, NoBodyForce, FickianShifting<T>>;
+
+/// Laplacian viscosity alone, on an ordered lattice that needs no shifting.
+pub type Viscous<T> = Terms<LaplacianViscosity<T>, NoDiffusion, NoBodyForce, NoShifting>;
+
+/// Laplacian viscosity and a uniform body force: a driven channel (Poiseuille) or a tank
+/// under gravity.
+pub type Driven<T, const D: usize> =
+    Terms<LaplacianViscosity<T>, NoDiffusion, UniformBody<T, D>, NoShifting>;
+
+/// No physics beyond the Euler equations: inviscid, adiabatic, unforced, unshifted (for
+/// energy and stability studies).
+pub type Euler = Terms<Inviscid, NoDiffusion, NoBodyForce, NoShifting>;

@@ -1,11 +1,13 @@
-//! The de-filtered operators D(u|φ), G(p|φ), D(σ|φ), L(κ,p|φ) of (3.24)–(3.27).
+//! The de-filtered operators D(u|φ), G(p|φ), D(σ|φ), L(κ,p|φ) of (3.24)–(3.27), and their
+//! pair terms, shared by the separate operators, the fused pass and the model's momentum pass.
 
-use super::{Fields, Sph, check_len};
+use super::Sph;
 use crate::error::{Error, Quantity};
-use crate::filter::Filter;
-use crate::neighbors::Neighbours;
-use crate::par::{Par, for_blocks};
-use crate::real::Real;
+use crate::kernel::Filter;
+use crate::math::real::Real;
+use crate::neighbours::Neighbours;
+use crate::par::Par;
+use crate::particles::{Fields, check_len};
 use nalgebra::{SMatrix, SVector};
 
 /// Output buffers of [`Sph::operators`], one entry per particle each.
@@ -33,6 +35,20 @@ pub struct LaplacianInputs<'a, T> {
     pub p_f: &'a [T],
 }
 
+impl<'a, T> LaplacianInputs<'a, T> {
+    fn check(&self, n: usize) -> Result<(), Error> {
+        for len in [
+            self.kappa.len(),
+            self.kappa_f.len(),
+            self.p.len(),
+            self.p_f.len(),
+        ] {
+            check_len(Quantity::Coefficient, n, len)?;
+        }
+        Ok(())
+    }
+}
+
 impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
     /// D(u|φ) (3.25), the de-filtered velocity divergence.
     pub fn divergence<Nb: Neighbours<T, D>>(
@@ -42,10 +58,7 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         f: &Fields<'_, T, D>,
         out: &mut [T],
     ) -> Result<(), Error> {
-        let n = f.len();
         f.check_lengths()?;
-        check_len(Quantity::Output, n, out.len())?;
-        self.prepare(nb, n)?;
         let Fields {
             x,
             vol,
@@ -55,21 +68,17 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
             u_f,
             ..
         } = *f;
-        for_blocks(par, out, |start, o: &mut [T]| {
-            for (k, ok) in o.iter_mut().enumerate() {
-                let i = start + k;
-                let ui = u[i];
-                let mut s = T::zero();
-                nb.for_each(x, i, |j, rij, r| {
-                    if r > T::zero() {
-                        let gv = self.grad_factor(r) * vol[j];
-                        s += divergence_term(ui, u_f[j], rho_f[j], &rij, gv);
-                    }
-                });
-                *ok = -s / rho[i];
-            }
-        });
-        Ok(())
+        let op = self.sum(
+            |_| T::zero(),
+            |s, i, j, rij, r| {
+                if r > T::zero() {
+                    let gv = self.grad_factor(r) * vol[j];
+                    *s += divergence_term(u[i], u_f[j], rho_f[j], rij, gv);
+                }
+            },
+            |i, s| -s / rho[i],
+        );
+        self.gather(par, nb, x, &op, out)
     }
 
     /// The de-filtered velocity gradient, the tensor form of (3.25):
@@ -82,10 +91,7 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         f: &Fields<'_, T, D>,
         out: &mut [SMatrix<T, D, D>],
     ) -> Result<(), Error> {
-        let n = f.len();
         f.check_lengths()?;
-        check_len(Quantity::Output, n, out.len())?;
-        self.prepare(nb, n)?;
         let Fields {
             x,
             vol,
@@ -95,21 +101,17 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
             u_f,
             ..
         } = *f;
-        for_blocks(par, out, |start, o: &mut [SMatrix<T, D, D>]| {
-            for (k, ok) in o.iter_mut().enumerate() {
-                let i = start + k;
-                let ui = u[i];
-                let mut s = SMatrix::<T, D, D>::zeros();
-                nb.for_each(x, i, |j, rij, r| {
-                    if r > T::zero() {
-                        let gv = self.grad_factor(r) * vol[j];
-                        s += (ui - u_f[j]) * (rij * (gv * rho_f[j])).transpose();
-                    }
-                });
-                *ok = s * (-rho[i].recip());
-            }
-        });
-        Ok(())
+        let op = self.sum(
+            |_| SMatrix::<T, D, D>::zeros(),
+            |s, i, j, rij, r| {
+                if r > T::zero() {
+                    let gv = self.grad_factor(r) * vol[j];
+                    *s += (u[i] - u_f[j]) * (rij * (gv * rho_f[j])).transpose();
+                }
+            },
+            |i, s| s * (-rho[i].recip()),
+        );
+        self.gather(par, nb, x, &op, out)
     }
 
     /// G(p|φ) (3.24), the de-filtered pressure gradient (antisymmetric).
@@ -120,10 +122,7 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         f: &Fields<'_, T, D>,
         out: &mut [SVector<T, D>],
     ) -> Result<(), Error> {
-        let n = f.len();
         f.check_lengths()?;
-        check_len(Quantity::Output, n, out.len())?;
-        self.prepare(nb, n)?;
         let Fields {
             x,
             vol,
@@ -132,21 +131,17 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
             rho_f,
             ..
         } = *f;
-        for_blocks(par, out, |start, o: &mut [SVector<T, D>]| {
-            for (k, ok) in o.iter_mut().enumerate() {
-                let i = start + k;
-                let (ai, bi) = (p[i] / rho[i], rho_f[i]);
-                let mut s = SVector::<T, D>::zeros();
-                nb.for_each(x, i, |j, rij, r| {
-                    if r > T::zero() {
-                        let gv = self.grad_factor(r) * vol[j];
-                        s += gradient_term(ai, bi, p[j] / rho[j], rho_f[j], &rij, gv);
-                    }
-                });
-                *ok = s;
-            }
-        });
-        Ok(())
+        let op = self.sum(
+            |i| (SVector::<T, D>::zeros(), p[i] / rho[i]),
+            |(s, ai), i, j, rij, r| {
+                if r > T::zero() {
+                    let gv = self.grad_factor(r) * vol[j];
+                    *s += gradient_term(*ai, rho_f[i], p[j] / rho[j], rho_f[j], rij, gv);
+                }
+            },
+            |_, (s, _)| s,
+        );
+        self.gather(par, nb, x, &op, out)
     }
 
     /// D(σ|φ) (3.26), the de-filtered divergence of a symmetric stress σ (antisymmetric).
@@ -158,29 +153,22 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         sigma: &[SMatrix<T, D, D>],
         out: &mut [SVector<T, D>],
     ) -> Result<(), Error> {
-        let n = f.len();
         f.check_lengths()?;
-        check_len(Quantity::Coefficient, n, sigma.len())?;
-        check_len(Quantity::Output, n, out.len())?;
-        self.prepare(nb, n)?;
+        check_len(Quantity::Coefficient, f.len(), sigma.len())?;
         let Fields {
             x, vol, rho, rho_f, ..
         } = *f;
-        for_blocks(par, out, |start, o: &mut [SVector<T, D>]| {
-            for (k, ok) in o.iter_mut().enumerate() {
-                let i = start + k;
-                let (si, bi) = (sigma[i] / rho[i], rho_f[i]);
-                let mut s = SVector::<T, D>::zeros();
-                nb.for_each(x, i, |j, rij, r| {
-                    if r > T::zero() {
-                        let gv = self.grad_factor(r) * vol[j];
-                        s += stress_term(&si, bi, &sigma[j], rho[j], rho_f[j], &rij, gv);
-                    }
-                });
-                *ok = s;
-            }
-        });
-        Ok(())
+        let op = self.sum(
+            |i| (SVector::<T, D>::zeros(), sigma[i] / rho[i]),
+            |(s, si), i, j, rij, r| {
+                if r > T::zero() {
+                    let gv = self.grad_factor(r) * vol[j];
+                    *s += stress_term(si, rho_f[i], &sigma[j], rho[j], rho_f[j], rij, gv);
+                }
+            },
+            |_, (s, _)| s,
+        );
+        self.gather(par, nb, x, &op, out)
     }
 
     /// L(κ, p|φ) (3.27) ≈ ∇·(κ∇p).
@@ -195,26 +183,19 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
     ) -> Result<(), Error> {
         let n = x.len();
         check_len(Quantity::Volume, n, vol.len())?;
-        for len in [l.kappa.len(), l.kappa_f.len(), l.p.len(), l.p_f.len()] {
-            check_len(Quantity::Coefficient, n, len)?;
-        }
-        check_len(Quantity::Output, n, out.len())?;
-        self.prepare(nb, n)?;
+        l.check(n)?;
         let half = T::of(0.5);
-        for_blocks(par, out, |start, o: &mut [T]| {
-            for (k, ok) in o.iter_mut().enumerate() {
-                let i = start + k;
-                let mut s = T::zero();
-                nb.for_each(x, i, |j, _, r| {
-                    if r > T::zero() {
-                        let gv = self.grad_factor(r) * vol[j];
-                        s += laplacian_pair(l, i, j) * gv;
-                    }
-                });
-                *ok = half * s;
-            }
-        });
-        Ok(())
+        let op = self.sum(
+            |_| T::zero(),
+            |s, i, j, _, r| {
+                if r > T::zero() {
+                    let gv = self.grad_factor(r) * vol[j];
+                    *s += laplacian_pair(l, i, j) * gv;
+                }
+            },
+            |_, s| half * s,
+        );
+        self.gather(par, nb, x, &op, out)
     }
 
     /// D(u|φ), G(p|φ), D(σ|φ) and L(κ,p|φ) in one pass over the pairs (one kernel
@@ -231,18 +212,7 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         let n = f.len();
         f.check_lengths()?;
         check_len(Quantity::Coefficient, n, sigma.len())?;
-        for len in [l.kappa.len(), l.kappa_f.len(), l.p.len(), l.p_f.len()] {
-            check_len(Quantity::Coefficient, n, len)?;
-        }
-        for len in [
-            out.divergence.len(),
-            out.gradient.len(),
-            out.stress_divergence.len(),
-            out.laplacian.len(),
-        ] {
-            check_len(Quantity::Output, n, len)?;
-        }
-        self.prepare(nb, n)?;
+        l.check(n)?;
         let Fields {
             x,
             vol,
@@ -254,52 +224,54 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
             ..
         } = *f;
         let half = T::of(0.5);
-        let outs = (
+        let zero = SVector::<T, D>::zeros();
+        let op = self.sum(
+            |i| {
+                (
+                    T::zero(),
+                    zero,
+                    zero,
+                    T::zero(),
+                    p[i] / rho[i],
+                    sigma[i] / rho[i],
+                )
+            },
+            |(sd, sg, ss, sl, ai, si), i, j, rij, r| {
+                if r > T::zero() {
+                    let gv = self.grad_factor(r) * vol[j];
+                    let bi = rho_f[i];
+                    *sd += divergence_term(u[i], u_f[j], rho_f[j], rij, gv);
+                    *sg += gradient_term(*ai, bi, p[j] / rho[j], rho_f[j], rij, gv);
+                    *ss += stress_term(si, bi, &sigma[j], rho[j], rho_f[j], rij, gv);
+                    *sl += laplacian_pair(l, i, j) * gv;
+                }
+            },
+            |i, (sd, sg, ss, sl, _, _)| (-sd / rho[i], sg, ss, half * sl),
+        );
+        let rows = (
             out.divergence,
             out.gradient,
             out.stress_divergence,
             out.laplacian,
         );
-        for_blocks(par, outs, |start, (dv, gr, ds, lp)| {
-            for k in 0..dv.len() {
-                let i = start + k;
-                let (ui, ai, bi) = (u[i], p[i] / rho[i], rho_f[i]);
-                let si = sigma[i] / rho[i];
-                let (mut sd, mut sl) = (T::zero(), T::zero());
-                let (mut sg, mut ss) = (SVector::<T, D>::zeros(), SVector::<T, D>::zeros());
-                nb.for_each(x, i, |j, rij, r| {
-                    if r > T::zero() {
-                        let gv = self.grad_factor(r) * vol[j];
-                        sd += divergence_term(ui, u_f[j], rho_f[j], &rij, gv);
-                        sg += gradient_term(ai, bi, p[j] / rho[j], rho_f[j], &rij, gv);
-                        ss += stress_term(&si, bi, &sigma[j], rho[j], rho_f[j], &rij, gv);
-                        sl += laplacian_pair(l, i, j) * gv;
-                    }
-                });
-                dv[k] = -sd / rho[i];
-                gr[k] = sg;
-                ds[k] = ss;
-                lp[k] = half * sl;
-            }
-        });
-        Ok(())
+        self.gather(par, nb, x, &op, rows)
     }
 }
 
 /// (⟨κ⟩_i + ⟨κ⟩_j)(p_i − p_j) + (κ_i + κ_j)(⟨p⟩_i − ⟨p⟩_j); with ∇φ_ij = g r_ij the pair term
 /// of (3.27) is this times g (since r_ij·∇φ_ij/r_ij² = g).
 #[inline(always)]
-pub(crate) fn laplacian_pair<T: Real>(l: &LaplacianInputs<'_, T>, i: usize, j: usize) -> T {
+pub fn laplacian_pair<T: Real>(l: &LaplacianInputs<'_, T>, i: usize, j: usize) -> T {
     (l.kappa_f[i] + l.kappa_f[j]) * (l.p[i] - l.p[j])
         + (l.kappa[i] + l.kappa[j]) * (l.p_f[i] - l.p_f[j])
 }
 
-// The pair terms of (3.24)–(3.26), one place for the separate operators, the fused pass and
-// the model's momentum pass. `gv` is g V_j with ∇φ_ij = g r_ij.
+// The pair terms of (3.24)–(3.26). `gv` is g V_j with ∇φ_ij = g r_ij (see
+// [`Sph::grad_factor`]).
 
 /// D(u|φ): (u_i − ũ_j)·r_ij g V_j ⟨ρ⟩_j (the sum is scaled by −1/ρ_i).
 #[inline(always)]
-pub(crate) fn divergence_term<T: Real, const D: usize>(
+pub fn divergence_term<T: Real, const D: usize>(
     u_i: SVector<T, D>,
     u_f_j: SVector<T, D>,
     rho_f_j: T,
@@ -311,7 +283,7 @@ pub(crate) fn divergence_term<T: Real, const D: usize>(
 
 /// G(p|φ): r_ij (a_i ⟨ρ⟩_j + a_j ⟨ρ⟩_i) g V_j with a = p/ρ.
 #[inline(always)]
-pub(crate) fn gradient_term<T: Real, const D: usize>(
+pub fn gradient_term<T: Real, const D: usize>(
     a_i: T,
     rho_f_i: T,
     a_j: T,
@@ -324,7 +296,7 @@ pub(crate) fn gradient_term<T: Real, const D: usize>(
 
 /// D(σ|φ): (s_i ⟨ρ⟩_j + σ_j ⟨ρ⟩_i/ρ_j) r_ij g V_j with s_i = σ_i/ρ_i.
 #[inline(always)]
-pub(crate) fn stress_term<T: Real, const D: usize>(
+pub fn stress_term<T: Real, const D: usize>(
     s_i: &SMatrix<T, D, D>,
     rho_f_i: T,
     sigma_j: &SMatrix<T, D, D>,

@@ -1,12 +1,13 @@
-//! The filtering integral transform (FIT, a gather with w) and its inverse (DIT, a scatter
-//! with φ_N), and the kernel-sum volume element (5.8).
+//! The filtering integral transform (FIT, a gather with w), its inverse (DIT, a scatter with
+//! φ_N) and Shepard interpolation at arbitrary points.
 
-use super::{Fields, Sph, check_len};
+use super::Sph;
 use crate::error::{Error, Quantity};
-use crate::filter::Filter;
-use crate::neighbors::Neighbours;
-use crate::par::{Par, for_blocks};
-use crate::real::Real;
+use crate::kernel::Filter;
+use crate::math::real::Real;
+use crate::neighbours::{Neighbours, PointNeighbours};
+use crate::par::Par;
+use crate::particles::{Fields, check_len};
 use nalgebra::SVector;
 
 /// Output buffers for the three fluid fields (ρ, p, u), filtered or de-filtered.
@@ -19,12 +20,9 @@ pub struct FluidOutputs<'a, T, const D: usize> {
     pub u: &'a mut [SVector<T, D>],
 }
 
-impl<T, const D: usize> FluidOutputs<'_, T, D> {
-    fn check(&self, n: usize) -> Result<(), Error> {
-        for len in [self.rho.len(), self.p.len(), self.u.len()] {
-            check_len(Quantity::Output, n, len)?;
-        }
-        Ok(())
+impl<'a, T, const D: usize> FluidOutputs<'a, T, D> {
+    fn rows(self) -> (&'a mut [T], &'a mut [T], &'a mut [SVector<T, D>]) {
+        (self.rho, self.p, self.u)
     }
 }
 
@@ -50,15 +48,11 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         f: &Fields<'_, T, D>,
         out: FluidOutputs<'_, T, D>,
     ) -> Result<(), Error> {
-        let n = f.len();
         f.check_lengths()?;
-        out.check(n)?;
-        self.prepare(nb, n)?;
         match form {
             FitForm::Direct => self.fit_form::<false, Nb>(par, nb, f, out),
             FitForm::Difference => self.fit_form::<true, Nb>(par, nb, f, out),
         }
-        Ok(())
     }
 
     fn fit_form<const DIFF: bool, Nb: Neighbours<T, D>>(
@@ -67,41 +61,35 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         nb: &Nb,
         f: &Fields<'_, T, D>,
         out: FluidOutputs<'_, T, D>,
-    ) {
+    ) -> Result<(), Error> {
         let Fields {
             x, vol, rho, p, u, ..
         } = *f;
-        for_blocks(par, (out.rho, out.p, out.u), |start, (ro, po, uo)| {
-            for k in 0..ro.len() {
-                let i = start + k;
-                let (ri, pi, ui) = (rho[i], p[i], u[i]);
-                let (mut sr, mut sp) = (T::zero(), T::zero());
-                let mut su = SVector::<T, D>::zeros();
-                nb.for_each(x, i, |j, _, r| {
-                    let wv = self.w(r) * vol[j];
-                    let mj = rho[j] * wv;
-                    if DIFF {
-                        sr += (ri - rho[j]) * wv;
-                        sp += (pi - p[j]) * wv;
-                        su += (ui - u[j]) * mj;
-                    } else {
-                        sr += mj;
-                        sp += p[j] * wv;
-                        su += u[j] * mj;
-                    }
-                });
+        let op = self.sum(
+            |_| (T::zero(), T::zero(), SVector::<T, D>::zeros()),
+            |(sr, sp, su), i, j, _, r| {
+                let wv = self.w(r) * vol[j];
+                let mj = rho[j] * wv;
                 if DIFF {
-                    let rf = ri - sr;
-                    ro[k] = rf;
-                    po[k] = pi - sp;
-                    uo[k] = ui - su / rf;
+                    *sr += (rho[i] - rho[j]) * wv;
+                    *sp += (p[i] - p[j]) * wv;
+                    *su += (u[i] - u[j]) * mj;
                 } else {
-                    ro[k] = sr;
-                    po[k] = sp;
-                    uo[k] = su / sr;
+                    *sr += mj;
+                    *sp += p[j] * wv;
+                    *su += u[j] * mj;
                 }
-            }
-        });
+            },
+            |i, (sr, sp, su)| {
+                if DIFF {
+                    let rf = rho[i] - sr;
+                    (rf, p[i] - sp, u[i] - su / rf)
+                } else {
+                    (sr, sp, su / sr)
+                }
+            },
+        );
+        self.gather(par, nb, x, &op, out.rows())
     }
 
     /// The FIT of one scalar field (a coefficient such as κ): ⟨f⟩_i = Σ_j f_j w_ij V_j, or the
@@ -119,24 +107,24 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         let n = x.len();
         check_len(Quantity::Volume, n, vol.len())?;
         check_len(Quantity::Coefficient, n, field.len())?;
-        check_len(Quantity::Output, n, out.len())?;
-        self.prepare(nb, n)?;
-        let diff = form == FitForm::Difference;
-        for_blocks(par, out, |start, o: &mut [T]| {
-            for (k, ok) in o.iter_mut().enumerate() {
-                let i = start + k;
-                let fi = field[i];
-                let mut s = T::zero();
-                if diff {
-                    nb.for_each(x, i, |j, _, r| s += (fi - field[j]) * (self.w(r) * vol[j]));
-                    *ok = fi - s;
-                } else {
-                    nb.for_each(x, i, |j, _, r| s += field[j] * (self.w(r) * vol[j]));
-                    *ok = s;
-                }
+        match form {
+            FitForm::Direct => {
+                let op = self.sum(
+                    |_| T::zero(),
+                    |s, _, j, _, r| *s += field[j] * (self.w(r) * vol[j]),
+                    |_, s| s,
+                );
+                self.gather(par, nb, x, &op, out)
             }
-        });
-        Ok(())
+            FitForm::Difference => {
+                let op = self.sum(
+                    |_| T::zero(),
+                    |s, i, j, _, r| *s += (field[i] - field[j]) * (self.w(r) * vol[j]),
+                    |i, s| field[i] - s,
+                );
+                self.gather(par, nb, x, &op, out)
+            }
+        }
     }
 
     /// The DIT (5.7) of one field: f_i = Σ_j ⟨f⟩_j φ_ij V_j.
@@ -152,18 +140,12 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         let n = x.len();
         check_len(Quantity::Volume, n, vol.len())?;
         check_len(Quantity::Coefficient, n, filtered.len())?;
-        check_len(Quantity::Output, n, out.len())?;
-        self.prepare(nb, n)?;
-        for_blocks(par, out, |start, o: &mut [T]| {
-            for (k, ok) in o.iter_mut().enumerate() {
-                let mut s = T::zero();
-                nb.for_each(x, start + k, |j, _, r| {
-                    s += filtered[j] * self.phi(r) * vol[j]
-                });
-                *ok = s;
-            }
-        });
-        Ok(())
+        let op = self.sum(
+            |_| T::zero(),
+            |s, _, j, _, r| *s += filtered[j] * self.phi(r) * vol[j],
+            |_, s| s,
+        );
+        self.gather(par, nb, x, &op, out)
     }
 
     /// The DIT of the fluid fields (3.1)–(3.3): ρ = Σ⟨ρ⟩φV, p = Σ⟨p⟩φV, ρu = Σ⟨ρ⟩ũφV, from
@@ -175,10 +157,7 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         f: &Fields<'_, T, D>,
         out: FluidOutputs<'_, T, D>,
     ) -> Result<(), Error> {
-        let n = f.len();
         f.check_lengths()?;
-        out.check(n)?;
-        self.prepare(nb, n)?;
         let Fields {
             x,
             vol,
@@ -187,29 +166,24 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
             u_f,
             ..
         } = *f;
-        for_blocks(par, (out.rho, out.p, out.u), |start, (ro, po, uo)| {
-            for k in 0..ro.len() {
-                let (mut sr, mut sp) = (T::zero(), T::zero());
-                let mut su = SVector::<T, D>::zeros();
-                nb.for_each(x, start + k, |j, _, r| {
-                    let pv = self.phi(r) * vol[j];
-                    sr += rho_f[j] * pv;
-                    sp += p_f[j] * pv;
-                    su += u_f[j] * (rho_f[j] * pv);
-                });
-                ro[k] = sr;
-                po[k] = sp;
-                uo[k] = su / sr;
-            }
-        });
-        Ok(())
+        let op = self.sum(
+            |_| (T::zero(), T::zero(), SVector::<T, D>::zeros()),
+            |(sr, sp, su), _, j, _, r| {
+                let pv = self.phi(r) * vol[j];
+                *sr += rho_f[j] * pv;
+                *sp += p_f[j] * pv;
+                *su += u_f[j] * (rho_f[j] * pv);
+            },
+            |_, (sr, sp, su)| (sr, sp, su / sr),
+        );
+        self.gather(par, nb, x, &op, out.rows())
     }
 
     /// Shepard interpolation with w at arbitrary points:
     /// f(p) = Σ_j f_j w(p − x_j) V_j / Σ_j w(p − x_j) V_j (NaN where no particle is near).
-    pub fn interpolate<S: crate::store::Store, C: crate::store::Store>(
+    pub fn interpolate<Nb: PointNeighbours<T, D>>(
         &self,
-        cells: &crate::neighbors::CellList<T, D, S, C>,
+        nb: &Nb,
         x: &[SVector<T, D>],
         vol: &[T],
         values: &[T],
@@ -220,95 +194,16 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         check_len(Quantity::Volume, n, vol.len())?;
         check_len(Quantity::Coefficient, n, values.len())?;
         check_len(Quantity::Output, points.len(), out.len())?;
-        self.prepare(cells, n)?;
+        self.check_neighbours(nb, n)?;
         for (o, p) in out.iter_mut().zip(points) {
             let (mut num, mut den) = (T::zero(), T::zero());
-            cells.for_each_near(x, p, |j, _, r| {
+            nb.for_each_near(x, p, |j, _, r| {
                 let wv = self.w(r) * vol[j];
                 num += values[j] * wv;
                 den += wv;
             });
             *o = if den > T::zero() { num / den } else { T::nan() };
         }
-        Ok(())
-    }
-
-    /// Volume elements of the chosen kind into `out`: m/ρ, or (5.8).
-    ///
-    /// Validate-then-commit: a non-positive density or kernel-sum product is reported with its
-    /// particle index and leaves `out` unchanged.
-    pub fn volumes<Nb: Neighbours<T, D>>(
-        &self,
-        par: Par,
-        nb: &Nb,
-        kind: crate::particles::VolumeElement,
-        x: &[SVector<T, D>],
-        mass_density: (&[T], &[T]),
-        out: &mut [T],
-    ) -> Result<(), Error> {
-        let (m, rho) = mass_density;
-        match kind {
-            crate::particles::VolumeElement::KernelSums => self.kernel_volumes(par, nb, x, out),
-            crate::particles::VolumeElement::MassOverDensity => {
-                let n = x.len();
-                check_len(Quantity::Mass, n, m.len())?;
-                check_len(Quantity::Density, n, rho.len())?;
-                check_len(Quantity::Output, n, out.len())?;
-                for (i, (&mi, &ri)) in m.iter().zip(rho).enumerate() {
-                    let v = mi / ri;
-                    if !(v.is_finite() && v > T::zero()) {
-                        return Err(Error::NonPositive {
-                            quantity: Quantity::Volume,
-                            index: i,
-                            value: v.as_f64(),
-                        });
-                    }
-                }
-                for ((o, &mi), &ri) in out.iter_mut().zip(m).zip(rho) {
-                    *o = mi / ri;
-                }
-                Ok(())
-            }
-        }
-    }
-
-    /// The volume element (5.8), V_i = 1/√(Σ_j φ_ij · Σ_j w_ij), into `out`.
-    ///
-    /// Validate-then-commit: if some product of sums is not positive, the error names that
-    /// particle and `out` is left unchanged.
-    pub fn kernel_volumes<Nb: Neighbours<T, D>>(
-        &self,
-        par: Par,
-        nb: &Nb,
-        x: &[SVector<T, D>],
-        out: &mut [T],
-    ) -> Result<(), Error> {
-        let n = x.len();
-        check_len(Quantity::Output, n, out.len())?;
-        self.prepare(nb, n)?;
-        let product = |i: usize| {
-            let (mut sp, mut sw) = (T::zero(), T::zero());
-            nb.for_each(x, i, |_, _, r| {
-                sp += self.phi(r);
-                sw += self.w(r);
-            });
-            sp * sw
-        };
-        for i in 0..n {
-            let v = product(i);
-            if !(v.is_finite() && v > T::zero()) {
-                return Err(Error::NonPositive {
-                    quantity: Quantity::Volume,
-                    index: i,
-                    value: v.as_f64(),
-                });
-            }
-        }
-        for_blocks(par, out, |start, o: &mut [T]| {
-            for (k, ok) in o.iter_mut().enumerate() {
-                *ok = product(start + k).sqrt().recip();
-            }
-        });
         Ok(())
     }
 }

@@ -17,7 +17,7 @@
 //! ∇φ_ij is the gradient with respect to x_i of φ_h(x_i − x_j). G and D(σ) are antisymmetric
 //! in i ↔ j, so Σ_i V_i G_i = 0: total momentum is conserved to round-off.
 //!
-//! **Textbook SPH** is `Sph<F, D, 0, T>` with [`Fields::textbook`] (the FIT skipped: the
+//! **Textbook SPH** is `Sph<F, D, 0, T>` with [`Fields::textbook`](crate::Fields::textbook) (the FIT skipped: the
 //! "filtered" fields are the particle's own). Then, with V = m/ρ, G(p|w) is the classic
 //! ρ_i Σ_j m_j (p_i/ρ_i² + p_j/ρ_j²)∇W_ij and −ρ_i D(u|w) the classic continuity sum
 //! Σ_j m_j (u_i − u_j)·∇W_ij. `N = 0` with a real FIT is the paper's zeroth-order
@@ -31,124 +31,21 @@
 //! M₁ = −c₁, the size of textbook SPH's (+c₁) with the opposite sign, for every N. L is a
 //! Brookshaw-type difference formula, O(h²) for every N. See `docs/accuracy.md`.
 
-mod defiltered;
-mod filtering;
+pub mod defiltered;
+pub mod filtering;
+mod gather;
+mod volume;
 
 pub use defiltered::{LaplacianInputs, OperatorOutputs};
-// For the model (`alloc`), which fuses these pair terms with its own.
-#[cfg(feature = "alloc")]
-pub(crate) use defiltered::{divergence_term, gradient_term, laplacian_pair, stress_term};
 pub use filtering::{FitForm, FluidOutputs};
+pub use gather::{PairSum, Rows};
+pub use volume::VolumeElement;
 
-use crate::adf::Adf;
-use crate::error::{Error, Quantity};
-use crate::filter::Filter;
-use crate::neighbors::Neighbours;
-use crate::real::{Real, powu};
+use crate::error::Error;
+use crate::kernel::{Adf, Filter};
+use crate::math::real::{Real, powu};
+use crate::neighbours::Neighbours;
 use core::marker::PhantomData;
-use nalgebra::SVector;
-
-/// The per-particle fields an operator reads, as borrowed slices of equal length.
-///
-/// `rho`, `p`, `u` are the de-filtered fields, `rho_f`, `p_f`, `u_f` the filtered ⟨ρ⟩, ⟨p⟩, ũ.
-#[derive(Clone, Copy, Debug)]
-pub struct Fields<'a, T, const D: usize> {
-    /// Positions.
-    pub x: &'a [SVector<T, D>],
-    /// Volume elements V.
-    pub vol: &'a [T],
-    /// De-filtered density ρ.
-    pub rho: &'a [T],
-    /// De-filtered pressure p.
-    pub p: &'a [T],
-    /// De-filtered velocity u.
-    pub u: &'a [SVector<T, D>],
-    /// Filtered density ⟨ρ⟩.
-    pub rho_f: &'a [T],
-    /// Filtered pressure ⟨p⟩.
-    pub p_f: &'a [T],
-    /// Filtered velocity ũ.
-    pub u_f: &'a [SVector<T, D>],
-}
-
-impl<'a, T: Real, const D: usize> Fields<'a, T, D> {
-    /// Fields for textbook SPH: the filtered fields are the de-filtered ones (FIT skipped).
-    pub fn textbook(
-        x: &'a [SVector<T, D>],
-        vol: &'a [T],
-        rho: &'a [T],
-        p: &'a [T],
-        u: &'a [SVector<T, D>],
-    ) -> Self {
-        Fields {
-            x,
-            vol,
-            rho,
-            p,
-            u,
-            rho_f: rho,
-            p_f: p,
-            u_f: u,
-        }
-    }
-
-    /// Number of particles.
-    pub fn len(&self) -> usize {
-        self.x.len()
-    }
-
-    /// Whether there are no particles.
-    pub fn is_empty(&self) -> bool {
-        self.x.is_empty()
-    }
-
-    /// Checks that every field has one entry per particle.
-    pub fn check_lengths(&self) -> Result<(), Error> {
-        let n = self.x.len();
-        for (quantity, len) in [
-            (Quantity::Volume, self.vol.len()),
-            (Quantity::Density, self.rho.len()),
-            (Quantity::Pressure, self.p.len()),
-            (Quantity::Velocity, self.u.len()),
-            (Quantity::FilteredDensity, self.rho_f.len()),
-            (Quantity::FilteredPressure, self.p_f.len()),
-            (Quantity::FilteredVelocity, self.u_f.len()),
-        ] {
-            check_len(quantity, n, len)?;
-        }
-        Ok(())
-    }
-}
-
-pub(crate) fn check_len(quantity: Quantity, expected: usize, found: usize) -> Result<(), Error> {
-    if expected == found {
-        Ok(())
-    } else {
-        Err(Error::LengthMismatch {
-            quantity,
-            expected,
-            found,
-        })
-    }
-}
-
-pub(crate) fn check_neighbours<T: Real, const D: usize, Nb: Neighbours<T, D>>(
-    nb: &Nb,
-    n: usize,
-    radius: T,
-) -> Result<(), Error> {
-    if nb.built_for() != n {
-        return Err(Error::StaleNeighbours {
-            built_for: nb.built_for(),
-            given: n,
-        });
-    }
-    // A structure built for a smaller radius would silently drop pairs.
-    if nb.radius() < radius {
-        return Err(Error::InvalidSmoothingLength { h: radius.as_f64() });
-    }
-    Ok(())
-}
 
 /// w = φ₀ and φ_N of filter `F` in `D` dimensions at smoothing length h.
 ///
@@ -224,7 +121,25 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         self.g_norm * Adf::<F, D, 0>::dphi_over_q(r * self.inv_h)
     }
 
-    fn prepare<Nb: Neighbours<T, D>>(&self, nb: &Nb, n: usize) -> Result<(), Error> {
-        check_neighbours(nb, n, self.radius)
+    /// `Ok` when `nb` was built for `n` particles at a radius covering the support.
+    pub(crate) fn check_neighbours<Nb: Neighbours<T, D>>(
+        &self,
+        nb: &Nb,
+        n: usize,
+    ) -> Result<(), Error> {
+        if nb.built_for() != n {
+            return Err(Error::StaleNeighbours {
+                built_for: nb.built_for(),
+                given: n,
+            });
+        }
+        // A structure built for a smaller radius would silently drop pairs.
+        if nb.radius() < self.radius {
+            return Err(Error::NeighbourRadiusTooSmall {
+                radius: nb.radius().as_f64(),
+                support: self.radius.as_f64(),
+            });
+        }
+        Ok(())
     }
 }

@@ -2,9 +2,9 @@
 
 use super::Neighbours;
 use crate::error::{Error, Storage};
+use crate::math::real::Real;
 use crate::par::{Par, Split, for_blocks};
-use crate::real::Real;
-use crate::store::{Column, Store};
+use crate::particles::{Column, DefaultStore, Store};
 use nalgebra::SVector;
 
 /// The pairs (j, r_ij, |r_ij|) of every particle, found once by another [`Neighbours`] and
@@ -13,12 +13,7 @@ use nalgebra::SVector;
 ///
 /// Caching pays when a step makes several passes over the same pairs (the FIT, then the
 /// de-filtered operators); it costs `4 + (D + 1)·size_of::<T>()` bytes per pair.
-pub struct PairList<
-    T: Real,
-    const D: usize,
-    S: Store = crate::particles::DefaultStore,
-    P: Store = S,
-> {
+pub struct PairList<T: Real, const D: usize, S: Store = DefaultStore, P: Store = S> {
     offsets: S::Col<u32>,
     j: P::Col<u32>,
     r_vec: P::Col<SVector<T, D>>,

@@ -148,13 +148,13 @@ mod tests {
 /// A polynomial with double-double coefficients (only what the ADF assembly needs).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct DdPoly {
-    pub c: [Dd; crate::poly::CAP],
+    pub c: [Dd; super::poly::CAP],
     pub len: usize,
 }
 
 impl DdPoly {
     pub const ZERO: DdPoly = DdPoly {
-        c: [Dd::ZERO; crate::poly::CAP],
+        c: [Dd::ZERO; super::poly::CAP],
         len: 0,
     };
 
@@ -197,7 +197,7 @@ impl DdPoly {
     /// `self · yᵏ`.
     pub const fn shift(self, k: usize) -> DdPoly {
         assert!(
-            self.len + k <= crate::poly::CAP,
+            self.len + k <= super::poly::CAP,
             "polynomial capacity exceeded"
         );
         let mut p = DdPoly::ZERO;
@@ -229,8 +229,8 @@ impl DdPoly {
     }
 
     /// Rounds the coefficients to `f64`.
-    pub const fn to_poly(self) -> crate::poly::Poly {
-        let mut p = crate::poly::Poly::ZERO;
+    pub const fn to_poly(self) -> super::poly::Poly {
+        let mut p = super::poly::Poly::ZERO;
         let mut i = 0;
         while i < self.len {
             p.c[i] = self.c[i].to_f64();
@@ -247,16 +247,16 @@ impl DdPoly {
     /// (α, β the interval's centre and half-width), x T₀ = T₁, x T_j = ½(T_{j+1} + T_{j−1}).
     /// Done in double-double, so the rounding happens once, after the cancellation between the
     /// monomial coefficients.
-    pub const fn to_chebyshev(self, lo: f64, hi: f64) -> crate::poly::Poly {
+    pub const fn to_chebyshev(self, lo: f64, hi: f64) -> super::poly::Poly {
         let alpha = Dd::new(lo).add(Dd::new(hi)).mul_f(0.5);
         let beta = Dd::new(hi).sub(Dd::new(lo)).mul_f(0.5);
-        let mut a = [Dd::ZERO; crate::poly::CAP];
+        let mut a = [Dd::ZERO; super::poly::CAP];
         let mut n = 0; // number of Chebyshev coefficients in use
         let mut k = self.len;
         while k > 0 {
             k -= 1;
             // a ← u·a
-            let mut xa = [Dd::ZERO; crate::poly::CAP];
+            let mut xa = [Dd::ZERO; super::poly::CAP];
             let mut j = 0;
             while j < n {
                 if j == 0 {
@@ -268,7 +268,7 @@ impl DdPoly {
                 j += 1;
             }
             let m = if n > 0 { n + 1 } else { 0 };
-            assert!(m <= crate::poly::CAP, "polynomial capacity exceeded");
+            assert!(m <= super::poly::CAP, "polynomial capacity exceeded");
             let mut j = 0;
             while j < m {
                 a[j] = a[j].mul(alpha).add(xa[j].mul(beta));
@@ -281,7 +281,7 @@ impl DdPoly {
                 n = 1;
             }
         }
-        let mut p = crate::poly::Poly::ZERO;
+        let mut p = super::poly::Poly::ZERO;
         let mut j = 0;
         while j < n {
             p.c[j] = a[j].to_f64();

@@ -7,7 +7,7 @@
 //!
 //! | type | support | continuity | max order n |
 //! |---|---|---|---|
-//! | [`Gaussian`] | ∞ (cut at 3h by default) | C^∞ | [`GAUSSIAN_ORDER_CAP`] (round-off) |
+//! | [`Gaussian`] | ∞ (cut at 4h by default) | C^∞ | [`ORDER_LIMIT`] (the tables' limit) |
 //! | [`WendlandC2`] | 2h | C² | 1 |
 //! | [`WendlandC4`] | 2h | C⁴ | 2 |
 //! | [`WendlandC6`] | 2h | C⁶ | 3 |
@@ -24,15 +24,14 @@ pub(crate) mod rational;
 mod spline;
 mod wendland;
 
-pub use gaussian::{GAUSSIAN_ORDER_CAP, Gaussian};
-pub(crate) use rational::adf as rational_adf;
+pub use gaussian::Gaussian;
 pub use rational::{RATIONAL_MAX_P, Rational};
 pub use spline::{CubicSpline, QuinticSpline};
 pub use wendland::{WendlandC2, WendlandC4, WendlandC6};
 
-use crate::dd::Dd;
-use crate::moments::TABLE_LEN;
-use crate::radial::{Env, Radial, Var};
+use crate::math::dd::Dd;
+use crate::math::radial::{ClosedForm, Env, Radial, Var};
+use crate::math::tables::{DdTable, TABLE_LEN, factorial_2k, normalisation_dd, rounded};
 use core::fmt::Debug;
 
 pub(crate) mod sealed {
@@ -83,30 +82,16 @@ pub trait Filter: sealed::Sealed + Copy + Default + Debug + Send + Sync + 'stati
     const PROFILE: Profile;
     /// Global continuity class k of the radial function on ℝ^ν (C^k); `u32::MAX` for C^∞.
     const CONTINUITY: u32;
-    /// Upper bound on the orders offered (below [`ORDER_LIMIT`]); binding only for the Gaussian.
-    const ORDER_CAP: usize = ORDER_LIMIT;
     /// Support radius in units of h (the run-time cut-off for the Gaussian).
     const SUPPORT: f64 = Self::PROFILE.support();
     /// Largest admissible deconvolution order n: Δⁿw is a function in ν = 1, 2 and 3.
-    const MAX_ORDER: usize = Self::PROFILE.max_order(Self::ORDER_CAP);
+    const MAX_ORDER: usize = Self::PROFILE.max_order();
     /// Normalisation constant α_ν (w = α_ν h^{−ν} × profile) for ν = 1, 2, 3.
     const NORMALISATION: [f64; 3] = [
         Self::PROFILE.normalisation(1),
         Self::PROFILE.normalisation(2),
         Self::PROFILE.normalisation(3),
     ];
-}
-
-/// ∫₀¹ x^a (1 − x)^b dx = a! b! / (a + b + 1)!, as a product (no factorial overflow).
-pub(crate) const fn beta_int(a: u32, b: u32) -> Dd {
-    // 1 / ((a + b + 1) · C(a + b, b)),  C(a + b, b) = Π_{i=1..b} (a + i)/i
-    let mut binom = Dd::ONE;
-    let mut i = 1;
-    while i <= b {
-        binom = binom.mul_f((a + i) as f64).div_f(i as f64);
-        i += 1;
-    }
-    Dd::ONE.div(binom.mul_f((a + b + 1) as f64))
 }
 
 impl Profile {
@@ -145,11 +130,11 @@ impl Profile {
 
     /// Unnormalised moments ∫₀^R q^{2k+ν−1} profile(q) dq, k = 0..=K (R = ∞ for the Gaussian).
     pub const fn raw_moments(&self, d: usize) -> [f64; TABLE_LEN] {
-        crate::moments::rounded(&self.raw_moments_dd(d))
+        rounded(&self.raw_moments_dd(d))
     }
 
     /// [`Profile::raw_moments`] in double-double precision.
-    pub(crate) const fn raw_moments_dd(&self, d: usize) -> [Dd; TABLE_LEN] {
+    pub(crate) const fn raw_moments_dd(&self, d: usize) -> DdTable {
         match *self {
             Profile::Rational { p } => rational::raw_moments(p, d),
             _ => {
@@ -172,7 +157,7 @@ impl Profile {
 
     /// α_ν = 1 / (|S^{ν−1}| ∫₀^R q^{ν−1} profile dq).
     pub const fn normalisation(&self, d: usize) -> f64 {
-        crate::moments::normalisation_dd(&self.raw_moments_dd(d), d).to_f64()
+        normalisation_dd(&self.raw_moments_dd(d), d).to_f64()
     }
 
     /// Whether φ_n is admissible in every dimension: Δ^j w is C¹ for all j < n.
@@ -195,14 +180,40 @@ impl Profile {
         true
     }
 
-    /// Largest admissible order, at most `cap`.
-    pub const fn max_order(&self, cap: usize) -> usize {
-        let cap = if cap < ORDER_LIMIT { cap } else { ORDER_LIMIT };
+    /// Largest admissible order, at most [`ORDER_LIMIT`].
+    pub const fn max_order(&self) -> usize {
         let mut n = 0;
-        while n < cap && self.admissible(n + 1) {
+        while n < ORDER_LIMIT && self.admissible(n + 1) {
             n += 1;
         }
         n
+    }
+}
+
+impl Profile {
+    /// The normalised order-`n` deconvolution filter φ_n = α Σ_{k ≤ n} M̃_k/(2k)! Δᵏw of this
+    /// profile in `d` dimensions, from the square deconvolution coefficients `sq` (M̃_k) and the
+    /// normalisation `norm` (α_ν), both in double-double.
+    ///
+    /// The rational family assembles its series in double-double and stores it as Chebyshev
+    /// series (see [`Var::UChebCore`]); the polynomial families and the Gaussian are exact dyadic
+    /// (or integer) algebra in `f64` and keep their factored monomial forms.
+    pub(crate) const fn adf(&self, d: usize, n: usize, sq: &DdTable, norm: Dd) -> ClosedForm {
+        if let Profile::Rational { p } = *self {
+            return rational::adf(p, d, n, sq, norm);
+        }
+        let mut phi = self.radial().scale(sq[0].to_f64());
+        let mut k = 1;
+        while k <= n {
+            let lap = self.laplacian_power(d, k);
+            assert!(
+                !lap.singular,
+                "the Laplacian of the filter is singular at this order"
+            );
+            phi = phi.add(&lap.scale(sq[k].div_f(factorial_2k(k)).to_f64()));
+            k += 1;
+        }
+        ClosedForm::of(phi.scale(norm.to_f64()))
     }
 }
 
@@ -261,12 +272,12 @@ macro_rules! fixed_filter {
         $(#[$doc])*
         #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
         pub struct $name;
-        impl crate::filter::sealed::Sealed for $name {}
-        impl crate::filter::Filter for $name {
+        impl crate::kernel::filter::sealed::Sealed for $name {}
+        impl crate::kernel::filter::Filter for $name {
             const NAME: &'static str = $cli;
-            const PROFILE: crate::filter::Profile = $profile;
+            const PROFILE: crate::kernel::filter::Profile = $profile;
             const CONTINUITY: u32 = $continuity;
         }
     };
 }
-pub(crate) use fixed_filter;
+use fixed_filter;

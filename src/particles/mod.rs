@@ -3,109 +3,24 @@
 //! [`Particles`] holds, per particle, position, velocity, mass, volume, the de-filtered density
 //! and pressure and their filtered counterparts (⟨ρ⟩, ⟨p⟩, ũ), plus a scene-defined extra
 //! record `X` (zero-sized by default, so a scene that needs none pays nothing). Columns live in
-//! a [`Store`]: `Vec` ([`Heap`](crate::store::Heap)) or `heapless::Vec`
-//! ([`Fixed`](crate::store::Fixed)). Every insertion is validated, so operators can trust the
+//! a [`Store`]: `Vec` ([`Heap`]) or `heapless::Vec`
+//! ([`Fixed`]). Every insertion is validated, so operators can trust the
 //! data; a rejected insertion leaves the set unchanged.
 
+mod domain;
+mod fields;
+pub mod store;
+
+pub use domain::Domain;
+pub(crate) use fields::check_len;
+pub use fields::{ColumnsMut, Fields};
+#[cfg(feature = "alloc")]
+pub use store::Heap;
+pub use store::{Column, DefaultStore, Fixed, Store};
+
 use crate::error::{Error, Quantity, Storage};
-use crate::real::Real;
-use crate::store::{Column, Store};
+use crate::math::real::Real;
 use nalgebra::SVector;
-
-/// An axis-aligned box with per-axis periodicity.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Domain<T: Real, const D: usize> {
-    lo: [T; D],
-    hi: [T; D],
-    periodic: [bool; D],
-}
-
-impl<T: Real, const D: usize> Domain<T, D> {
-    /// A box `lo ≤ x < hi` (closed on non-periodic axes), periodic where `periodic[a]`.
-    pub fn new(lo: [T; D], hi: [T; D], periodic: [bool; D]) -> Result<Self, Error> {
-        let () = crate::Dim::<D>::CHECK;
-        for a in 0..D {
-            if !(lo[a].is_finite() && hi[a].is_finite() && lo[a] < hi[a]) {
-                return Err(Error::InvalidDomain { axis: a });
-            }
-        }
-        Ok(Domain { lo, hi, periodic })
-    }
-
-    /// The unit box `[0, 1)^D`, periodic on every axis.
-    pub fn unit_periodic() -> Self {
-        Domain {
-            lo: [T::zero(); D],
-            hi: [T::one(); D],
-            periodic: [true; D],
-        }
-    }
-
-    /// Lower corner.
-    pub fn lo(&self) -> [T; D] {
-        self.lo
-    }
-    /// Upper corner.
-    pub fn hi(&self) -> [T; D] {
-        self.hi
-    }
-    /// Periodicity per axis.
-    pub fn periodic(&self) -> [bool; D] {
-        self.periodic
-    }
-    /// Edge length of axis `a`.
-    pub fn length(&self, a: usize) -> T {
-        self.hi[a] - self.lo[a]
-    }
-
-    /// Checks a position: finite, and inside on non-periodic axes.
-    pub fn check(&self, index: usize, x: &SVector<T, D>) -> Result<(), Error> {
-        for a in 0..D {
-            if !x[a].is_finite() {
-                return Err(Error::NonFinite {
-                    quantity: Quantity::Position,
-                    index,
-                });
-            }
-            let inside = x[a] >= self.lo[a] && x[a] <= self.hi[a];
-            if !(self.periodic[a] || inside) {
-                return Err(Error::OutsideDomain {
-                    index,
-                    axis: a,
-                    coordinate: x[a].as_f64(),
-                });
-            }
-        }
-        Ok(())
-    }
-
-    /// Maps a (checked) position into the box on periodic axes.
-    pub fn wrap(&self, x: &mut SVector<T, D>) {
-        for a in 0..D {
-            if self.periodic[a] && !(x[a] >= self.lo[a] && x[a] < self.hi[a]) {
-                let l = self.length(a);
-                let t = (x[a] - self.lo[a]) / l;
-                let mut y = self.lo[a] + l * (t - t.floor());
-                if y >= self.hi[a] {
-                    y = self.lo[a]; // rounding landed on the upper edge
-                }
-                x[a] = y;
-            }
-        }
-    }
-
-    /// Minimum-image separation `a − b` (periodic axes wrapped into (−L/2, L/2]).
-    pub fn separation(&self, a: &SVector<T, D>, b: &SVector<T, D>) -> SVector<T, D> {
-        let mut r = a - b;
-        for k in 0..D {
-            if self.periodic[k] {
-                let l = self.length(k);
-                r[k] = r[k] - l * (r[k] / l).round();
-            }
-        }
-        r
-    }
-}
 
 /// Something whose particles a neighbour structure may reorder.
 pub trait ParticleSet<T: Real, const D: usize> {
@@ -152,21 +67,10 @@ pub fn permute_in_place<E: Copy>(data: &mut [E], order: &mut [u32]) {
     }
 }
 
-/// Volume elements V_j for the particle sums.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum VolumeElement {
-    /// V = m/ρ with the de-filtered density (Remark 5.1).
-    #[default]
-    MassOverDensity,
-    /// V_i = 1/√(Σ_j φ_ij · Σ_j w_ij), the alternative (5.8); computed by
-    /// [`Sph::kernel_volumes`](crate::ops::Sph::kernel_volumes).
-    KernelSums,
-}
-
 /// Per-particle fields in structure-of-arrays form.
 ///
 /// ```
-/// use sphi::particles::Particles;
+/// use sphi::Particles;
 /// use nalgebra::Vector2;
 /// let mut p = Particles::<f64, 2>::new();
 /// let i = p.push(Vector2::new(0.1, 0.2), Vector2::zeros(), 1e-3, 1.0, 0.0).unwrap();
@@ -191,13 +95,6 @@ pub struct Particles<
     u_f: S::Col<SVector<T, D>>,
     extra: S::Col<X>,
 }
-
-/// `Heap` with `alloc`, a 1024-particle `Fixed` store otherwise.
-#[cfg(feature = "alloc")]
-pub type DefaultStore = crate::store::Heap;
-/// `Heap` with `alloc`, a 1024-particle `Fixed` store otherwise.
-#[cfg(not(feature = "alloc"))]
-pub type DefaultStore = crate::store::Fixed<1024>;
 
 impl<T: Real, const D: usize, S: Store, X: Copy + Default + Send + Sync> Default
     for Particles<T, D, S, X>
@@ -419,8 +316,8 @@ impl<T: Real, const D: usize, S: Store, X: Copy + Default + Send + Sync> Particl
     }
 
     /// The fields the operators read, borrowed.
-    pub fn fields(&self) -> crate::ops::Fields<'_, T, D> {
-        crate::ops::Fields {
+    pub fn fields(&self) -> Fields<'_, T, D> {
+        Fields {
             x: &self.x,
             vol: &self.vol,
             rho: &self.rho,
@@ -474,21 +371,6 @@ impl<T: Real, const D: usize, S: Store, X: Copy + Default + Send + Sync> Particl
     }
 }
 
-/// Every column of a [`Particles`] set, mutably borrowed at once.
-#[allow(missing_docs)]
-pub struct ColumnsMut<'a, T, const D: usize, X> {
-    pub x: &'a mut [SVector<T, D>],
-    pub u: &'a mut [SVector<T, D>],
-    pub m: &'a mut [T],
-    pub vol: &'a mut [T],
-    pub rho: &'a mut [T],
-    pub p: &'a mut [T],
-    pub rho_f: &'a mut [T],
-    pub p_f: &'a mut [T],
-    pub u_f: &'a mut [SVector<T, D>],
-    pub extra: &'a mut [X],
-}
-
 impl<T: Real, const D: usize, S: Store, X: Copy + Default + Send + Sync> ParticleSet<T, D>
     for Particles<T, D, S, X>
 {
@@ -526,26 +408,5 @@ mod tests {
         permute_in_place(&mut data, &mut order);
         assert_eq!(data, [13, 10, 14, 11, 12]);
         assert_eq!(order, [3, 0, 4, 1, 2]);
-    }
-
-    #[test]
-    fn wrap_and_minimum_image() {
-        let d = Domain::<f64, 2>::new([0.0, 0.0], [1.0, 2.0], [true, false]).unwrap();
-        let mut x = nalgebra::Vector2::new(-0.25, 1.0);
-        d.wrap(&mut x);
-        assert_eq!(x[0], 0.75);
-        let r = d.separation(
-            &nalgebra::Vector2::new(0.95, 0.5),
-            &nalgebra::Vector2::new(0.05, 0.2),
-        );
-        assert!((r[0] + 0.1).abs() < 1e-15 && (r[1] - 0.3).abs() < 1e-15);
-        assert!(matches!(
-            d.check(7, &nalgebra::Vector2::new(0.5, 2.5)),
-            Err(Error::OutsideDomain {
-                index: 7,
-                axis: 1,
-                ..
-            })
-        ));
     }
 }

@@ -81,3 +81,10 @@ pub struct Fixed<const N: usize>;
 impl<const N: usize> Store for Fixed<N> {
     type Col<E: Copy + Send + Sync> = heapless::Vec<E, N>;
 }
+
+/// `Heap` with `alloc`, a 1024-particle `Fixed` store otherwise.
+#[cfg(feature = "alloc")]
+pub type DefaultStore = Heap;
+/// `Heap` with `alloc`, a 1024-particle `Fixed` store otherwise.
+#[cfg(not(feature = "alloc"))]
+pub type DefaultStore = Fixed<1024>;

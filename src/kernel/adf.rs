@@ -9,13 +9,13 @@
 //! [`Scaled`] binds a kernel to a validated smoothing length h and evaluates it in physical
 //! units: W(r) = h^{−ν} f(r/h), dW/dr and ∇W.
 
-use crate::dd::Dd;
-use crate::dim::Dim;
+use super::filter::Filter;
+use super::moments::Moments;
 use crate::error::Error;
-use crate::filter::{Filter, Profile};
-use crate::moments::{DdTable, Moments, Table, factorial_2k};
-use crate::radial::Radial;
-use crate::real::{Real, powu};
+use crate::math::dim::Dim;
+use crate::math::radial::ClosedForm;
+use crate::math::real::{Real, powu};
+use crate::math::tables::Table;
 use core::marker::PhantomData;
 use nalgebra::SVector;
 
@@ -75,47 +75,6 @@ impl<F: Filter, const D: usize, const N: usize> core::fmt::Debug for Adf<F, D, N
     }
 }
 
-/// Closed forms of one ADF: value, d/dq and (d/dq)/q, normalised.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct AdfTable {
-    /// φ_n(q).
-    pub value: Radial,
-    /// dφ_n/dq.
-    pub deriv: Radial,
-    /// (dφ_n/dq)/q.
-    pub deriv_over_q: Radial,
-}
-
-/// φ_n = α Σ_{k ≤ n} M̃_k/(2k)! Δᵏ w as a closed form.
-///
-/// The rational family is assembled in double-double and stored as Chebyshev series (see
-/// [`crate::radial::Var::UCheb`]); the other families are exact dyadic (or integer) algebra in
-/// `f64` and keep their factored monomial forms.
-pub(crate) const fn build_adf(w: Profile, d: usize, n: usize, mt: &DdTable, norm: Dd) -> AdfTable {
-    if let Profile::Rational { p } = w {
-        return crate::filter::rational_adf(p, d, n, mt, norm);
-    }
-    let mut phi = w.radial().scale(mt[0].to_f64());
-    let mut k = 1;
-    while k <= n {
-        let lap = w.laplacian_power(d, k);
-        assert!(
-            !lap.singular,
-            "the Laplacian of the filter is singular at this order"
-        );
-        phi = phi.add(&lap.scale(mt[k].div_f(factorial_2k(k)).to_f64()));
-        k += 1;
-    }
-    let norm = norm.to_f64();
-    let value = phi.scale(norm);
-    let deriv = value.deriv();
-    AdfTable {
-        value,
-        deriv,
-        deriv_over_q: deriv.div_q(),
-    }
-}
-
 impl<F: Filter, const D: usize, const N: usize> Adf<F, D, N> {
     /// Rejects unsupported dimensions and inadmissible orders at build time.
     const CHECK: () = {
@@ -129,22 +88,20 @@ impl<F: Filter, const D: usize, const N: usize> Adf<F, D, N> {
 
     /// Deconvolution order n.
     pub const ORDER: usize = N;
-    /// The filter's maximum admissible order.
-    pub const MAX_ORDER: usize = F::MAX_ORDER;
     /// Support radius in units of h.
     pub const SUPPORT: f64 = F::SUPPORT;
     /// Θ_k (shared with [`Moments`]).
     pub const THETA: Table = Moments::<F, D>::THETA;
 
-    /// The closed forms, built at compile time.
-    pub const TABLE: AdfTable = {
+    /// The closed forms of φ_n, dφ_n/dq and (dφ_n/dq)/q, built at compile time by the
+    /// filter's family (see [`Profile`](super::Profile)).
+    pub const TABLE: ClosedForm = {
         let () = Self::CHECK;
-        build_adf(
-            F::PROFILE,
+        F::PROFILE.adf(
             D,
             N,
-            &Moments::<F, D>::MT_DD,
-            Moments::<F, D>::NORM_DD,
+            &Moments::<F, D>::SQUARE_DD,
+            Moments::<F, D>::NORMALISATION_DD,
         )
     };
 

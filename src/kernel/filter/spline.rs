@@ -1,9 +1,10 @@
 //! Schoenberg B-splines: the cubic M4 (support 2h) and the quintic M6 (support 3h).
 
-use super::{Profile, beta_int, fixed_filter};
-use crate::dd::Dd;
-use crate::poly::Poly;
-use crate::radial::{Env, Piece, Radial, Var, const_powu};
+use super::{Profile, fixed_filter};
+use crate::math::dd::Dd;
+use crate::math::poly::Poly;
+use crate::math::radial::{Env, Piece, Radial, Var, const_powu};
+use crate::math::tables::beta_int;
 
 fixed_filter!(
     /// Cubic B-spline M4: ¼(2 − q)₊³ − (1 − q)₊³, support 2h. Admits n ≤ 1.

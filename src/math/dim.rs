@@ -1,9 +1,10 @@
 //! Facts about the spatial dimension ν ∈ {1, 2, 3}.
 //!
 //! The dimension is a `const D: usize` everywhere; [`Dim`] carries the compile-time check and
-//! the constants that depend on it. All formulas are the general-ν forms of DESIGN.md (the paper
+//! the constants that depend on it. All formulas are the general-ν forms of `ARCHITECTURE.md` (the paper
 //! writes them for ν = 2 only).
 
+use super::dd::Dd;
 use core::f64::consts::PI;
 
 /// Marker for the spatial dimension `D`; using it with `D ∉ {1, 2, 3}` does not compile.
@@ -58,9 +59,29 @@ pub const fn theta(d: usize, k: usize) -> f64 {
     sphere_area(d) * angular_average(d, k)
 }
 
+/// |S^{ν−1}| in double-double.
+pub(crate) const fn sphere_area_dd(d: usize) -> Dd {
+    match d {
+        1 => Dd::new(2.0),
+        2 => Dd::PI.mul_f(2.0),
+        _ => Dd::PI.mul_f(4.0),
+    }
+}
+
+/// [`angular_average`] in double-double.
+pub(crate) const fn angular_average_dd(d: usize, k: usize) -> Dd {
+    let mut r = Dd::ONE;
+    let mut i = 0;
+    while i < k {
+        r = r.mul_f(i as f64 + 0.5).div_f(i as f64 + d as f64 / 2.0);
+        i += 1;
+    }
+    r
+}
+
 /// Radial Laplacian Δf = f'' + (ν−1) f'/q of a radial function, from f' and f'' at q > 0.
 #[inline]
-pub fn radial_laplacian<T: crate::Real>(d: usize, q: T, df: T, d2f: T) -> T {
+pub fn radial_laplacian<T: super::real::Real>(d: usize, q: T, df: T, d2f: T) -> T {
     d2f + T::of((d - 1) as f64) * df / q
 }
 

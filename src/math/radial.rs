@@ -10,12 +10,12 @@
 //! with a fixed envelope E (1, (1 − q/R)^a, e^{−q²} or u^a with u = (4 − q²)/(4 + q²)), an
 //! integer power m (negative only away from the origin) and a polynomial P evaluated by Horner's
 //! rule. Factoring the envelope out keeps round-off small where f is small (near the support
-//! edge, see DESIGN.md), and expanding each inner piece around its midpoint c keeps Horner's rule
+//! edge, see `ARCHITECTURE.md`), and expanding each inner piece around its midpoint c keeps Horner's rule
 //! well conditioned. Polynomial filters are stored with integer (dyadic) coefficients so that
 //! the Laplacian is exact in `f64` and the q⁻¹ terms of a regular function cancel to an exact 0.
 
-use crate::poly::Poly;
-use crate::real::{Real, powu};
+use super::poly::Poly;
+use super::real::{Real, powu};
 
 /// Largest number of pieces (knot intervals) of a radial function.
 pub const MAX_PIECES: usize = 3;
@@ -749,6 +749,30 @@ mod tests {
                     "d={d} q={q}: {a} {b}"
                 );
             }
+        }
+    }
+}
+
+/// A radial function with the two derivatives a kernel needs: f, f' = df/dq and f'/q, each a
+/// closed form evaluated by Horner's rule (f'/q without a division).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ClosedForm {
+    /// f(q).
+    pub value: Radial,
+    /// df/dq.
+    pub deriv: Radial,
+    /// (df/dq)/q.
+    pub deriv_over_q: Radial,
+}
+
+impl ClosedForm {
+    /// f with f' and f'/q derived exactly from it.
+    pub const fn of(value: Radial) -> ClosedForm {
+        let deriv = value.deriv();
+        ClosedForm {
+            value,
+            deriv,
+            deriv_over_q: deriv.div_q(),
         }
     }
 }

@@ -1,9 +1,10 @@
 //! Wendland functions in the forms that are positive definite up to ν = 3, support 2h.
 
-use super::{Profile, beta_int, fixed_filter};
-use crate::dd::Dd;
-use crate::poly::Poly;
-use crate::radial::{Env, Piece, Radial, Var};
+use super::{Profile, fixed_filter};
+use crate::math::dd::Dd;
+use crate::math::poly::Poly;
+use crate::math::radial::{Env, Piece, Radial, Var, const_powu};
+use crate::math::tables::beta_int;
 
 fixed_filter!(
     /// Wendland C2: (1 − x)⁴ (1 + 4x), x = q/2. Admits n ≤ 1.
@@ -56,5 +57,5 @@ pub(super) const fn raw_moment(m: u32, p: &[f64], mm: u32) -> Dd {
         sum = sum.add(beta_int(mm + i as u32, m).mul_f(p[i]));
         i += 1;
     }
-    sum.mul_f(crate::radial::const_powu(2.0, mm + 1))
+    sum.mul_f(const_powu(2.0, mm + 1))
 }

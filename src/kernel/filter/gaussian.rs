@@ -1,27 +1,24 @@
 //! The Gaussian e^{−q²}, with a run-time cut-off.
 
 use super::{Filter, Profile, sealed};
-use crate::dd::Dd;
-use crate::poly::Poly;
-use crate::radial::{Env, Piece, Radial, Var};
-
-/// Orders offered for the Gaussian: every n is admissible in theory, and f64 round-off never
-/// binds up to the table limit (the closed form of φ₈ integrates to 1 within 2.6e-12 in
-/// ν = 3), so the cap is [`super::ORDER_LIMIT`]. What binds in practice is the run-time cut-off:
-/// see [`Gaussian`].
-pub const GAUSSIAN_ORDER_CAP: usize = super::ORDER_LIMIT;
+use crate::math::dd::Dd;
+use crate::math::poly::Poly;
+use crate::math::radial::{Env, Piece, Radial, Var};
 
 /// The Gaussian w = π^{−ν/2} h^{−ν} e^{−q²}, evaluated as exactly zero from q = `CUTOFF` on.
 ///
+/// Every order n is admissible; the tables stop at [`ORDER_LIMIT`](super::ORDER_LIMIT), where
+/// f64 round-off still does not bind (φ₈ integrates to 1 within 3e-12 in ν = 3).
+///
 /// The moment tables are those of the untruncated Gaussian (the closed forms of (5.25)). The
 /// cut-off drops part of every kernel: for w itself the mass fraction Γ(ν/2, CUTOFF²)/Γ(ν/2),
-/// 1.2e-4 in ν = 2 at the default `CUTOFF = 3` (the usual SPH choice), but φ_n = e^{−q²}P_n(q²)
-/// carries a polynomial of degree n and its tail is heavier: in ν = 2 the L¹ fraction of φ_n
-/// beyond 3h is 1.1e-3 (n = 1), 5.1e-3 (n = 3) and 3.2e-3 (n = 6), beyond 4h 1.8e-6, 5.1e-5
-/// and 5.6e-5. For n ≥ 1 and errors below 1e-3 use `Gaussian<4>` or wider; every (ν, n) is in
+/// 1.1e-7 in ν = 2 at the default `CUTOFF = 4` (1.2e-4 at 3, the usual SPH choice for w), but
+/// φ_n = e^{−q²}P_n(q²) carries a polynomial of degree n and its tail is heavier: in ν = 2 the
+/// L¹ fraction of φ_n beyond 3h is 1.1e-3 (n = 1), 5.1e-3 (n = 3) and 3.2e-3 (n = 6), beyond 4h
+/// 1.8e-6, 5.1e-5 and 5.6e-5. That is why the default is 4; every (ν, n) is in
 /// `docs/kernels.md` (`cargo run --release --example kernel_table -- --out docs/kernels.md`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-pub struct Gaussian<const CUTOFF: u32 = 3>;
+pub struct Gaussian<const CUTOFF: u32 = 4>;
 
 impl<const CUTOFF: u32> sealed::Sealed for Gaussian<CUTOFF> {}
 
@@ -37,7 +34,6 @@ impl<const CUTOFF: u32> Filter for Gaussian<CUTOFF> {
         }
     };
     const CONTINUITY: u32 = u32::MAX;
-    const ORDER_CAP: usize = GAUSSIAN_ORDER_CAP;
 }
 
 pub(super) const fn radial(cutoff: f64) -> Radial {

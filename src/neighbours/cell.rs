@@ -1,10 +1,9 @@
 //! Cell-linked list with counting-sort reordering.
 
-use super::Neighbours;
+use super::{Neighbours, PointNeighbours};
 use crate::error::{Error, Storage};
-use crate::particles::{Domain, ParticleSet};
-use crate::real::Real;
-use crate::store::{Column, Store};
+use crate::math::real::Real;
+use crate::particles::{Column, DefaultStore, Domain, ParticleSet, Store};
 use nalgebra::SVector;
 
 /// A uniform grid of cells of edge ≥ the search radius, particles sorted by cell.
@@ -18,12 +17,7 @@ use nalgebra::SVector;
 ///
 /// Neighbours are visited in a fixed order (stencil row, then index), with the periodic image
 /// chosen per stencil cell, so every gather sums in the same order on every run.
-pub struct CellList<
-    T: Real,
-    const D: usize,
-    S: Store = crate::particles::DefaultStore,
-    C: Store = S,
-> {
+pub struct CellList<T: Real, const D: usize, S: Store = DefaultStore, C: Store = S> {
     lo: [T; D],
     inv_cell: [T; D],
     length: [T; D],
@@ -94,7 +88,11 @@ impl<T: Real, const D: usize, S: Store, C: Store> CellList<T, D, S, C> {
     ) -> Result<(), Error> {
         let () = crate::Dim::<D>::CHECK;
         if !(radius.is_finite() && radius > T::zero()) {
-            return Err(Error::InvalidSmoothingLength { h: radius.as_f64() });
+            return Err(Error::InvalidParameter {
+                name: "radius",
+                value: radius.as_f64(),
+                requirement: "finite and positive",
+            });
         }
         let n = particles.len();
         if n > (u32::MAX >> 1) as usize {
@@ -234,11 +232,8 @@ impl<T: Real, const D: usize, S: Store, C: Store> Neighbours<T, D> for CellList<
     }
 }
 
-impl<T: Real, const D: usize, S: Store, C: Store> CellList<T, D, S, C> {
-    /// Calls `f(j, r, |r|)` for every particle j within the radius of an arbitrary point, with
-    /// r = point − x_j (periodic image chosen as for particles). On non-periodic axes the point
-    /// must lie in the domain; periodic coordinates are wrapped.
-    pub fn for_each_near<F: FnMut(usize, SVector<T, D>, T)>(
+impl<T: Real, const D: usize, S: Store, C: Store> PointNeighbours<T, D> for CellList<T, D, S, C> {
+    fn for_each_near<F: FnMut(usize, SVector<T, D>, T)>(
         &self,
         x: &[SVector<T, D>],
         point: &SVector<T, D>,
@@ -256,8 +251,10 @@ impl<T: Real, const D: usize, S: Store, C: Store> CellList<T, D, S, C> {
         }
         self.visit(x, p, ci, f);
     }
+}
 
-    /// The traversal behind [`Neighbours::for_each`] and [`CellList::for_each_near`]: every
+impl<T: Real, const D: usize, S: Store, C: Store> CellList<T, D, S, C> {
+    /// The traversal behind [`Neighbours::for_each`] and [`PointNeighbours::for_each_near`]: every
     /// particle within the radius of `xi`, which lies in the cell with coordinates `ci`.
     #[inline(always)]
     fn visit<F: FnMut(usize, SVector<T, D>, T)>(

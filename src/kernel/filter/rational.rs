@@ -1,12 +1,11 @@
 //! The rational filter G_p of (5.41): ((1 − q²/4)/(1 + q²/4))^p on [0, 2).
 
 use super::{Filter, Profile, sealed};
-use crate::adf::AdfTable;
-use crate::dd::{Dd, DdPoly};
-use crate::moments::{DdTable, TABLE_LEN, factorial_2k};
-use crate::poly::{CAP, Poly};
-use crate::quad::{NODES, PANELS, RULE};
-use crate::radial::{Env, Piece, Radial, Var, const_powu};
+use crate::math::dd::{Dd, DdPoly};
+use crate::math::poly::{CAP, Poly};
+use crate::math::quad::{NODES, PANELS, RULE};
+use crate::math::radial::{ClosedForm, Env, Piece, Radial, Var, const_powu};
+use crate::math::tables::{DdTable, TABLE_LEN, factorial_2k};
 
 /// Largest exponent p offered (it admits orders up to p/2 = 8, the table limit).
 pub const RATIONAL_MAX_P: u32 = 16;
@@ -58,7 +57,7 @@ impl<const P: u32> Filter for Rational<P> {
 
 /// Δᵏ G_p, computed exactly: with u = (4 − q²)/(4 + q²), G_p = u^p and 4Δ maps integer
 /// polynomials in u to integer polynomials, so the chain runs in `i128` and is rounded to `f64`
-/// once. Same formula as the `f64` Laplacian of [`crate::radial`], whose coefficients would
+/// once. Same formula as the `f64` Laplacian of [`crate::math::radial`], whose coefficients would
 /// pass 2⁵³ from k = 6 on for p = 16. Overflow is a const panic, never a wrong table.
 pub(super) const fn laplacian_power(p: u32, d: usize, k: usize) -> Radial {
     let (a, r, singular) = laplacian_chain(p, d, k);
@@ -107,16 +106,10 @@ const fn laplacian_chain(p: u32, d: usize, k: usize) -> (u32, IPoly, bool) {
 
 /// φ_n = α Σ_k M̃_k/(2k)! Δᵏ G_p assembled in double-double from the exact chain and stored as
 /// Chebyshev series ([`Var::UCheb`]), so that rounding happens once, after all cancellation.
-pub(crate) const fn adf(p: u32, d: usize, n: usize, mt: &DdTable, norm: Dd) -> AdfTable {
+pub(super) const fn adf(p: u32, d: usize, n: usize, mt: &DdTable, norm: Dd) -> ClosedForm {
     if n == 0 {
         // w = α u^p: no series needed.
-        let value = radial(p).scale(norm.to_f64());
-        let deriv = value.deriv();
-        return AdfTable {
-            value,
-            deriv,
-            deriv_over_q: deriv.div_q(),
-        };
+        return ClosedForm::of(radial(p).scale(norm.to_f64()));
     }
     let (an, _, _) = laplacian_chain(p, d, n);
     let mut acc = DdPoly::ZERO;
@@ -143,7 +136,7 @@ pub(crate) const fn adf(p: u32, d: usize, n: usize, mt: &DdTable, norm: Dd) -> A
     };
     let dpoly = inner.mul_quadratic(-0.25, -0.5, -0.25);
     let da = if an == 0 { 0 } else { an - 1 };
-    AdfTable {
+    ClosedForm {
         value: two_pieces(acc, an, 0),
         deriv: two_pieces(dpoly, da, 1),
         deriv_over_q: two_pieces(dpoly, da, 0),
@@ -309,8 +302,8 @@ pub(super) const fn radial(p: u32) -> Radial {
     })
 }
 
-/// ∫₀² q^{2k+ν−1} G_p(q) dq for k = 0..=K by composite Gauss–Legendre (see [`crate::quad`]).
-pub(super) const fn raw_moments(p: u32, d: usize) -> [Dd; TABLE_LEN] {
+/// ∫₀² q^{2k+ν−1} G_p(q) dq for k = 0..=K by composite Gauss–Legendre (see [`crate::math::quad`]).
+pub(super) const fn raw_moments(p: u32, d: usize) -> DdTable {
     let (x, w) = RULE;
     let mut out = [Dd::ZERO; TABLE_LEN];
     let half = 1.0 / PANELS as f64; // panel half-width on [0, 2]

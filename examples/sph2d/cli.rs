@@ -1,0 +1,292 @@
+//! The command line: what a run can be asked for, and the checks that refuse, before the run
+//! starts, every configuration that cannot run.
+
+use crate::dispatch::{FILTER_NAMES, max_order};
+use clap::{Parser, ValueEnum};
+use sphi::Par;
+use sphi::scene::{Cavity, Poiseuille, Scene, TaylorGreen};
+use std::path::PathBuf;
+
+/// The viscous term's form.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ViscousForm {
+    /// μΔu by the Morris (Laplacian) sum: damps particle noise.
+    Laplacian,
+    /// D(σ|φ) of the de-filtered velocity gradient, as (4.8) writes it.
+    Stress,
+}
+
+/// The scenes the driver runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SceneName {
+    /// The Taylor–Green vortex (periodic, exact solution).
+    TaylorGreen,
+    /// Plane Poiseuille flow from rest (series solution).
+    Poiseuille,
+    /// The lid-driven cavity at Re = 100 (Ghia et al. 1982).
+    Cavity,
+}
+
+impl SceneName {
+    /// The scene, with its default parameters.
+    pub fn scene(self) -> Box<dyn Scene> {
+        match self {
+            SceneName::TaylorGreen => Box::new(TaylorGreen::default()),
+            SceneName::Poiseuille => Box::new(Poiseuille::default()),
+            SceneName::Cavity => Box::new(Cavity::default()),
+        }
+    }
+}
+
+/// The 2D SPH-i driver: Taylor–Green vortex, Poiseuille flow, lid-driven cavity.
+#[derive(Parser, Debug)]
+#[command(name = "sph2d", allow_negative_numbers = true)]
+pub struct Cli {
+    /// Scene to run.
+    #[arg(value_enum)]
+    scene: SceneName,
+    /// Filter: gaussian (cut at 4h), wendland-c2, wendland-c4, wendland-c6, cubic-spline,
+    /// quintic-spline, rational-9.
+    #[arg(long)]
+    filter: Option<String>,
+    /// Deconvolution order n (0 up to the filter's maximum).
+    #[arg(long)]
+    order: Option<usize>,
+    /// Textbook weakly compressible SPH (order 0, FIT skipped): the baseline for comparisons.
+    #[arg(long)]
+    baseline: bool,
+    /// Particles per unit length (across the channel for Poiseuille).
+    #[arg(long)]
+    resolution: Option<usize>,
+    /// End time (for the cavity: the longest time to wait for a steady state).
+    #[arg(long)]
+    t_end: Option<f64>,
+    /// CFL number of the acoustic time-step limit, in (0, 1].
+    #[arg(long)]
+    cfl: Option<f64>,
+    /// Smoothing length over particle spacing h/Δx.
+    #[arg(long)]
+    hdx: Option<f64>,
+    /// Fickian shifting coefficient A (0 turns shifting off).
+    #[arg(long)]
+    shifting: Option<f64>,
+    /// Thermal diffusion of (4.7) as δ-SPH's δ: α = δ h c₀/(γ − 1) with γ = 1.4, so that the net
+    /// density diffusion is δ h c₀ ∇²ρ (0, the default, turns the terms off; 0.1–1 damps
+    /// pressure noise, at a smaller time step).
+    #[arg(long, default_value_t = 0.0)]
+    diffusion: f64,
+    /// Viscous term: laplacian (Morris form, damps particle noise) or stress (D(σ|φ) of the
+    /// de-filtered velocity gradient, as (4.8) writes it).
+    #[arg(long, value_enum, default_value_t = ViscousForm::Laplacian)]
+    viscosity: ViscousForm,
+    /// Number of output times.
+    #[arg(long, default_value_t = 20)]
+    outputs: usize,
+    /// Output directory (default out/<scene>).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Run on one thread (the default uses rayon on every core; results are identical).
+    #[arg(long)]
+    serial: bool,
+}
+
+/// A checked run configuration.
+#[derive(Clone, Debug)]
+pub struct Config {
+    pub scene: SceneName,
+    pub filter: String,
+    pub order: usize,
+    pub baseline: bool,
+    pub resolution: usize,
+    pub t_end: f64,
+    pub cfl: f64,
+    pub hdx: f64,
+    pub shifting: f64,
+    pub diffusion: f64,
+    pub viscosity: ViscousForm,
+    pub outputs: usize,
+    pub out: PathBuf,
+    pub par: Par,
+}
+
+/// Default h/Δx per order, from `docs/accuracy.md` ("where deconvolution pays", 2D): order 0
+/// at the usual 1.5; order n ≥ 1 where it starts to beat order 0 on a regular lattice with
+/// margin. Below these, the deconvolved kernels alias on the lattice and lose.
+pub fn default_hdx(filter: &str, order: usize) -> f64 {
+    match (filter, order) {
+        (_, 0) => 1.5,
+        ("gaussian", _) => 2.0,
+        ("rational-9", 1) => 2.5,
+        ("rational-9", _) => 3.0,
+        _ => 3.0,
+    }
+}
+
+/// Checks the command line; every refusal names the option and its allowed range.
+pub fn config(cli: Cli) -> Result<Config, String> {
+    let scene = cli.scene.scene();
+    let filter = cli.filter.unwrap_or_else(|| "wendland-c6".into());
+    let max = max_order(&filter).ok_or_else(|| {
+        format!(
+            "unknown filter '{filter}': choose {}",
+            FILTER_NAMES.join(", ")
+        )
+    })?;
+    let order = match (cli.order, cli.baseline) {
+        (Some(n), true) if n != 0 => {
+            return Err(format!(
+                "--baseline is textbook SPH and needs --order 0, not {n}"
+            ));
+        }
+        (Some(n), _) => n,
+        (None, true) => 0,
+        (None, false) => max.min(1),
+    };
+    if order > max {
+        return Err(format!(
+            "order {order} is not admissible for {filter}: choose 0..={max}"
+        ));
+    }
+    let resolution = cli.resolution.unwrap_or(scene.resolution());
+    if !(4..=4096).contains(&resolution) {
+        return Err(format!(
+            "--resolution {resolution} is out of range: choose 4..=4096 particles per unit length"
+        ));
+    }
+    let t_end = cli.t_end.unwrap_or(scene.t_end());
+    if !(t_end.is_finite() && t_end > 0.0) {
+        return Err(format!("--t-end {t_end} must be finite and positive"));
+    }
+    let cfl = cli.cfl.unwrap_or(0.25);
+    if !(cfl > 0.0 && cfl <= 1.0) {
+        return Err(format!("--cfl {cfl} must be in (0, 1]"));
+    }
+    let hdx = cli.hdx.unwrap_or_else(|| default_hdx(&filter, order));
+    if !(hdx.is_finite() && (1.0..=6.0).contains(&hdx)) {
+        return Err(format!("--hdx {hdx} must be in [1, 6]"));
+    }
+    let shifting = cli
+        .shifting
+        .unwrap_or(if scene.shifted() { 0.3 } else { 0.0 });
+    if !(shifting.is_finite() && shifting >= 0.0) {
+        return Err(format!(
+            "--shifting {shifting} must be finite and non-negative"
+        ));
+    }
+    if !(cli.diffusion.is_finite() && (0.0..=10.0).contains(&cli.diffusion)) {
+        return Err(format!("--diffusion {} must be in [0, 10]", cli.diffusion));
+    }
+    if cli.outputs == 0 || cli.outputs > 10_000 {
+        return Err(format!("--outputs {} must be in 1..=10000", cli.outputs));
+    }
+    let out = cli
+        .out
+        .unwrap_or_else(|| PathBuf::from("out").join(scene.name()));
+    std::fs::create_dir_all(&out)
+        .and_then(|()| std::fs::write(out.join(".write-test"), b""))
+        .and_then(|()| std::fs::remove_file(out.join(".write-test")))
+        .map_err(|e| format!("cannot write to output directory {}: {e}", out.display()))?;
+    #[allow(unused_mut)]
+    let mut par = Par::Seq;
+    #[cfg(feature = "rayon")]
+    if !cli.serial {
+        par = Par::rayon();
+    }
+    let _ = cli.serial;
+    Ok(Config {
+        scene: cli.scene,
+        filter,
+        order,
+        baseline: cli.baseline,
+        resolution,
+        t_end,
+        cfl,
+        hdx,
+        shifting,
+        diffusion: cli.diffusion,
+        viscosity: cli.viscosity,
+        outputs: cli.outputs,
+        out,
+        par,
+    })
+}
+
+/// A clap error as one line (no usage block).
+pub fn one_line(e: &clap::Error) -> String {
+    e.to_string()
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && !l.starts_with("Usage") && !l.starts_with("For more"))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(args: &str) -> Result<Config, String> {
+        let tmp = std::env::temp_dir().join("sph2d-config-test");
+        let argv = format!("sph2d {args} --out {}", tmp.display());
+        let cli = Cli::try_parse_from(argv.split_whitespace()).map_err(|e| one_line(&e))?;
+        config(cli)
+    }
+
+    fn refused(args: &str, needle: &str) {
+        match parse(args) {
+            Ok(c) => panic!("'{args}' was accepted: {c:?}"),
+            Err(e) => assert!(e.contains(needle), "'{args}': '{e}' lacks '{needle}'"),
+        }
+    }
+
+    #[test]
+    fn defaults_are_the_documented_ones() {
+        let c = parse("taylor-green").unwrap();
+        assert_eq!(
+            (c.filter.as_str(), c.order, c.resolution),
+            ("wendland-c6", 1, 32)
+        );
+        assert_eq!((c.hdx, c.cfl, c.t_end, c.shifting), (3.0, 0.25, 1.0, 0.3));
+        let c = parse("cavity --baseline").unwrap();
+        assert_eq!((c.order, c.hdx, c.resolution), (0, 1.5, 40));
+        let c = parse("poiseuille").unwrap();
+        assert_eq!((c.resolution, c.t_end, c.shifting), (20, 1.0, 0.0));
+    }
+
+    #[test]
+    fn configurations_that_cannot_run_are_refused_before_the_run() {
+        refused("taylor-green --resolution 0", "resolution");
+        refused("taylor-green --t-end 0", "t-end");
+        refused("taylor-green --t-end -1", "t-end");
+        refused("taylor-green --t-end NaN", "t-end");
+        refused("taylor-green --cfl 0", "cfl");
+        refused("taylor-green --cfl 1.5", "cfl");
+        refused("taylor-green --hdx 0.5", "hdx");
+        refused("taylor-green --order 4", "choose 0..=3");
+        refused(
+            "taylor-green --filter wendland-c2 --order 2",
+            "choose 0..=1",
+        );
+        refused("taylor-green --baseline --order 1", "--order 0");
+        refused("taylor-green --filter nope", "wendland-c4");
+        refused("taylor-green --shifting -1", "shifting");
+        refused("taylor-green --diffusion -0.1", "diffusion");
+        refused("taylor-green --diffusion nan", "diffusion");
+        refused("vortex", "taylor-green");
+    }
+
+    #[test]
+    fn an_output_directory_that_cannot_be_written_is_refused() {
+        let file = std::env::temp_dir().join("sph2d-not-a-directory");
+        std::fs::write(&file, b"").unwrap();
+        let cli = Cli::try_parse_from([
+            "sph2d",
+            "poiseuille",
+            "--out",
+            file.join("sub").to_str().unwrap(),
+        ])
+        .unwrap();
+        let e = config(cli).unwrap_err();
+        assert!(e.contains("cannot write to output directory"), "{e}");
+    }
+}

@@ -1,0 +1,86 @@
+//! From the run-time choice (filter, order, physical terms) to one monomorphised model: the
+//! filters come from the library's catalogue, every (viscosity, diffusion, shifting) is its own
+//! model type, so a term that is off is absent from the compiled step.
+
+use crate::cli::{Config, ViscousForm};
+use crate::report;
+use sphi::Filter;
+use sphi::model::{
+    BodyForce, Diffusion, FickianShifting, LaplacianViscosity, Newtonian, NoDiffusion, NoShifting,
+    Shifting, Terms, ThermalDiffusion, UniformBody, Viscosity,
+};
+use sphi::scene::wall_layers;
+
+/// Adiabatic index γ of the thermal-diffusion terms.
+pub const GAMMA: f64 = 1.4;
+
+/// The filter table: names, highest order, and the dispatch to `physics::<F, N>`.
+macro_rules! table {
+    ($($name:literal => $f:ty: [$($n:literal)*];)*) => {
+        /// The filters the driver offers.
+        pub const FILTER_NAMES: &[&str] = &[$($name),*];
+
+        /// The highest order the driver runs for `filter`.
+        pub fn max_order(filter: &str) -> Option<usize> {
+            match filter {
+                $($name => [$($n),*].last().copied(),)*
+                _ => None,
+            }
+        }
+
+        /// Runs the configuration with its monomorphised filter and order.
+        pub fn dispatch(cfg: &Config) -> Result<String, String> {
+            match (cfg.filter.as_str(), cfg.order) {
+                $($(($name, $n) => physics::<$f, $n>(cfg),)*)*
+                (f, n) => Err(format!("order {n} is not admissible for {f}")),
+            }
+        }
+    };
+}
+
+// Every fixed filter, the Gaussian (cut at 4h) and one rational filter: the build time of the
+// driver grows with each (filter, order) it compiles.
+sphi::filters! {table: "gaussian", "wendland-c2", "wendland-c4", "wendland-c6", "cubic-spline",
+"quintic-spline", "rational-9"}
+
+fn physics<F: Filter, const N: usize>(cfg: &Config) -> Result<String, String> {
+    macro_rules! with_terms {
+        ($v:ty) => {
+            match (cfg.diffusion > 0.0, cfg.shifting > 0.0) {
+                (true, true) => run::<F, N, $v, ThermalDiffusion<f64>, FickianShifting<f64>>(cfg),
+                (true, false) => run::<F, N, $v, ThermalDiffusion<f64>, NoShifting>(cfg),
+                (false, true) => run::<F, N, $v, NoDiffusion, FickianShifting<f64>>(cfg),
+                (false, false) => run::<F, N, $v, NoDiffusion, NoShifting>(cfg),
+            }
+        };
+    }
+    match cfg.viscosity {
+        ViscousForm::Laplacian => with_terms!(LaplacianViscosity<f64>),
+        ViscousForm::Stress => with_terms!(Newtonian<f64>),
+    }
+}
+
+/// Builds the scene and its physics. Every scene gets the same body-force type (zero where a
+/// scene has none) to halve the number of monomorphisations; the library's `NoBodyForce`
+/// removes the term entirely (see `benches/steps.rs`).
+fn run<F, const N: usize, V, H, S>(cfg: &Config) -> Result<String, String>
+where
+    F: Filter,
+    V: Viscosity<f64>,
+    H: Diffusion<f64>,
+    S: Shifting<f64>,
+{
+    let scene = cfg.scene.scene();
+    let layers = wall_layers(cfg.hdx * F::SUPPORT);
+    let setup = scene
+        .setup(cfg.resolution, layers)
+        .map_err(|e| e.to_string())?;
+    let h = cfg.hdx * setup.dx;
+    let physics = Terms::new(
+        V::with_mu(setup.mu),
+        H::from_delta(cfg.diffusion, h, setup.eos.c0, GAMMA),
+        UniformBody::with_acceleration(setup.body),
+        S::with_coefficient(cfg.shifting),
+    );
+    report::run::<F, N, _>(cfg, &*scene, setup, layers, physics)
+}

@@ -1,0 +1,232 @@
+//! One run of a scene and everything it writes: the diagnostics CSV and VTK series while it
+//! runs, then the scene's tables, a snapshot and a diagnostics plot, and the summary line.
+
+use crate::cli::Config;
+use indicatif::{ProgressBar, ProgressStyle};
+use sphi::model::{Model, ModelParticles, Params, Physics};
+use sphi::scene::{Sample, Scene, Setup};
+use sphi::{Filter, Real};
+use sphi_support::files::{Csv, Frame, VtkSeries};
+use sphi_support::plot::{self, Axis, Figure, Series, Style};
+use std::time::Instant;
+
+/// What a finished (or stopped) run leaves.
+struct Outcome {
+    particles: ModelParticles<f64, 2>,
+    time: f64,
+    steps: usize,
+    /// Per output time: (sample, the scene's diagnostics).
+    rows: Vec<(Sample, Vec<f64>)>,
+    wall_seconds: f64,
+    stopped: Option<String>,
+}
+
+fn io(e: impl std::fmt::Display) -> String {
+    e.to_string()
+}
+
+/// Runs `scene` with filter `F`, order `N` and `physics`, writes every output and returns the
+/// summary line (an error, with the line, when the run stopped early).
+pub fn run<F: Filter, const N: usize, P: Physics<f64, 2>>(
+    cfg: &Config,
+    scene: &dyn Scene,
+    setup: Setup,
+    layers: usize,
+    physics: P,
+) -> Result<String, String> {
+    let h = cfg.hdx * setup.dx;
+    let params = Params {
+        cfl: cfg.cfl,
+        textbook: cfg.baseline,
+        ..Params::default()
+    };
+    let model = Model::<F, 2, N, f64, P>::new(h, setup.eos, physics, params, setup.domain, cfg.par)
+        .map_err(io)?;
+    let o = simulate(cfg, scene, model, setup.particles)?;
+    let n = cfg.resolution;
+    for t in scene
+        .tables(n, layers, h, o.time, &o.particles)
+        .map_err(io)?
+    {
+        Csv::write(&cfg.out.join(t.file), t.header, &t.rows).map_err(io)?;
+    }
+    figures(cfg, scene, &o)?;
+    let (sample, last) = o.rows.last().cloned().ok_or("no output was recorded")?;
+    let summary = scene
+        .summary(sample, &last, n, layers, h, &o.particles)
+        .map_err(io)?;
+    let fluid = o.particles.extra().iter().filter(|t| !t.wall).count();
+    let rate = o.particles.len() as f64 * o.steps as f64 / o.wall_seconds.max(1e-9);
+    let line = format!(
+        "{} | {} n={}{} h/dx={} shifting={} diffusion={} | {} particles ({} fluid) | {} steps to t={:.4} | {} | {:.1} s, {:.3e} particle-steps/s",
+        scene.name(),
+        F::NAME,
+        N,
+        if cfg.baseline { " (textbook SPH)" } else { "" },
+        cfg.hdx,
+        cfg.shifting,
+        cfg.diffusion,
+        o.particles.len(),
+        fluid,
+        o.steps,
+        o.time,
+        summary,
+        o.wall_seconds,
+        rate
+    );
+    match &o.stopped {
+        Some(e) => Err(format!(
+            "{line} | STOPPED: {e} (output so far is in {})",
+            cfg.out.display()
+        )),
+        None => Ok(line),
+    }
+}
+
+/// Steps the model to the end time (or a steady state), recording at every output time.
+fn simulate<F: Filter, const N: usize, P: Physics<f64, 2>>(
+    cfg: &Config,
+    scene: &dyn Scene,
+    mut model: Model<F, 2, N, f64, P>,
+    mut p: ModelParticles<f64, 2>,
+) -> Result<Outcome, String> {
+    let mut header = vec!["time", "step", "kinetic_energy"];
+    header.extend(scene.columns());
+    let mut csv = Csv::create(&cfg.out.join("diagnostics.csv"), &header).map_err(io)?;
+    let mut vtk = VtkSeries::new(&cfg.out);
+    let bar = ProgressBar::new(1000);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} t = {msg} [{elapsed_precise} < {eta_precise}]")
+            .map_err(io)?,
+    );
+    let mut rows: Vec<(Sample, Vec<f64>)> = Vec::new();
+    let mut record = |model: &Model<F, 2, N, f64, P>,
+                      p: &ModelParticles<f64, 2>,
+                      rows: &mut Vec<(Sample, Vec<f64>)>|
+     -> Result<(), String> {
+        let now = Sample {
+            time: model.time(),
+            kinetic_energy: model.diagnostics(p).kinetic_energy,
+        };
+        let first = rows.first().map_or(now, |r| r.0);
+        let previous = rows.last().map(|r| r.0);
+        let diag = scene.diagnostics(cfg.resolution, now, p, first, previous);
+        let mut row = vec![now.time, model.steps() as f64, now.kinetic_energy];
+        row.extend(&diag);
+        csv.row(&row).map_err(io)?;
+        rows.push((now, diag));
+        let (x, u) = (xy(p.x()), xy(p.u()));
+        let wall: Vec<bool> = p.extra().iter().map(|t| t.wall).collect();
+        let frame = Frame {
+            x: &x,
+            scalars: &[("pressure", p.p()), ("density", p.rho())],
+            vectors: &[("velocity", &u)],
+            wall: &wall,
+        };
+        vtk.write(now.time, &frame).map_err(io)
+    };
+    record(&model, &p, &mut rows)?;
+    let start = Instant::now();
+    let mut next = 1;
+    let mut stopped = None;
+    while model.time() < cfg.t_end * (1.0 - 1e-12) {
+        let target = cfg.t_end * next as f64 / cfg.outputs as f64;
+        let dt = model.dt(&p).min(target - model.time());
+        if let Err(e) = model.step(&mut p, dt) {
+            stopped = Some(e.to_string());
+            break;
+        }
+        if model.time() >= target * (1.0 - 1e-12) {
+            record(&model, &p, &mut rows)?;
+            next += 1;
+            let own: Vec<Vec<f64>> = rows.iter().map(|r| r.1.clone()).collect();
+            if scene.steady(&own) {
+                break;
+            }
+        }
+        bar.set_position((1000.0 * model.time() / cfg.t_end) as u64);
+        bar.set_message(format!(
+            "{:.4} / {} ({} steps)",
+            model.time(),
+            cfg.t_end,
+            model.steps()
+        ));
+    }
+    bar.finish_and_clear();
+    Ok(Outcome {
+        time: model.time(),
+        steps: model.steps(),
+        particles: p,
+        rows,
+        wall_seconds: start.elapsed().as_secs_f64(),
+        stopped,
+    })
+}
+
+fn xy<T: Real>(v: &[nalgebra::Vector2<T>]) -> Vec<[f64; 2]> {
+    v.iter().map(|a| [a.x.as_f64(), a.y.as_f64()]).collect()
+}
+
+/// `snapshot.png` (the final speed of every particle, walls grey) and `diagnostics.png` (the
+/// kinetic energy, beside the exact one where the scene has it).
+fn figures(cfg: &Config, scene: &dyn Scene, o: &Outcome) -> Result<(), String> {
+    let p = &o.particles;
+    let x = xy(p.x());
+    let speed: Vec<f64> = p.u().iter().map(|u| u.norm()).collect();
+    let wall: Vec<bool> = p.extra().iter().map(|t| t.wall).collect();
+    let (lo, hi) = x
+        .iter()
+        .fold(([f64::MAX; 2], [f64::MIN; 2]), |(lo, hi), x| {
+            (
+                [lo[0].min(x[0]), lo[1].min(x[1])],
+                [hi[0].max(x[0]), hi[1].max(x[1])],
+            )
+        });
+    let title = format!("{} at t = {:.3}", scene.name(), o.time);
+    plot::snapshot(
+        &cfg.out.join("snapshot.png"),
+        &x,
+        &speed,
+        &wall,
+        (lo, hi),
+        &title,
+        "speed |u|",
+    )
+    .map_err(io)?;
+    let ke: Vec<(f64, f64)> = o
+        .rows
+        .iter()
+        .map(|r| (r.0.time, r.0.kinetic_energy))
+        .collect();
+    let exact_col = scene
+        .columns()
+        .iter()
+        .position(|c| *c == "kinetic_energy_exact");
+    let exact: Vec<(f64, f64)> = exact_col.map_or_else(Vec::new, |k| {
+        o.rows.iter().map(|r| (r.0.time, r.1[k])).collect()
+    });
+    let mut series = vec![Series {
+        label: "SPH".into(),
+        points: &ke,
+        style: Style::nth(0),
+    }];
+    if exact_col.is_some() {
+        series.push(Series {
+            label: "exact".into(),
+            points: &exact,
+            style: Style::nth(1).plain(),
+        });
+    }
+    let y = if exact_col.is_some() {
+        Axis::log("kinetic energy")
+    } else {
+        Axis::linear("kinetic energy")
+    };
+    let fig = Figure {
+        title: format!("{}: kinetic energy", scene.name()),
+        x: Axis::linear("time"),
+        y,
+        series,
+    };
+    plot::lines(&cfg.out.join("diagnostics.png"), &fig).map_err(io)
+}

@@ -1,0 +1,5 @@
+//! Output shared by the `sphi` examples: PNG figures ([`plot`]), the VTK time series and CSV
+//! files ([`files`]). It takes plain slices, so it does not depend on `sphi`.
+
+pub mod files;
+pub mod plot;

@@ -1,0 +1,241 @@
+//! The one neighbour loop every operator runs.
+//!
+//! An operator is a [`PairSum`]: an accumulator per particle, a term per neighbour pair and a
+//! finishing step that turns the accumulator into the particle's output row. [`Sph::gather`]
+//! owns everything else (the length and neighbour checks, the parallel blocks, the traversal),
+//! so the pair terms in [`defiltered`](super::defiltered) and [`filtering`](super::filtering)
+//! are the only operator-specific code, and a user's own operator runs with the same
+//! determinism (every particle sums its neighbours in a fixed order) and parallelism.
+
+use super::Sph;
+use crate::error::{Error, Quantity};
+use crate::kernel::Filter;
+use crate::math::real::Real;
+use crate::neighbours::Neighbours;
+use crate::par::{Par, Split, for_blocks};
+use crate::particles::check_len;
+use nalgebra::SVector;
+
+/// An operator written as a sum over the neighbours of each particle.
+///
+/// ```
+/// use nalgebra::Vector1;
+/// use sphi::{CellList, Domain, Par, Particles, Sph, WendlandC4};
+/// use sphi::ops::PairSum;
+///
+/// /// Σ_j V_j w_ij, the kernel sum (1 on a uniform lattice).
+/// struct KernelSum<'a> { sph: &'a Sph<WendlandC4, 1, 0, f64>, vol: &'a [f64] }
+/// impl PairSum<f64, 1> for KernelSum<'_> {
+///     type Acc = f64;
+///     type Row = f64;
+///     fn init(&self, _i: usize) -> f64 { 0.0 }
+///     fn pair(&self, s: &mut f64, _i: usize, j: usize, _r: &Vector1<f64>, r: f64) {
+///         *s += self.sph.w(r) * self.vol[j];
+///     }
+///     fn finish(&self, _i: usize, s: f64) -> f64 { s }
+/// }
+///
+/// let mut p = Particles::<f64, 1>::new();
+/// for k in 0..64 {
+///     p.push(Vector1::new((k as f64 + 0.5) / 64.0), Vector1::zeros(), 1.0 / 64.0, 1.0, 0.0)?;
+/// }
+/// let sph = Sph::<WendlandC4, 1, 0, f64>::new(2.0 / 64.0)?;
+/// let mut cells = CellList::new();
+/// cells.rebuild(&mut p, &Domain::unit_periodic(), sph.radius())?;
+/// let mut sum = vec![0.0; p.len()];
+/// let op = KernelSum { sph: &sph, vol: p.vol() };
+/// sph.gather(Par::Seq, &cells, p.x(), &op, &mut sum[..])?;
+/// assert!(sum.iter().all(|s| (s - 1.0).abs() < 1e-3));
+/// # Ok::<(), sphi::Error>(())
+/// ```
+pub trait PairSum<T: Real, const D: usize>: Sync {
+    /// The running sum of one particle.
+    type Acc;
+    /// What the operator writes for one particle (see [`Rows`]).
+    type Row;
+    /// The accumulator of particle `i`, before its neighbours.
+    fn init(&self, i: usize) -> Self::Acc;
+    /// Adds the pair (i, j), with r_ij = x_i − x_j (periodic image chosen by the neighbour
+    /// structure) and r = |r_ij|; called for i itself too, at r = 0.
+    fn pair(&self, acc: &mut Self::Acc, i: usize, j: usize, rij: &SVector<T, D>, r: T);
+    /// Particle `i`'s output from its accumulator.
+    fn finish(&self, i: usize, acc: Self::Acc) -> Self::Row;
+    /// `Some(row)` for a particle whose output is known without visiting its neighbours (the
+    /// model's wall particles); `None`, the default, sums every particle.
+    #[inline(always)]
+    fn skip(&self, _i: usize) -> Option<Self::Row> {
+        None
+    }
+}
+
+/// Output buffers written one particle's row at a time: a slice, or a tuple of slices of equal
+/// length (up to four), whose row is the tuple of their elements.
+pub trait Rows: Split {
+    /// One particle's entries.
+    type Row;
+    /// Writes row `k` (an index into this block).
+    fn set(&mut self, k: usize, row: Self::Row);
+    /// Checks that every buffer has `n` entries.
+    fn check(&self, n: usize) -> Result<(), Error>;
+}
+
+impl<A: Send> Rows for &mut [A] {
+    type Row = A;
+    #[inline(always)]
+    fn set(&mut self, k: usize, row: A) {
+        self[k] = row;
+    }
+    fn check(&self, n: usize) -> Result<(), Error> {
+        check_len(Quantity::Output, n, <[A]>::len(self))
+    }
+}
+
+macro_rules! rows_tuple {
+    ($($name:ident $idx:tt),+) => {
+        impl<$($name: Rows),+> Rows for ($($name,)+) {
+            type Row = ($($name::Row,)+);
+            #[inline(always)]
+            fn set(&mut self, k: usize, row: Self::Row) {
+                $( self.$idx.set(k, row.$idx); )+
+            }
+            fn check(&self, n: usize) -> Result<(), Error> {
+                $( self.$idx.check(n)?; )+
+                Ok(())
+            }
+        }
+    };
+}
+rows_tuple!(A 0, B 1);
+rows_tuple!(A 0, B 1, C 2);
+rows_tuple!(A 0, B 1, C 2, E 3);
+
+/// A [`PairSum`] from closures (skip, init, pair, finish): how the crate's own operators are
+/// written (see [`Sph::sum`]).
+pub(crate) struct Sum<K, I, P, F> {
+    skip: K,
+    init: I,
+    pair: P,
+    finish: F,
+}
+
+fn never<R>(_: usize) -> Option<R> {
+    None
+}
+
+impl<T, const D: usize, A, R, K, I, P, F> PairSum<T, D> for Sum<K, I, P, F>
+where
+    T: Real,
+    K: Fn(usize) -> Option<R> + Sync,
+    I: Fn(usize) -> A + Sync,
+    P: Fn(&mut A, usize, usize, &SVector<T, D>, T) + Sync,
+    F: Fn(usize, A) -> R + Sync,
+{
+    type Acc = A;
+    type Row = R;
+    #[inline(always)]
+    fn skip(&self, i: usize) -> Option<R> {
+        (self.skip)(i)
+    }
+    #[inline(always)]
+    fn init(&self, i: usize) -> A {
+        (self.init)(i)
+    }
+    #[inline(always)]
+    fn pair(&self, acc: &mut A, i: usize, j: usize, rij: &SVector<T, D>, r: T) {
+        (self.pair)(acc, i, j, rij, r)
+    }
+    #[inline(always)]
+    fn finish(&self, i: usize, acc: A) -> R {
+        (self.finish)(i, acc)
+    }
+}
+
+impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
+    /// Runs the operator `op` for every particle: checks that `out` has one row per particle
+    /// of `x` and that `nb` was built for these particles at a radius that covers the support,
+    /// then sums each particle's neighbours in the structure's fixed order, in parallel blocks
+    /// when `par` asks for it (bit-identical to [`Par::Seq`]).
+    ///
+    /// The caller checks the operator's own inputs before; `op` may index them with any
+    /// neighbour index of `nb`.
+    pub fn gather<Nb, O, P>(
+        &self,
+        par: Par,
+        nb: &Nb,
+        x: &[SVector<T, D>],
+        op: &P,
+        out: O,
+    ) -> Result<(), Error>
+    where
+        Nb: Neighbours<T, D>,
+        O: Rows,
+        P: PairSum<T, D, Row = O::Row>,
+    {
+        let n = x.len();
+        out.check(n)?;
+        self.check_neighbours(nb, n)?;
+        for_blocks(par, out, |start, mut block: O| {
+            for k in 0..block.len() {
+                block.set(k, Self::row(nb, x, op, start + k));
+            }
+        });
+        Ok(())
+    }
+
+    /// The operator with accumulator `init(i)`, pair term `pair(acc, i, j, r_ij, |r_ij|)` and
+    /// output `finish(i, acc)`, for every particle.
+    #[inline(always)]
+    #[allow(clippy::type_complexity)]
+    pub(crate) fn sum<A, R, I, P, Fin>(
+        &self,
+        init: I,
+        pair: P,
+        finish: Fin,
+    ) -> Sum<fn(usize) -> Option<R>, I, P, Fin>
+    where
+        I: Fn(usize) -> A + Sync,
+        P: Fn(&mut A, usize, usize, &SVector<T, D>, T) + Sync,
+        Fin: Fn(usize, A) -> R + Sync,
+    {
+        self.sum_skipping(never::<R>, init, pair, finish)
+    }
+
+    /// [`Sph::sum`] with `skip(i)`: `Some(row)` writes `row` for particle i without visiting
+    /// its neighbours (see [`PairSum::skip`]).
+    #[inline(always)]
+    pub(crate) fn sum_skipping<A, R, K, I, P, Fin>(
+        &self,
+        skip: K,
+        init: I,
+        pair: P,
+        finish: Fin,
+    ) -> Sum<K, I, P, Fin>
+    where
+        K: Fn(usize) -> Option<R> + Sync,
+        I: Fn(usize) -> A + Sync,
+        P: Fn(&mut A, usize, usize, &SVector<T, D>, T) + Sync,
+        Fin: Fn(usize, A) -> R + Sync,
+    {
+        Sum {
+            skip,
+            init,
+            pair,
+            finish,
+        }
+    }
+
+    /// The output of `op` for particle `i` (unchecked: `i` and `nb` as in [`Sph::gather`]).
+    #[inline(always)]
+    pub(crate) fn row<Nb, P>(nb: &Nb, x: &[SVector<T, D>], op: &P, i: usize) -> P::Row
+    where
+        Nb: Neighbours<T, D>,
+        P: PairSum<T, D>,
+    {
+        if let Some(row) = op.skip(i) {
+            return row;
+        }
+        let mut acc = op.init(i);
+        nb.for_each(x, i, |j, rij, r| op.pair(&mut acc, i, j, &rij, r));
+        op.finish(i, acc)
+    }
+}

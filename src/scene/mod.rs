@@ -1,0 +1,142 @@
+//! Validation scenes in 2D: particle layouts, parameters and analytic solutions.
+//!
+//! Each scene builds its particles (fluid, and wall particles tagged as walls, enough layers to
+//! cover the support radius), its domain and its equation of state; where an analytic solution
+//! exists the scene evaluates it. [`Scene`] is what a driver needs from a scene: its set-up,
+//! the columns and values of its diagnostics, when it is steady, its summary and the tables it
+//! writes. `examples/sph2d` drives every scene through it; the tests run them short.
+
+mod cavity;
+mod poiseuille;
+mod taylor_green;
+
+pub use cavity::{CENTRELINE_POINTS, Cavity, Centrelines, GHIA_U_RE100, GHIA_V_RE100};
+pub use poiseuille::{Poiseuille, ProfileErrors};
+pub use taylor_green::{TaylorGreen, TaylorGreenErrors};
+
+use crate::error::Error;
+use crate::model::{Eos, ModelParticles};
+use crate::particles::Domain;
+use alloc::string::String;
+use alloc::vec::Vec;
+use nalgebra::Vector2;
+
+/// Everything a model needs to run a scene at one resolution.
+#[derive(Clone)]
+pub struct Setup {
+    /// Fluid and wall particles.
+    pub particles: ModelParticles<f64, 2>,
+    /// The box (periodic where the scene is).
+    pub domain: Domain<f64, 2>,
+    /// Equation of state.
+    pub eos: Eos<f64>,
+    /// Dynamic viscosity μ.
+    pub mu: f64,
+    /// Body force per unit mass (zero where the scene has none).
+    pub body: Vector2<f64>,
+    /// Particle spacing Δx.
+    pub dx: f64,
+}
+
+/// A table a scene writes at the end of a run (a profile, a centreline), as CSV.
+pub struct Table {
+    /// File name (`profile.csv`).
+    pub file: &'static str,
+    /// Column names.
+    pub header: &'static [&'static str],
+    /// Rows.
+    pub rows: Vec<Vec<f64>>,
+}
+
+/// The time and kinetic energy of an earlier sample, for diagnostics that compare.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    /// Simulated time.
+    pub time: f64,
+    /// Kinetic energy of the fluid.
+    pub kinetic_energy: f64,
+}
+
+/// A 2D scene as a driver runs it. Object safe: a driver holds `&dyn Scene` and monomorphises
+/// only the model, not the scene.
+pub trait Scene {
+    /// Name on command lines and in output paths.
+    fn name(&self) -> &'static str;
+    /// Default resolution (particles per unit length, or across the channel).
+    fn resolution(&self) -> usize;
+    /// Default end time (for a scene that stops when steady: the longest time to wait).
+    fn t_end(&self) -> f64;
+    /// Whether the scene's particles need shifting to stay ordered (the driver's default).
+    fn shifted(&self) -> bool;
+    /// The set-up at resolution `n` with `layers` wall layers (ignored by periodic scenes).
+    fn setup(&self, n: usize, layers: usize) -> Result<Setup, Error>;
+    /// Names of the scene's diagnostics, in the order [`Scene::diagnostics`] returns them.
+    fn columns(&self) -> &'static [&'static str];
+    /// The diagnostics of `particles` (resolution `n`) at the sample `now`, given the first
+    /// sample and the previous one.
+    fn diagnostics(
+        &self,
+        n: usize,
+        now: Sample,
+        particles: &ModelParticles<f64, 2>,
+        first: Sample,
+        previous: Option<Sample>,
+    ) -> Vec<f64>;
+    /// Whether a run whose diagnostics rows (this scene's columns only) are `rows` has reached
+    /// a steady state.
+    fn steady(&self, _rows: &[Vec<f64>]) -> bool {
+        false
+    }
+    /// One line of results from the last sample, the last diagnostics row (this scene's
+    /// columns) and the final state, at resolution `n` with `layers` wall layers and smoothing
+    /// length `h`.
+    fn summary(
+        &self,
+        sample: Sample,
+        last: &[f64],
+        n: usize,
+        layers: usize,
+        h: f64,
+        particles: &ModelParticles<f64, 2>,
+    ) -> Result<String, Error>;
+    /// The tables the scene writes from the final state at time `t`.
+    fn tables(
+        &self,
+        _n: usize,
+        _layers: usize,
+        _h: f64,
+        _t: f64,
+        _particles: &ModelParticles<f64, 2>,
+    ) -> Result<Vec<Table>, Error> {
+        Ok(Vec::new())
+    }
+}
+
+/// Wall layers needed for a support radius of `radius_over_dx` particle spacings: enough that a
+/// fluid particle at the wall sees a full support of wall particles, plus one.
+pub fn wall_layers(radius_over_dx: f64) -> usize {
+    radius_over_dx.ceil() as usize + 1
+}
+
+pub(crate) fn check_resolution(n: usize) -> Result<(), Error> {
+    if n < 4 {
+        return Err(Error::InvalidParameter {
+            name: "resolution",
+            value: n as f64,
+            requirement: "at least 4 particles per unit length",
+        });
+    }
+    Ok(())
+}
+
+/// The fluid particles' (position, velocity).
+pub(crate) fn fluid(
+    p: &ModelParticles<f64, 2>,
+) -> impl Iterator<Item = (&Vector2<f64>, &Vector2<f64>)> + '_ {
+    p.x()
+        .iter()
+        .zip(p.u())
+        .zip(p.extra())
+        .filter(|(_, t)| !t.wall)
+        .map(|(xu, _)| xu)
+}

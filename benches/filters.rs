@@ -107,12 +107,13 @@ fn bench_expanded<F: Filter, T: Real>(c: &mut Criterion, ty: &str) {
     g.finish();
 }
 
+/// Rational-16 at its even orders only, to bound the run time.
 macro_rules! filter_benches {
-    ($c:ident; $($f:ty => [$($n:literal)*];)*) => {
-        $( $(
+    ($c:ident; $($name:literal => $f:ty: [$($n:literal)*];)*) => {
+        $( $( if $name != "rational-16" || $n % 2 == 0 {
             bench_kernel::<$f, $n, f32>($c, "f32");
             bench_kernel::<$f, $n, f64>($c, "f64");
-        )* )*
+        } )* )*
     };
 }
 
@@ -123,16 +124,8 @@ fn all(c: &mut Criterion) {
     bench_expanded::<sphi::WendlandC2, f32>(c, "f32");
     bench_expanded::<sphi::WendlandC4, f32>(c, "f32");
     bench_expanded::<sphi::WendlandC6, f32>(c, "f32");
-    filter_benches!(c;
-        sphi::Gaussian => [0 1 2 3 4 5 6 7 8];
-        sphi::WendlandC2 => [0 1];
-        sphi::WendlandC4 => [0 1 2];
-        sphi::WendlandC6 => [0 1 2 3];
-        sphi::CubicSpline => [0 1];
-        sphi::QuinticSpline => [0 1 2];
-        sphi::Rational<9> => [0 1 2 3 4];
-        sphi::Rational<16> => [0 2 4 6 8];
-    );
+    sphi::filters!(filter_benches(c;): "gaussian", "wendland-c2", "wendland-c4", "wendland-c6",
+        "cubic-spline", "quintic-spline", "rational-9", "rational-16");
 }
 
 criterion_group! {

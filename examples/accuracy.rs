@@ -150,19 +150,18 @@ fn rows<F: Filter, const D: usize, const N: usize>(t: &mut Tables, textbook: boo
 
 fn dimension<const D: usize>(out: &mut String) {
     let mut t = Tables::default();
-    macro_rules! filter {
-        ($f:ty, [$($n:literal)*]) => {
-            rows::<$f, D, 0>(&mut t, true);
-            $( rows::<$f, D, $n>(&mut t, false); )*
+    // The Gaussian stops at n = 3: its higher orders change nothing the tables show, at the
+    // cost of a long run.
+    macro_rules! filters {
+        ($($name:literal => $f:ty: [$($n:literal)*];)*) => {
+            $(
+                rows::<$f, D, 0>(&mut t, true);
+                $( if $name != "gaussian" || $n <= 3 { rows::<$f, D, $n>(&mut t, false); } )*
+            )*
         };
     }
-    filter!(sphi::WendlandC2, [0 1]);
-    filter!(sphi::WendlandC4, [0 1 2]);
-    filter!(sphi::WendlandC6, [0 1 2 3]);
-    filter!(sphi::CubicSpline, [0 1]);
-    filter!(sphi::QuinticSpline, [0 1 2]);
-    filter!(sphi::Gaussian<4>, [0 1 2 3]);
-    filter!(sphi::Rational<9>, [0 1 2 3 4]);
+    sphi::filters!(filters: "wendland-c2", "wendland-c4", "wendland-c6", "cubic-spline",
+        "quintic-spline", "gaussian", "rational-9");
     let head: Vec<String> = RATIOS.iter().map(|r| format!("h/Δx = {r}")).collect();
     let res = resolutions(D);
     writeln!(

@@ -167,26 +167,23 @@ fn main() -> ExitCode {
          cut-off of (5.45) when h ≈ Δx.\n"
     )
     .unwrap();
+    // Rational-16 is shown at its even orders only, to keep the table short.
     macro_rules! rows {
-        ($f:ty, [$($n:literal)*]) => {
-            $( row::<$f, 1, $n>(&mut out); row::<$f, 2, $n>(&mut out); row::<$f, 3, $n>(&mut out); )*
+        ($($name:literal => $f:ty: [$($n:literal)*];)*) => {
+            $( $( if $name != "rational-16" || $n % 2 == 0 {
+                row::<$f, 1, $n>(&mut out);
+                row::<$f, 2, $n>(&mut out);
+                row::<$f, 3, $n>(&mut out);
+            } )* )*
         };
     }
     writeln!(out, "## Compactly supported filters\n").unwrap();
     header(&mut out, false);
-    rows!(sphi::WendlandC2, [0 1]);
-    rows!(sphi::WendlandC4, [0 1 2]);
-    rows!(sphi::WendlandC6, [0 1 2 3]);
-    rows!(sphi::CubicSpline, [0 1]);
-    rows!(sphi::QuinticSpline, [0 1 2]);
-    rows!(sphi::Rational<2>, [0 1]);
-    rows!(sphi::Rational<5>, [0 1 2]);
-    rows!(sphi::Rational<9>, [0 1 2 3 4]);
-    rows!(sphi::Rational<12>, [0 1 2 3 4 5 6]);
-    rows!(sphi::Rational<16>, [0 2 4 6 8]);
+    sphi::filters!(rows: "wendland-c2", "wendland-c4", "wendland-c6", "cubic-spline",
+        "quintic-spline", "rational-2", "rational-5", "rational-9", "rational-12", "rational-16");
     writeln!(out, "\n## Gaussian (transformed without its cut-off)\n").unwrap();
     header(&mut out, true);
-    rows!(sphi::Gaussian, [0 1 2 3 4 5 6 7 8]);
+    sphi::filters!(rows: "gaussian");
     match path {
         Some(p) => {
             if let Err(e) = std::fs::write(&p, &out) {

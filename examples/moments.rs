@@ -9,14 +9,24 @@
 //! k ≤ n, (5.40)). Every table is a compile-time constant of `sphi`; this program only picks
 //! the monomorphisation that matches the command line.
 
-use sphi::{
-    CubicSpline, Filter, Gaussian, Moments, QuinticSpline, Rational, WendlandC2, WendlandC4,
-    WendlandC6,
-};
+use sphi::{Filter, Moments};
 use std::process::ExitCode;
 
-const FILTERS: &str = "gaussian, wendland-c2, wendland-c4, wendland-c6, cubic-spline, \
-                       quintic-spline, rational-<p> (1 <= p <= 16)";
+/// Every filter of the catalogue, by name.
+macro_rules! catalogue {
+    ($($name:literal => $f:ty: [$($n:literal)*];)*) => {
+        const FILTERS: &[&str] = &[$($name),*];
+
+        fn by_name(filter: &str, dim: usize, n: usize) -> Result<(), String> {
+            match filter {
+                $($name => by_dim::<$f>(dim, n),)*
+                other => Err(format!("unknown filter '{other}': choose {}", FILTERS.join(", "))),
+            }
+        }
+    };
+}
+
+sphi::filters!(catalogue);
 
 struct Args {
     filter: String,
@@ -50,7 +60,8 @@ fn parse() -> Result<Args, String> {
             }
             "-h" | "--help" => {
                 return Err(format!(
-                    "usage: moments --filter <name> --dim <1|2|3> --order <n>; filters: {FILTERS}"
+                    "usage: moments --filter <name> --dim <1|2|3> --order <n>; filters: {}",
+                    FILTERS.join(", ")
                 ));
             }
             _ => {
@@ -101,29 +112,7 @@ fn by_dim<F: Filter>(dim: usize, n: usize) -> Result<(), String> {
 }
 
 fn run(args: &Args) -> Result<(), String> {
-    let (d, n) = (args.dim, args.order);
-    match args.filter.as_str() {
-        "gaussian" => by_dim::<Gaussian>(d, n),
-        "wendland-c2" => by_dim::<WendlandC2>(d, n),
-        "wendland-c4" => by_dim::<WendlandC4>(d, n),
-        "wendland-c6" => by_dim::<WendlandC6>(d, n),
-        "cubic-spline" => by_dim::<CubicSpline>(d, n),
-        "quintic-spline" => by_dim::<QuinticSpline>(d, n),
-        other => {
-            let p = other
-                .strip_prefix("rational-")
-                .and_then(|p| p.parse::<u32>().ok());
-            macro_rules! rational {
-                ($($p:literal)*) => {
-                    match p {
-                        $( Some($p) => by_dim::<Rational<$p>>(d, n), )*
-                        _ => Err(format!("unknown filter '{other}': choose {FILTERS}")),
-                    }
-                };
-            }
-            rational!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16)
-        }
-    }
+    by_name(&args.filter, args.dim, args.order)
 }
 
 fn main() -> ExitCode {

@@ -60,8 +60,8 @@ fn order_zero_error_is_the_predicted_smoothing_error() {
 }
 
 /// Where smoothing dominates (h/Δx = 4), order 1 beats order 0 by two orders of magnitude and
-/// converges at fourth order; the rational filter keeps that up to h/Δx = 3 (DESIGN.md's
-/// independent script: 7.7e-6 against 4.7e-3).
+/// converges at fourth order; the rational filter keeps that up to h/Δx = 3 (an
+/// independent script written when the crate was designed: 7.7e-6 against 4.7e-3).
 #[test]
 fn deconvolution_beats_order_zero_where_smoothing_dominates() {
     let (e0, e1) = (c6::<0>(128, 4.0), c6::<1>(128, 4.0));
@@ -104,7 +104,7 @@ fn orders_are_2n_plus_2_when_the_lattice_sums_are_exact() {
 }
 
 /// At small h/Δx the rougher Δⁿw alias on the lattice: every n ≥ 1 sits on a floor above
-/// order 0 that refinement at fixed h/Δx does not lower (as DESIGN.md's script found).
+/// order 0 that refinement at fixed h/Δx does not lower (as that independent script found).
 #[test]
 fn deconvolution_floors_at_small_h_over_dx() {
     let e0 = c6::<0>(128, 1.3);

@@ -194,7 +194,7 @@ fn deconvolution_coefficients_match_determinants() {
     for_all_filters!(run);
 }
 
-/// The derived maximum orders equal DESIGN.md's table (the smoothness argument, typed here).
+/// The derived maximum orders equal the smoothness argument of `ARCHITECTURE.md` (typed here).
 #[test]
 fn maximum_orders_match_the_smoothness_argument() {
     assert_eq!(sphi::WendlandC2::MAX_ORDER, 1);

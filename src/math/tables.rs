@@ -1,7 +1,7 @@
 //! Moment-table types and the exact combinatorics they are computed from.
 //!
 //! Every moment table of the crate runs over k = 0..[`TABLE_LEN`] and is computed in
-//! double-double precision ([`DdTable`]) before it is rounded once to `f64` ([`Table`]).
+//! double-double precision before it is rounded once to `f64` ([`Table`]).
 
 use super::dd::Dd;
 use super::dim::sphere_area_dd;

@@ -40,8 +40,11 @@ struct Pair<T: Real, const D: usize> {
     lap_rho: T,
     /// p_i/ρ_i.
     ai: T,
-    /// σ_i/ρ_i.
-    si: SMatrix<T, D, D>,
+    /// ⟨ρ⟩_i.
+    bi: T,
+    /// u_i and ũ_i.
+    ui: SVector<T, D>,
+    ufi: SVector<T, D>,
 }
 
 impl<T: Real, const D: usize> Default for Pair<T, D> {
@@ -54,7 +57,9 @@ impl<T: Real, const D: usize> Default for Pair<T, D> {
             lap_p: T::zero(),
             lap_rho: T::zero(),
             ai: T::zero(),
-            si: SMatrix::zeros(),
+            bi: T::zero(),
+            ui: SVector::zeros(),
+            ufi: SVector::zeros(),
         }
     }
 }
@@ -367,7 +372,7 @@ where
         let op = sph.sum_skipping(
             |i| (!tag[i].wall).then_some((T::zero(), zero)),
             |_| (T::zero(), T::zero(), zero, zero),
-            |(sw, sp, su, sr), _, j, rij, r| {
+            move |(sw, sp, su, sr), _, j, rij, r| {
                 if !tag[j].wall {
                     let wv = sph.w(r);
                     *sw += wv;
@@ -485,31 +490,34 @@ where
             p_f: rho_f,
         };
         let zero = SVector::<T, D>::zeros();
-        let stress = P::Viscosity::ON && !P::Viscosity::LAPLACIAN;
-        let laplacian = P::Viscosity::ON && P::Viscosity::LAPLACIAN;
         let op = sph.sum_skipping(
             |i| tag[i].wall.then(|| (T::zero(), T::zero(), zero)),
             |i| Pair {
-                si: if stress {
-                    sigma[i] / rho[i]
-                } else {
-                    SMatrix::zeros()
-                },
                 ai: p[i] / rho[i],
+                bi: rho_f[i],
+                ui: u[i],
+                ufi: u_f[i],
                 ..Pair::default()
             },
-            |s, i, j, rij, r| {
+            move |s, i, j, rij, r| {
                 if r > T::zero() {
                     let gv = sph.grad_factor(r) * vol[j];
-                    let bi = rho_f[i];
-                    s.div += divergence_term(u[i], u_f[j], rho_f[j], rij, gv);
-                    s.grad += gradient_term(s.ai, bi, p[j] / rho[j], rho_f[j], rij, gv);
-                    if stress {
-                        s.stress += stress_term(&s.si, bi, &sigma[j], rho[j], rho_f[j], rij, gv);
+                    s.div += divergence_term(s.ui, u_f[j], rho_f[j], rij, gv);
+                    s.grad += gradient_term(s.ai, s.bi, p[j] / rho[j], rho_f[j], rij, gv);
+                    if P::Viscosity::ON && !P::Viscosity::LAPLACIAN {
+                        s.stress += stress_term(
+                            &(sigma[i] / rho[i]),
+                            s.bi,
+                            &sigma[j],
+                            rho[j],
+                            rho_f[j],
+                            rij,
+                            gv,
+                        );
                     }
-                    if laplacian {
+                    if P::Viscosity::ON && P::Viscosity::LAPLACIAN {
                         // constant μ: ⟨μ⟩ = μ, so the pair term is 2μ[(u_i−u_j) + (ũ_i−ũ_j)]/2
-                        s.lap_u += ((u[i] - u[j]) + (u_f[i] - u_f[j])) * gv;
+                        s.lap_u += ((s.ui - u[j]) + (s.ufi - u_f[j])) * gv;
                     }
                     if P::Diffusion::ON {
                         s.lap_p += laplacian_pair(&l_p, i, j) * gv;
@@ -525,7 +533,11 @@ where
                     pr += gamma * alpha * half * s.lap_p - alpha * half * s.lap_rho;
                 }
                 let dp = rho[i] * c2 * pr;
-                let visc = if laplacian { s.lap_u * mu } else { s.stress };
+                let visc = if P::Viscosity::LAPLACIAN {
+                    s.lap_u * mu
+                } else {
+                    s.stress
+                };
                 let mut a = (visc - s.grad) / rho[i];
                 if P::Body::ON {
                     a += b;
@@ -572,7 +584,7 @@ where
         let op = sph.sum_skipping(
             |i| tag[i].wall.then(SVector::<T, D>::zeros),
             |_| SVector::<T, D>::zeros(),
-            |g, _, j, rij, r| {
+            move |g, _, j, rij, r| {
                 if r > T::zero() {
                     *g += rij * (sph.grad_factor_w(r) * vol[j]);
                 }

@@ -12,7 +12,7 @@ use nalgebra::SVector;
 /// counting-sorts the particles by cell and **reorders the caller's particle set** accordingly
 /// (so that a cell's particles are contiguous in memory). After the first call it allocates
 /// nothing unless the particle or cell count grows. `S` stores the per-particle arrays, `C`
-/// the per-cell ones; with [`Fixed`](crate::store::Fixed) stores an overflow is an
+/// the per-cell ones; with [`Fixed`](crate::particles::Fixed) stores an overflow is an
 /// [`Error::CapacityExceeded`] and the particles are left untouched.
 ///
 /// Neighbours are visited in a fixed order (stencil row, then index), with the periodic image

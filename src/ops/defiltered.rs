@@ -70,7 +70,7 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         } = *f;
         let op = self.sum(
             |_| T::zero(),
-            |s, i, j, rij, r| {
+            move |s, i, j, rij, r| {
                 if r > T::zero() {
                     let gv = self.grad_factor(r) * vol[j];
                     *s += divergence_term(u[i], u_f[j], rho_f[j], rij, gv);
@@ -103,7 +103,7 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         } = *f;
         let op = self.sum(
             |_| SMatrix::<T, D, D>::zeros(),
-            |s, i, j, rij, r| {
+            move |s, i, j, rij, r| {
                 if r > T::zero() {
                     let gv = self.grad_factor(r) * vol[j];
                     *s += (u[i] - u_f[j]) * (rij * (gv * rho_f[j])).transpose();
@@ -133,7 +133,7 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         } = *f;
         let op = self.sum(
             |i| (SVector::<T, D>::zeros(), p[i] / rho[i]),
-            |(s, ai), i, j, rij, r| {
+            move |(s, ai), i, j, rij, r| {
                 if r > T::zero() {
                     let gv = self.grad_factor(r) * vol[j];
                     *s += gradient_term(*ai, rho_f[i], p[j] / rho[j], rho_f[j], rij, gv);
@@ -160,7 +160,7 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         } = *f;
         let op = self.sum(
             |i| (SVector::<T, D>::zeros(), sigma[i] / rho[i]),
-            |(s, si), i, j, rij, r| {
+            move |(s, si), i, j, rij, r| {
                 if r > T::zero() {
                     let gv = self.grad_factor(r) * vol[j];
                     *s += stress_term(si, rho_f[i], &sigma[j], rho[j], rho_f[j], rij, gv);
@@ -187,7 +187,7 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         let half = T::of(0.5);
         let op = self.sum(
             |_| T::zero(),
-            |s, i, j, _, r| {
+            move |s, i, j, _, r| {
                 if r > T::zero() {
                     let gv = self.grad_factor(r) * vol[j];
                     *s += laplacian_pair(l, i, j) * gv;
@@ -236,7 +236,7 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
                     sigma[i] / rho[i],
                 )
             },
-            |(sd, sg, ss, sl, ai, si), i, j, rij, r| {
+            move |(sd, sg, ss, sl, ai, si), i, j, rij, r| {
                 if r > T::zero() {
                     let gv = self.grad_factor(r) * vol[j];
                     let bi = rho_f[i];

@@ -67,7 +67,7 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         } = *f;
         let op = self.sum(
             |_| (T::zero(), T::zero(), SVector::<T, D>::zeros()),
-            |(sr, sp, su), i, j, _, r| {
+            move |(sr, sp, su), i, j, _, r| {
                 let wv = self.w(r) * vol[j];
                 let mj = rho[j] * wv;
                 if DIFF {
@@ -111,7 +111,7 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
             FitForm::Direct => {
                 let op = self.sum(
                     |_| T::zero(),
-                    |s, _, j, _, r| *s += field[j] * (self.w(r) * vol[j]),
+                    move |s, _, j, _, r| *s += field[j] * (self.w(r) * vol[j]),
                     |_, s| s,
                 );
                 self.gather(par, nb, x, &op, out)
@@ -119,7 +119,7 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
             FitForm::Difference => {
                 let op = self.sum(
                     |_| T::zero(),
-                    |s, i, j, _, r| *s += (field[i] - field[j]) * (self.w(r) * vol[j]),
+                    move |s, i, j, _, r| *s += (field[i] - field[j]) * (self.w(r) * vol[j]),
                     |i, s| field[i] - s,
                 );
                 self.gather(par, nb, x, &op, out)
@@ -142,7 +142,7 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         check_len(Quantity::Coefficient, n, filtered.len())?;
         let op = self.sum(
             |_| T::zero(),
-            |s, _, j, _, r| *s += filtered[j] * self.phi(r) * vol[j],
+            move |s, _, j, _, r| *s += filtered[j] * self.phi(r) * vol[j],
             |_, s| s,
         );
         self.gather(par, nb, x, &op, out)
@@ -168,7 +168,7 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         } = *f;
         let op = self.sum(
             |_| (T::zero(), T::zero(), SVector::<T, D>::zeros()),
-            |(sr, sp, su), _, j, _, r| {
+            move |(sr, sp, su), _, j, _, r| {
                 let pv = self.phi(r) * vol[j];
                 *sr += rho_f[j] * pv;
                 *sp += p_f[j] * pv;

@@ -118,10 +118,6 @@ pub(crate) struct Sum<K, I, P, F> {
     finish: F,
 }
 
-fn never<R>(_: usize) -> Option<R> {
-    None
-}
-
 impl<T, const D: usize, A, R, K, I, P, F> PairSum<T, D> for Sum<K, I, P, F>
 where
     T: Real,
@@ -185,19 +181,18 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
     /// The operator with accumulator `init(i)`, pair term `pair(acc, i, j, r_ij, |r_ij|)` and
     /// output `finish(i, acc)`, for every particle.
     #[inline(always)]
-    #[allow(clippy::type_complexity)]
     pub(crate) fn sum<A, R, I, P, Fin>(
         &self,
         init: I,
         pair: P,
         finish: Fin,
-    ) -> Sum<fn(usize) -> Option<R>, I, P, Fin>
+    ) -> impl PairSum<T, D, Acc = A, Row = R>
     where
         I: Fn(usize) -> A + Sync,
         P: Fn(&mut A, usize, usize, &SVector<T, D>, T) + Sync,
         Fin: Fn(usize, A) -> R + Sync,
     {
-        self.sum_skipping(never::<R>, init, pair, finish)
+        self.sum_skipping(|_| None, init, pair, finish)
     }
 
     /// [`Sph::sum`] with `skip(i)`: `Some(row)` writes `row` for particle i without visiting

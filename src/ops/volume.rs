@@ -74,7 +74,7 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         let n = x.len();
         check_len(Quantity::Output, n, out.len())?;
         self.check_neighbours(nb, n)?;
-        let pair = |(sp, sw): &mut (T, T), _: usize, _: usize, _: &SVector<T, D>, r: T| {
+        let pair = move |(sp, sw): &mut (T, T), _: usize, _: usize, _: &SVector<T, D>, r: T| {
             *sp += self.phi(r);
             *sw += self.w(r);
         };

@@ -77,7 +77,7 @@ impl<'a, T: Real, const D: usize> Fields<'a, T, D> {
     }
 }
 
-/// Every column of a [`Particles`] set, mutably borrowed at once.
+/// Every column of a [`Particles`](super::Particles) set, mutably borrowed at once.
 pub struct ColumnsMut<'a, T, const D: usize, X> {
     /// Positions.
     pub x: &'a mut [SVector<T, D>],

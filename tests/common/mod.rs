@@ -1,5 +1,5 @@
 //! Helpers shared by the integration tests: an independent run-time quadrature, textbook filter
-//! formulas, and the list of every (filter, admissible order) from DESIGN.md's table.
+//! formulas, and the filters of the catalogue with their admissible orders.
 #![allow(dead_code)]
 
 use core::f64::consts::PI;
@@ -80,25 +80,22 @@ pub fn extent(name: &str, support: f64) -> f64 {
     if name == "gaussian" { 10.0 } else { support }
 }
 
-/// Calls `$m!(Filter, [orders...])` for every filter, with the admissible orders of DESIGN.md.
+/// Calls `$m!(Filter, [orders...])` for every fixed filter, the Gaussian and eight rational
+/// exponents (both parities, small and large), with every admissible order, from the library's
+/// catalogue (`tests/catalogue.rs` checks the catalogue against the smoothness argument).
 #[macro_export]
 macro_rules! for_all_filters {
     ($m:ident) => {
-        $m!(sphi::Gaussian, [0 1 2 3 4 5 6 7 8]);
-        $m!(sphi::WendlandC2, [0 1]);
-        $m!(sphi::WendlandC4, [0 1 2]);
-        $m!(sphi::WendlandC6, [0 1 2 3]);
-        $m!(sphi::CubicSpline, [0 1]);
-        $m!(sphi::QuinticSpline, [0 1 2]);
-        $m!(sphi::Rational<1>, [0]);
-        $m!(sphi::Rational<2>, [0 1]);
-        $m!(sphi::Rational<3>, [0 1]);
-        $m!(sphi::Rational<5>, [0 1 2]);
-        $m!(sphi::Rational<7>, [0 1 2 3]);
-        $m!(sphi::Rational<9>, [0 1 2 3 4]);
-        $m!(sphi::Rational<12>, [0 1 2 3 4 5 6]);
-        $m!(sphi::Rational<16>, [0 1 2 3 4 5 6 7 8]);
+        sphi::filters!(each_entry($m;): "gaussian", "wendland-c2", "wendland-c4", "wendland-c6",
+            "cubic-spline", "quintic-spline", "rational-1", "rational-2", "rational-3",
+            "rational-5", "rational-7", "rational-9", "rational-12", "rational-16");
     };
+}
+
+/// The callback of [`for_all_filters`]: `$m!(Filter, [orders])` per catalogue entry.
+#[macro_export]
+macro_rules! each_entry {
+    ($m:ident; $($name:literal => $f:ty: [$($n:literal)*];)*) => { $( $m!($f, [$($n)*]); )* };
 }
 
 /// Expands `$f::<F, D, N>(args)` over D = 1, 2, 3 and the given orders.

@@ -80,7 +80,7 @@ fn step<const N: usize, P: Physics<f64, 2>>(
 }
 
 fn scenes(c: &mut Criterion, scene: &dyn Scene, n: usize, size: &str) {
-    let g = format!("steps/{}/{size}", scene.name());
+    let g = format!("steps/{}/{size}", scene.info().name);
     let s = setup(scene, n);
     let lap = LaplacianViscosity { mu: s.mu };
     if s.body != Vector2::zeros() {

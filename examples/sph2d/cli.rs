@@ -147,13 +147,13 @@ pub fn config(cli: Cli) -> Result<Config, String> {
             "order {order} is not admissible for {filter}: choose 0..={max}"
         ));
     }
-    let resolution = cli.resolution.unwrap_or(scene.resolution());
+    let resolution = cli.resolution.unwrap_or(scene.info().resolution);
     if !(4..=4096).contains(&resolution) {
         return Err(format!(
             "--resolution {resolution} is out of range: choose 4..=4096 particles per unit length"
         ));
     }
-    let t_end = cli.t_end.unwrap_or(scene.t_end());
+    let t_end = cli.t_end.unwrap_or(scene.info().t_end);
     if !(t_end.is_finite() && t_end > 0.0) {
         return Err(format!("--t-end {t_end} must be finite and positive"));
     }
@@ -167,7 +167,7 @@ pub fn config(cli: Cli) -> Result<Config, String> {
     }
     let shifting = cli
         .shifting
-        .unwrap_or(if scene.shifted() { 0.3 } else { 0.0 });
+        .unwrap_or(if scene.info().shifted { 0.3 } else { 0.0 });
     if !(shifting.is_finite() && shifting >= 0.0) {
         return Err(format!(
             "--shifting {shifting} must be finite and non-negative"
@@ -181,7 +181,7 @@ pub fn config(cli: Cli) -> Result<Config, String> {
     }
     let out = cli
         .out
-        .unwrap_or_else(|| PathBuf::from("out").join(scene.name()));
+        .unwrap_or_else(|| PathBuf::from("out").join(scene.info().name));
     std::fs::create_dir_all(&out)
         .and_then(|()| std::fs::write(out.join(".write-test"), b""))
         .and_then(|()| std::fs::remove_file(out.join(".write-test")))

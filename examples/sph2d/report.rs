@@ -59,7 +59,7 @@ pub fn run<F: Filter, const N: usize, P: Physics<f64, 2>>(
     let rate = o.particles.len() as f64 * o.steps as f64 / o.wall_seconds.max(1e-9);
     let line = format!(
         "{} | {} n={}{} h/dx={} shifting={} diffusion={} | {} particles ({} fluid) | {} steps to t={:.4} | {} | {:.1} s, {:.3e} particle-steps/s",
-        scene.name(),
+        scene.info().name,
         F::NAME,
         N,
         if cfg.baseline { " (textbook SPH)" } else { "" },
@@ -182,7 +182,7 @@ fn figures(cfg: &Config, scene: &dyn Scene, o: &Outcome) -> Result<(), String> {
                 [hi[0].max(x[0]), hi[1].max(x[1])],
             )
         });
-    let title = format!("{} at t = {:.3}", scene.name(), o.time);
+    let title = format!("{} at t = {:.3}", scene.info().name, o.time);
     plot::snapshot(
         &cfg.out.join("snapshot.png"),
         &x,
@@ -223,7 +223,7 @@ fn figures(cfg: &Config, scene: &dyn Scene, o: &Outcome) -> Result<(), String> {
         Axis::linear("kinetic energy")
     };
     let fig = Figure {
-        title: format!("{}: kinetic energy", scene.name()),
+        title: format!("{}: kinetic energy", scene.info().name),
         x: Axis::linear("time"),
         y,
         series,

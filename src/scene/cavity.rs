@@ -1,6 +1,6 @@
 //! The lid-driven cavity, against the benchmark of Ghia, Ghia & Shin (1982).
 
-use super::{Sample, Scene, Setup, Table, check_resolution};
+use super::{Sample, Scene, SceneInfo, Setup, Table, check_resolution};
 use crate::error::Error;
 use crate::kernel::WendlandC4;
 use crate::model::{Eos, ModelParticles, Tag};
@@ -217,17 +217,13 @@ impl Cavity {
 }
 
 impl Scene for Cavity {
-    fn name(&self) -> &'static str {
-        "cavity"
-    }
-    fn resolution(&self) -> usize {
-        40
-    }
-    fn t_end(&self) -> f64 {
-        40.0
-    }
-    fn shifted(&self) -> bool {
-        true
+    fn info(&self) -> SceneInfo {
+        SceneInfo {
+            name: "cavity",
+            resolution: 40,
+            t_end: 40.0,
+            shifted: true,
+        }
     }
 
     fn setup(&self, n: usize, layers: usize) -> Result<Setup, Error> {

@@ -57,17 +57,24 @@ pub struct Sample {
     pub kinetic_energy: f64,
 }
 
+/// A scene's name and the defaults a driver runs it with.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SceneInfo {
+    /// Name on command lines and in output paths.
+    pub name: &'static str,
+    /// Default resolution (particles per unit length, or across the channel).
+    pub resolution: usize,
+    /// Default end time (for a scene that stops when steady: the longest time to wait).
+    pub t_end: f64,
+    /// Whether the scene's particles need shifting to stay ordered (the driver's default).
+    pub shifted: bool,
+}
+
 /// A 2D scene as a driver runs it. Object safe: a driver holds `&dyn Scene` and monomorphises
 /// only the model, not the scene.
 pub trait Scene {
-    /// Name on command lines and in output paths.
-    fn name(&self) -> &'static str;
-    /// Default resolution (particles per unit length, or across the channel).
-    fn resolution(&self) -> usize;
-    /// Default end time (for a scene that stops when steady: the longest time to wait).
-    fn t_end(&self) -> f64;
-    /// Whether the scene's particles need shifting to stay ordered (the driver's default).
-    fn shifted(&self) -> bool;
+    /// Name and defaults.
+    fn info(&self) -> SceneInfo;
     /// The set-up at resolution `n` with `layers` wall layers (ignored by periodic scenes).
     fn setup(&self, n: usize, layers: usize) -> Result<Setup, Error>;
     /// Names of the scene's diagnostics, in the order [`Scene::diagnostics`] returns them.

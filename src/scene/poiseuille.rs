@@ -1,6 +1,6 @@
 //! Plane Poiseuille flow started from rest, with its series solution.
 
-use super::{Sample, Scene, Setup, Table, check_resolution, fluid};
+use super::{Sample, Scene, SceneInfo, Setup, Table, check_resolution, fluid};
 use crate::error::Error;
 use crate::model::{Eos, ModelParticles, Tag};
 use crate::particles::Domain;
@@ -151,17 +151,13 @@ impl Poiseuille {
 }
 
 impl Scene for Poiseuille {
-    fn name(&self) -> &'static str {
-        "poiseuille"
-    }
-    fn resolution(&self) -> usize {
-        20
-    }
-    fn t_end(&self) -> f64 {
-        1.0
-    }
-    fn shifted(&self) -> bool {
-        false
+    fn info(&self) -> SceneInfo {
+        SceneInfo {
+            name: "poiseuille",
+            resolution: 20,
+            t_end: 1.0,
+            shifted: false,
+        }
     }
 
     fn setup(&self, n: usize, layers: usize) -> Result<Setup, Error> {

@@ -1,6 +1,6 @@
 //! The Taylor–Green vortex: periodic, decaying, with an exact solution.
 
-use super::{Sample, Scene, Setup, check_resolution, fluid};
+use super::{Sample, Scene, SceneInfo, Setup, check_resolution, fluid};
 use crate::error::Error;
 use crate::model::{Eos, ModelParticles};
 use crate::particles::Domain;
@@ -125,17 +125,13 @@ pub struct TaylorGreenErrors {
 }
 
 impl Scene for TaylorGreen {
-    fn name(&self) -> &'static str {
-        "taylor-green"
-    }
-    fn resolution(&self) -> usize {
-        32
-    }
-    fn t_end(&self) -> f64 {
-        1.0
-    }
-    fn shifted(&self) -> bool {
-        true
+    fn info(&self) -> SceneInfo {
+        SceneInfo {
+            name: "taylor-green",
+            resolution: 32,
+            t_end: 1.0,
+            shifted: true,
+        }
     }
 
     fn setup(&self, n: usize, _layers: usize) -> Result<Setup, Error> {

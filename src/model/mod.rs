@@ -60,9 +60,14 @@
 //! # Ok::<(), sphi::Error>(())
 //! ```
 
+pub mod scheme;
 mod stepper;
 pub mod terms;
 
+pub use scheme::{
+    Adjoint, AdjointOnW, AdmRelaxation, DissipationOnW, NoRelaxation, Operators, Paper, Relaxation,
+    Scheme,
+};
 pub use stepper::{Diagnostics, Model, SphI, Wcsph};
 pub use terms::{
     BodyForce, Diffusion, Driven, Euler, FickianShifting, Inviscid, LaplacianViscosity, Newtonian,

@@ -1,5 +1,6 @@
 //! The position-Verlet stepper for the SPH-i model.
 
+use super::scheme::{Paper, Relaxation, Scheme};
 use super::terms::{BodyForce, Diffusion, Physics, ShiftedViscous, Shifting, Viscosity};
 use super::{Eos, ModelParticles, Params};
 use crate::error::{Error, Quantity};
@@ -7,7 +8,7 @@ use crate::kernel::Filter;
 use crate::math::real::Real;
 use crate::neighbours::CellList;
 use crate::ops::defiltered::{divergence_term, gradient_term, laplacian_pair, stress_term};
-use crate::ops::{FluidOutputs, LaplacianInputs, Sph};
+use crate::ops::{FitForm, FluidOutputs, LaplacianInputs, Sph};
 use crate::par::Par;
 use crate::particles::{Domain, Fields};
 use alloc::vec::Vec;
@@ -38,6 +39,8 @@ struct Pair<T: Real, const D: usize> {
     lap_u: SVector<T, D>,
     lap_p: T,
     lap_rho: T,
+    /// Q_i of the adjoint momentum.
+    q: SVector<T, D>,
     /// p_i/ρ_i.
     ai: T,
     /// ⟨ρ⟩_i.
@@ -56,6 +59,7 @@ impl<T: Real, const D: usize> Default for Pair<T, D> {
             lap_u: SVector::zeros(),
             lap_p: T::zero(),
             lap_rho: T::zero(),
+            q: SVector::zeros(),
             ai: T::zero(),
             bi: T::zero(),
             ui: SVector::zeros(),
@@ -82,6 +86,12 @@ struct Work<T, const D: usize> {
     wall_p: Vec<T>,
     wall_u: Vec<SVector<T, D>>,
     shift: Vec<SVector<T, D>>,
+    /// Q of the adjoint momentum, and its FIT.
+    q: Vec<SVector<T, D>>,
+    q_f: Vec<SVector<T, D>>,
+    /// The relaxation's iterates (I − S)^k u.
+    relax: Vec<SVector<T, D>>,
+    relax_next: Vec<SVector<T, D>>,
 }
 
 impl<T: Real, const D: usize> Default for Work<T, D> {
@@ -103,16 +113,21 @@ impl<T: Real, const D: usize> Default for Work<T, D> {
             wall_p: Vec::new(),
             wall_u: Vec::new(),
             shift: Vec::new(),
+            q: Vec::new(),
+            q_f: Vec::new(),
+            relax: Vec::new(),
+            relax_next: Vec::new(),
         }
     }
 }
 
 /// The SPH-i model with filter `F`, order `N` in `D` dimensions, scalar `T` and the physics
 /// bundle `P` (viscosity, thermal diffusion, body force, shifting; see [`Physics`]).
-pub struct Model<F, const D: usize, const N: usize, T: Real, P = ShiftedViscous<T>> {
+pub struct Model<F, const D: usize, const N: usize, T: Real, P = ShiftedViscous<T>, S = Paper> {
     sph: Sph<F, D, N, T>,
     eos: Eos<T>,
     physics: P,
+    scheme: S,
     params: Params<T>,
     domain: Domain<T, D>,
     par: Par,
@@ -136,22 +151,47 @@ fn bad<T: Real>(name: &'static str, value: T, requirement: &'static str) -> Erro
 }
 
 /// SPH-i at order `N` (the paper's model with its FIT), with the physics bundle `P`.
-pub type SphI<F, const D: usize, const N: usize, T, P = ShiftedViscous<T>> = Model<F, D, N, T, P>;
+pub type SphI<F, const D: usize, const N: usize, T, P = ShiftedViscous<T>, S = Paper> =
+    Model<F, D, N, T, P, S>;
 
 /// Textbook weakly compressible SPH: order 0, built with [`Params::textbook`] (the FIT skipped).
 pub type Wcsph<F, const D: usize, T, P = ShiftedViscous<T>> = Model<F, D, 0, T, P>;
 
-impl<F, const D: usize, const N: usize, T, P> Model<F, D, N, T, P>
+impl<F, const D: usize, const N: usize, T, P, S> Model<F, D, N, T, P, S>
 where
     F: Filter,
     T: Real,
     P: Physics<T, D>,
+    S: Scheme<T> + Default,
 {
-    /// A model at smoothing length `h`; every parameter is checked here, before any run.
+    /// A model at smoothing length `h` with the scheme's default (see
+    /// [`Model::with_scheme`]); every parameter is checked here, before any run.
     pub fn new(
         h: T,
         eos: Eos<T>,
         physics: P,
+        params: Params<T>,
+        domain: Domain<T, D>,
+        par: Par,
+    ) -> Result<Self, Error> {
+        Self::with_scheme(h, eos, physics, S::default(), params, domain, par)
+    }
+}
+
+impl<F, const D: usize, const N: usize, T, P, S> Model<F, D, N, T, P, S>
+where
+    F: Filter,
+    T: Real,
+    P: Physics<T, D>,
+    S: Scheme<T>,
+{
+    /// A model at smoothing length `h` with the discretisation `scheme`; every parameter is
+    /// checked here, before any run.
+    pub fn with_scheme(
+        h: T,
+        eos: Eos<T>,
+        physics: P,
+        scheme: S,
         params: Params<T>,
         domain: Domain<T, D>,
         par: Par,
@@ -188,10 +228,22 @@ where
         if physics.body().acceleration().iter().any(|b| !b.is_finite()) {
             return Err(bad("body", T::nan(), "finite"));
         }
+        let chi = scheme.relaxation().chi();
+        if !(chi.is_finite() && chi >= T::zero()) {
+            return Err(bad("chi", chi, "finite and non-negative"));
+        }
+        if S::ADJOINT && params.fit_form != FitForm::Direct && !params.textbook {
+            return Err(bad(
+                "fit_form",
+                T::one(),
+                "the direct FIT for the adjoint scheme (its adjointness rests on it)",
+            ));
+        }
         Ok(Model {
             sph,
             eos,
             physics,
+            scheme,
             params,
             domain,
             par,
@@ -353,6 +405,15 @@ where
         if P::Shifting::ON {
             w.shift.resize(n, z);
         }
+        // The momentum pass writes Q whatever the scheme (zero for the paper's).
+        w.q.resize(n, z);
+        if S::ADJOINT {
+            w.q_f.resize(n, z);
+        }
+        if <S::Relaxation as Relaxation<T>>::ON {
+            w.relax.resize(n, z);
+            w.relax_next.resize(n, z);
+        }
     }
 
     /// Wall particles: Adami's extrapolated pressure and density, and the no-slip velocity.
@@ -490,8 +551,20 @@ where
             p_f: rho_f,
         };
         let zero = SVector::<T, D>::zeros();
+        let adjoint = S::ADJOINT;
+        let on_w = S::DISSIPATION_ON_W;
+        // t = T/ρ with T = −pI + σ: the adjoint momentum of both terms in one tensor.
+        let t_of = move |i: usize| {
+            let pt = SMatrix::<T, D, D>::identity() * (-p[i] / rho[i]);
+            if P::Viscosity::ON && !P::Viscosity::LAPLACIAN {
+                pt + sigma[i] / rho[i]
+            } else {
+                pt
+            }
+        };
         let op = sph.sum_skipping(
-            |i| tag[i].wall.then(|| (T::zero(), T::zero(), zero)),
+            // The adjoint needs Q of the walls too.
+            move |i| (tag[i].wall && !adjoint).then(|| (T::zero(), T::zero(), zero, zero)),
             |i| Pair {
                 ai: p[i] / rho[i],
                 bi: rho_f[i],
@@ -502,30 +575,48 @@ where
             move |s, i, j, rij, r| {
                 if r > T::zero() {
                     let gv = sph.grad_factor(r) * vol[j];
+                    // The dissipative pair sums' kernel.
+                    let gd = if on_w {
+                        sph.grad_factor_w(r) * vol[j]
+                    } else {
+                        gv
+                    };
                     s.div += divergence_term(s.ui, u_f[j], rho_f[j], rij, gv);
-                    s.grad += gradient_term(s.ai, s.bi, p[j] / rho[j], rho_f[j], rij, gv);
-                    if P::Viscosity::ON && !P::Viscosity::LAPLACIAN {
-                        s.stress += stress_term(
-                            &(sigma[i] / rho[i]),
-                            s.bi,
-                            &sigma[j],
-                            rho[j],
-                            rho_f[j],
-                            rij,
-                            gv,
-                        );
+                    if adjoint {
+                        s.grad += rij * (gv * rho_f[j]);
+                        if P::Viscosity::ON && !P::Viscosity::LAPLACIAN {
+                            s.q -= t_of(j) * (rij * gv);
+                        } else {
+                            s.q += rij * (gv * (p[j] / rho[j]));
+                        }
+                    } else {
+                        s.grad += gradient_term(s.ai, s.bi, p[j] / rho[j], rho_f[j], rij, gv);
+                        if P::Viscosity::ON && !P::Viscosity::LAPLACIAN {
+                            s.stress += stress_term(
+                                &(sigma[i] / rho[i]),
+                                s.bi,
+                                &sigma[j],
+                                rho[j],
+                                rho_f[j],
+                                rij,
+                                gv,
+                            );
+                        }
                     }
                     if P::Viscosity::ON && P::Viscosity::LAPLACIAN {
                         // constant μ: ⟨μ⟩ = μ, so the pair term is 2μ[(u_i−u_j) + (ũ_i−ũ_j)]/2
-                        s.lap_u += ((s.ui - u[j]) + (s.ufi - u_f[j])) * gv;
+                        s.lap_u += ((s.ui - u[j]) + (s.ufi - u_f[j])) * gd;
                     }
                     if P::Diffusion::ON {
-                        s.lap_p += laplacian_pair(&l_p, i, j) * gv;
-                        s.lap_rho += laplacian_pair(&l_rho, i, j) * gv;
+                        s.lap_p += laplacian_pair(&l_p, i, j) * gd;
+                        s.lap_rho += laplacian_pair(&l_rho, i, j) * gd;
                     }
                 }
             },
-            |i, s| {
+            move |i, s| {
+                if tag[i].wall {
+                    return (T::zero(), T::zero(), zero, s.q);
+                }
                 let div = -s.div / rho[i];
                 let drho = -rho[i] * div;
                 let mut pr = -div;
@@ -533,20 +624,86 @@ where
                     pr += gamma * alpha * half * s.lap_p - alpha * half * s.lap_rho;
                 }
                 let dp = rho[i] * c2 * pr;
-                let visc = if P::Viscosity::LAPLACIAN {
-                    s.lap_u * mu
+                let mut a = if adjoint {
+                    // D'(T)/ρ without its −⟨Q⟩ part, which the next pass subtracts.
+                    let first = if P::Viscosity::ON && !P::Viscosity::LAPLACIAN {
+                        t_of(i) * s.grad
+                    } else {
+                        s.grad * (-s.ai)
+                    };
+                    let visc = if P::Viscosity::ON && P::Viscosity::LAPLACIAN {
+                        s.lap_u * mu
+                    } else {
+                        zero
+                    };
+                    (first + visc) / rho[i]
                 } else {
-                    s.stress
+                    let visc = if P::Viscosity::LAPLACIAN {
+                        s.lap_u * mu
+                    } else {
+                        s.stress
+                    };
+                    (visc - s.grad) / rho[i]
                 };
-                let mut a = (visc - s.grad) / rho[i];
                 if P::Body::ON {
                     a += b;
                 }
-                (drho, dp, a)
+                (drho, dp, a, s.q)
             },
         );
-        let outs = (&mut w.drho[..], &mut w.dp[..], &mut w.du[..]);
-        sph.gather(par, cells, x, &op, outs)
+        let outs = (&mut w.drho[..], &mut w.dp[..], &mut w.du[..], &mut w.q[..]);
+        sph.gather(par, cells, x, &op, outs)?;
+        if S::ADJOINT {
+            // du −= ⟨Q⟩ (the FIT of Q; Q itself for textbook SPH).
+            let (q, du) = (&w.q, &mut w.du);
+            if self.params.textbook {
+                for ((d, qi), t) in du.iter_mut().zip(q).zip(tag) {
+                    if !t.wall {
+                        *d -= qi;
+                    }
+                }
+            } else {
+                let op = sph.sum_skipping(
+                    move |i| tag[i].wall.then_some(zero),
+                    |_| zero,
+                    move |s, _, j, _, r| *s += q[j] * (sph.w(r) * vol[j]),
+                    |_, s| s,
+                );
+                sph.gather(par, cells, x, &op, &mut w.q_f[..])?;
+                for ((d, qf), t) in du.iter_mut().zip(&w.q_f).zip(tag) {
+                    if !t.wall {
+                        *d -= qf;
+                    }
+                }
+            }
+        }
+        if <S::Relaxation as Relaxation<T>>::ON {
+            // v = (I − S)^{N+1} u by N + 1 Shepard passes, then du −= χ v.
+            let chi = self.scheme.relaxation().chi();
+            w.relax.copy_from_slice(u);
+            for _ in 0..=N {
+                {
+                    let v = &w.relax;
+                    let op = sph.sum(
+                        |_| (zero, T::zero()),
+                        move |(s, d), _, j, _, r| {
+                            let wv = sph.w(r) * vol[j];
+                            *s += v[j] * wv;
+                            *d += wv;
+                        },
+                        move |i, (s, d)| v[i] - s / d,
+                    );
+                    sph.gather(par, cells, x, &op, &mut w.relax_next[..])?;
+                }
+                core::mem::swap(&mut w.relax, &mut w.relax_next);
+            }
+            for ((d, v), t) in w.du.iter_mut().zip(&w.relax).zip(tag) {
+                if !t.wall {
+                    *d -= v * chi;
+                }
+            }
+        }
+        Ok(())
     }
 
     /// y = y⁰ + h·k for the fluid particles. The half step moves positions with uⁿ; the full

@@ -1,32 +1,74 @@
 //! Writes `docs/validation.md` and `docs/validation.png`: the Taylor–Green convergence study of
-//! the SPH-i model against textbook SPH, with particle shifting, without it, and with shifting
-//! plus the thermal diffusion of (4.7), and the other filters at their default order.
+//! the SPH-i model against textbook SPH: the paper's model with and without regularisation, the
+//! stabilised and ordered variants (adjoint momentum, remeshing, the symplectic integrator) at
+//! the scene's Mach number and at a lower one, and the error against wall time.
 //!
 //! ```text
 //! cargo run --release --features rayon --example validation -- --out docs/validation.md
 //! ```
 //!
-//! `--quick` runs the two coarse resolutions only (for a check that the study still runs).
+//! `--quick` runs two coarse resolutions of a few rows (a check that the study still runs). The
+//! file is rewritten after every table, so a long run that is stopped leaves what it measured.
 
 use sphi::model::{
-    Diffusion, FickianShifting, LaplacianViscosity, Model, NoBodyForce, NoDiffusion, NoShifting,
-    Params, Shifting, Terms, ThermalDiffusion,
+    Adjoint, Diffusion, FickianShifting, Integrator, Lambda42, LaplacianViscosity, Model,
+    NoBodyForce, NoDiffusion, NoShifting, Paper, Params, Scheme, Shifting, Terms,
+    ThermalDiffusion, remesh,
 };
 use sphi::scene::{TaylorGreen, TaylorGreenErrors};
 use sphi::{Filter, Par};
 use sphi_support::plot::{self, Axis, Figure, Series, Style};
 use std::fmt::Write as _;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
+
+const T_END: f64 = 1.0;
+/// δ of the thermal diffusion, α = δ h c₀/(γ − 1) (the driver's `--diffusion`).
+const DELTA: f64 = 0.3;
+const GAMMA: f64 = 1.4;
+
+/// The momentum operators of a case.
+#[derive(Clone, Copy, PartialEq)]
+enum Ops {
+    Paper,
+    Adjoint,
+}
 
 /// One configuration of the study.
 #[derive(Clone, Copy)]
 struct Case {
     label: &'static str,
+    filter: &'static str,
     order: usize,
     hdx: f64,
     textbook: bool,
+    ops: Ops,
+    shifting: f64,
+    diffusion: bool,
+    /// Remesh with Λ₄,₂ every this many steps (0: never).
+    remesh: usize,
+    integrator: Integrator,
+    /// Largest resolution run (the costly ones stop earlier).
+    max_n: usize,
+}
+
+impl Case {
+    const fn paper(label: &'static str, order: usize, hdx: f64, textbook: bool) -> Case {
+        Case {
+            label,
+            filter: "wendland-c6",
+            order,
+            hdx,
+            textbook,
+            ops: Ops::Paper,
+            shifting: 0.3,
+            diffusion: false,
+            remesh: 0,
+            integrator: Integrator::Midpoint,
+            max_n: usize::MAX,
+        }
+    }
 }
 
 /// Outcome of one run to t = 1.
@@ -36,6 +78,7 @@ enum Run {
         ke: f64,
         steps: usize,
         seconds: f64,
+        particles: usize,
     },
     /// The configuration cannot run (for example, the support does not fit the box).
     Refused(String),
@@ -47,7 +90,13 @@ impl Run {
     fn l2(&self) -> f64 {
         match self {
             Run::Done { e, .. } => e.l2,
-            Run::Refused(_) | Run::Unstable(_) => f64::NAN,
+            _ => f64::NAN,
+        }
+    }
+    fn seconds(&self) -> f64 {
+        match self {
+            Run::Done { seconds, .. } => *seconds,
+            _ => f64::NAN,
         }
     }
     fn cells(&self) -> String {
@@ -57,75 +106,57 @@ impl Run {
                 ke,
                 steps,
                 seconds,
+                particles,
             } => format!(
-                "{:.2e} | {:.2e} | {:.2e} | {:.2e} | {:.3} | {} | {:.1}",
-                e.l2, e.linf, e.decay_amplitude, e.l1_speed, ke, steps, seconds
+                "{:.2e} | {:.2e} | {:.2e} | {:.2e} | {:.3} | {} | {:.1} | {:.2e}",
+                e.l2,
+                e.linf,
+                e.decay_amplitude,
+                e.l1_speed,
+                ke,
+                steps,
+                seconds,
+                (*particles * *steps) as f64 / seconds.max(1e-9)
             ),
-            Run::Refused(m) => format!("not run: {m} | | | | | |"),
-            Run::Unstable(m) => format!("{m} | | | | | |"),
+            Run::Refused(m) => format!("not run: {m} | | | | | | |"),
+            Run::Unstable(m) => format!("{m} | | | | | | |"),
         }
     }
 }
 
-const T_END: f64 = 1.0;
-
-/// Particle shifting and thermal diffusion: the regularisations compared.
-#[derive(Clone, Copy, PartialEq)]
-enum Reg {
-    Shifting,
-    None,
-    ShiftingAndDiffusion,
-}
-
-/// δ of the thermal diffusion, α = δ h c₀/(γ − 1) (the driver's `--diffusion`).
-const DELTA: f64 = 0.3;
-
-impl Reg {
-    fn name(self) -> &'static str {
-        match self {
-            Reg::Shifting => "shifting",
-            Reg::None => "no shifting",
-            Reg::ShiftingAndDiffusion => "shifting + diffusion",
-        }
-    }
-}
-const GAMMA: f64 = 1.4;
-
-fn no_diffusion(_: f64, _: f64) -> NoDiffusion {
-    NoDiffusion
-}
-
-fn thermal(h: f64, c0: f64) -> ThermalDiffusion<f64> {
-    ThermalDiffusion::from_delta(DELTA, h, c0, GAMMA)
-}
-
-fn run<F: Filter, const N: usize, S: Shifting<f64>, H: Diffusion<f64>>(
+fn run<F: Filter, const N: usize, S: Scheme<f64> + Default, Sh: Shifting<f64>, H: Diffusion<f64>>(
     n: usize,
-    c: Case,
-    shifting: S,
-    diffusion: fn(f64, f64) -> H,
+    c: &Case,
+    mach: f64,
     par: Par,
 ) -> Run {
-    let tg = TaylorGreen::default();
+    let tg = TaylorGreen {
+        mach,
+        ..TaylorGreen::default()
+    };
     let mut p = match tg.particles(n) {
         Ok(p) => p,
         Err(e) => return Run::Refused(e.to_string()),
     };
-    let terms = Terms {
-        viscosity: LaplacianViscosity {
+    let h = c.hdx / n as f64;
+    let physics = Terms::new(
+        LaplacianViscosity {
             mu: tg.nu() * tg.rho0,
         },
-        diffusion: diffusion(c.hdx / n as f64, tg.eos().c0),
-        body: NoBodyForce,
-        shifting,
-    };
+        H::from_delta(DELTA, h, tg.eos().c0, GAMMA),
+        NoBodyForce,
+        Sh::with_coefficient(c.shifting),
+    );
     let params = Params {
         textbook: c.textbook,
+        integrator: c.integrator,
         ..Params::default()
     };
-    let model =
-        Model::<F, 2, N, f64, _>::new(c.hdx / n as f64, tg.eos(), terms, params, tg.domain(), par);
-    let mut model = match model {
+    let lattice = match sphi::model::Lattice::new(tg.domain(), 1.0 / n as f64) {
+        Ok(l) => l,
+        Err(e) => return Run::Refused(e.to_string()),
+    };
+    let mut model = match Model::<F, 2, N, f64, _, S>::new(h, tg.eos(), physics, params, tg.domain(), par) {
         Ok(m) => m,
         Err(e) => return Run::Refused(e.to_string()),
     };
@@ -136,6 +167,12 @@ fn run<F: Filter, const N: usize, S: Shifting<f64>, H: Diffusion<f64>>(
         if let Err(e) = model.step(&mut p, dt) {
             return Run::Unstable(format!("{e}"));
         }
+        if c.remesh > 0
+            && model.steps() % c.remesh == 0
+            && let Err(e) = remesh::<Lambda42, f64, 2>(&mut p, &lattice)
+        {
+            return Run::Unstable(format!("remeshing failed: {e}"));
+        }
     }
     let ke = model.diagnostics(&p).kinetic_energy / ke0 / tg.energy_ratio(T_END);
     Run::Done {
@@ -143,30 +180,75 @@ fn run<F: Filter, const N: usize, S: Shifting<f64>, H: Diffusion<f64>>(
         ke,
         steps: model.steps(),
         seconds: start.elapsed().as_secs_f64(),
+        particles: p.len(),
     }
 }
 
-/// `fn run_case(filter, n, case, reg, par)`: runs a case with the named filter, its order
-/// dispatched to a monomorphised model.
+/// `run_case(case, n, mach, par)`: the case's filter and order dispatched to a monomorphised model.
 macro_rules! runners {
     ($($name:literal => $f:ty: [$($k:literal)*];)*) => {
-        fn run_case(filter: &str, n: usize, c: Case, reg: Reg, par: Par) -> Run {
-            let shift = FickianShifting { coefficient: 0.3 };
-            match (filter, c.order, reg) {
-                $($(
-                    ($name, $k, Reg::Shifting) => run::<$f, $k, _, _>(n, c, shift, no_diffusion, par),
-                    ($name, $k, Reg::None) => run::<$f, $k, _, _>(n, c, NoShifting, no_diffusion, par),
-                    ($name, $k, Reg::ShiftingAndDiffusion) => {
-                        run::<$f, $k, _, _>(n, c, shift, thermal, par)
+        fn run_case(c: &Case, n: usize, mach: f64, par: Par) -> Run {
+            macro_rules! terms {
+                ($ff:ty, $kk:literal, $s:ty) => {
+                    match (c.shifting > 0.0, c.diffusion) {
+                        (true, true) => run::<$ff, $kk, $s, FickianShifting<f64>, ThermalDiffusion<f64>>(n, c, mach, par),
+                        (true, false) => run::<$ff, $kk, $s, FickianShifting<f64>, NoDiffusion>(n, c, mach, par),
+                        (false, true) => run::<$ff, $kk, $s, NoShifting, ThermalDiffusion<f64>>(n, c, mach, par),
+                        (false, false) => run::<$ff, $kk, $s, NoShifting, NoDiffusion>(n, c, mach, par),
                     }
+                };
+            }
+            match (c.filter, c.order) {
+                $($(
+                    ($name, $k) => match c.ops {
+                        Ops::Paper => terms!($f, $k, Paper),
+                        Ops::Adjoint => terms!($f, $k, Adjoint),
+                    },
                 )*)*
-                (f, k, _) => Run::Refused(format!("order {k} is not built for {f}")),
+                (f, k) => Run::Refused(format!("order {k} is not built for {f}")),
             }
         }
     };
 }
 
 sphi::filters! {runners: "wendland-c6", "wendland-c4", "quintic-spline", "rational-9"}
+
+const HEADER: &str = "| case | N | L2 order | L2 | L∞ | decay amplitude | L1 speed | KE/exact | steps | wall s | particle-steps/s |\n\
+                      |---|---|---|---|---|---|---|---|---|---|---|";
+
+/// Runs every case at every resolution, appending a table to `md`; returns (label, (N, L2,
+/// wall s)) per case for the figure.
+fn table(
+    md: &mut String,
+    cases: &[Case],
+    resolutions: &[usize],
+    mach: f64,
+    par: Par,
+    flush: &dyn Fn(&str),
+) -> Vec<(String, Vec<(usize, f64, f64)>)> {
+    let _ = writeln!(md, "{HEADER}");
+    let mut out = Vec::new();
+    for c in cases {
+        let mut pts: Vec<(usize, f64, f64)> = Vec::new();
+        for &n in resolutions.iter().filter(|&&n| n <= c.max_n) {
+            eprintln!("validation: {} N = {n} (Ma {mach})", c.label);
+            let r = run_case(c, n, mach, par);
+            let e = r.l2();
+            // Observed order from the previous resolution: −Δlog e / Δlog N.
+            let order = pts
+                .last()
+                .map(|&(n0, e0, _)| (e0.log2() - e.log2()) / ((n as f64).log2() - (n0 as f64).log2()))
+                .filter(|o| o.is_finite())
+                .map_or(String::new(), |o| format!("{o:.2}"));
+            let _ = writeln!(md, "| {} | {n} | {order} | {} |", c.label, r.cells());
+            flush(md);
+            pts.push((n, e, r.seconds()));
+        }
+        out.push((c.label.to_string(), pts));
+    }
+    md.push('\n');
+    out
+}
 
 fn main() -> ExitCode {
     let mut out = PathBuf::from("docs/validation.md");
@@ -192,200 +274,227 @@ fn main() -> ExitCode {
     let par = Par::rayon();
     #[cfg(not(feature = "rayon"))]
     let par = Par::Seq;
-    let resolutions: &[usize] = if quick { &[20, 24] } else { &[20, 40, 80] };
-    let cases = [
-        Case {
-            label: "textbook SPH, h/Δx = 1.5",
-            order: 0,
-            hdx: 1.5,
-            textbook: true,
-        },
-        Case {
-            label: "textbook SPH, h/Δx = 3",
-            order: 0,
-            hdx: 3.0,
-            textbook: true,
-        },
-        Case {
-            label: "SPH-i n = 0, h/Δx = 1.5",
-            order: 0,
-            hdx: 1.5,
-            textbook: false,
-        },
-        Case {
-            label: "SPH-i n = 1, h/Δx = 3",
-            order: 1,
-            hdx: 3.0,
-            textbook: false,
-        },
-        Case {
-            label: "SPH-i n = 3 (max), h/Δx = 4",
-            order: 3,
-            hdx: 4.0,
-            textbook: false,
-        },
-    ];
+    if let Some(d) = out.parent().filter(|d| !d.as_os_str().is_empty())
+        && let Err(e) = std::fs::create_dir_all(d)
+    {
+        eprintln!("validation: cannot create {}: {e}", d.display());
+        return ExitCode::FAILURE;
+    }
+    let path = out.clone();
+    let flush = move |md: &str| {
+        if let Err(e) = std::fs::write(&path, md) {
+            eprintln!("validation: cannot write {}: {e}", path.display());
+        }
+    };
     let mut md = String::new();
     let _ = writeln!(
         md,
         "# Validation: the Taylor–Green vortex\n\n\
          Generated by `cargo run --release --features rayon --example validation -- --out \
-         docs/validation.md` (which also writes `docs/validation.png`); the discussion below the \
-         tables is written by hand from these numbers.\n\n\
-         Setup: `sphi::scene::TaylorGreen` (periodic unit square, U = 1, Re = 100, c₀ = 10 U), \
-         N × N particles on a regular lattice, Wendland C6, Laplacian (Morris) viscosity, \
-         position-Verlet steps at CFL 0.25, to t = {T_END}. Errors at t = {T_END}: L2 = \
-         ‖u − u_exact‖₂/‖u_exact‖₂, L∞ = max|u − u_exact|/(U e^{{bt}}), the decay-amplitude error \
-         |max|u| − U e^{{bt}}|/(U e^{{bt}}), the L1 speed error mean(||u| − |u_exact||)/mean(|u_exact|), \
-         and KE/exact the kinetic energy over E₀ e^{{−16π²νt}}. The orders n and h/Δx are the \
-         driver's defaults for Wendland C6, taken from `docs/accuracy.md` (n = 1 pays from \
-         h/Δx = 2.5; n = 3 never beats n = 0 on the 2D lattice, and is shown at its best h/Δx, 4). \
-         Wall time (s) is for this machine (2 cores, rayon) and only indicative.\n"
+         docs/validation.md` (which also writes `docs/validation.png`, about two hours on 2 cores); \
+         the discussion below the tables is written by hand from these numbers \
+         (`examples/validation_notes.md`), and `docs/diagnosis.md` measures why the paper's model fails.\n\n\
+         Setup: `sphi::scene::TaylorGreen` (periodic unit square, U = 1, Re = 100, c₀ = U/Ma with Ma = 0.1 \
+         unless stated), N × N particles on a regular lattice, Laplacian (Morris) viscosity, CFL 0.25, to \
+         t = {T_END}. Errors at t = {T_END}: L2 = ‖u − u_exact‖₂/‖u_exact‖₂, L∞ = max|u − u_exact|/(U e^{{bt}}), \
+         the decay-amplitude error |max|u| − U e^{{bt}}|/(U e^{{bt}}), the L1 speed error \
+         mean(||u| − |u_exact||)/mean(|u_exact|), and KE/exact the kinetic energy over E₀ e^{{−16π²νt}}. \
+         The L2 order is measured from the previous resolution. Wall time (s) is for this machine (2 cores, \
+         rayon) and only indicative; particle-steps/s is particles × steps over it.\n"
     );
-    let mut series: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
-    for reg in [Reg::Shifting, Reg::None, Reg::ShiftingAndDiffusion] {
-        let _ = writeln!(
-            md,
-            "## {}\n",
-            match reg {
-                Reg::Shifting => "With Fickian particle shifting (A = 0.3)".to_string(),
-                Reg::None => "Without shifting".to_string(),
-                Reg::ShiftingAndDiffusion => format!(
-                    "With shifting and the thermal diffusion of (4.7) (α = δ h c₀/(γ − 1), \
-                     δ = {DELTA}, γ = {GAMMA})"
-                ),
-            }
-        );
-        let _ = writeln!(
-            md,
-            "| case | N | L2 order | L2 | L∞ | decay amplitude | L1 speed | KE/exact | steps | wall s |\n\
-             |---|---|---|---|---|---|---|---|---|---|"
-        );
-        for c in cases {
-            let mut pts: Vec<(f64, f64)> = Vec::new();
-            for &n in resolutions {
-                eprintln!("validation: {} N = {n} {}", c.label, reg.name());
-                let r = run_case("wendland-c6", n, c, reg, par);
-                let (lx, e) = (n as f64, r.l2());
-                // Observed order from the previous resolution: −Δlog e / Δlog N.
-                let order = pts
-                    .last()
-                    .map(|&(x0, e0)| (e0.log2() - e.log2()) / (lx.log2() - x0.log2()))
-                    .filter(|o| o.is_finite())
-                    .map_or(String::new(), |o| format!("{o:.2}"));
-                let _ = writeln!(md, "| {} | {n} | {order} | {} |", c.label, r.cells());
-                pts.push((lx, e));
-            }
-            match reg {
-                Reg::Shifting => series.push((c.label.to_string(), pts)),
-                Reg::ShiftingAndDiffusion if !c.textbook => {
-                    series.push((format!("{} + diffusion", c.label), pts))
-                }
-                _ => {}
-            }
-        }
-        md.push('\n');
-    }
-    // The other filters at their driver defaults, the middle resolution, with shifting.
-    let n = resolutions[resolutions.len() / 2];
-    let _ = writeln!(
-        md,
-        "## Other filters at the driver's default order and h/Δx (N = {n}, shifting 0.3)\n\n\
-         | case | N | L2 order | L2 | L∞ | decay amplitude | L1 speed | KE/exact | steps | wall s |\n\
-         |---|---|---|---|---|---|---|---|---|---|"
-    );
-    let others: [(&str, Case); 6] = [
+    let mut figure: Vec<(String, Vec<(usize, f64, f64)>)> = Vec::new();
+
+    // B. The ordered and stabilised variants at the scene's Mach number.
+    let (ordered_n, low_n, paper_n): (&[usize], &[usize], &[usize]) = if quick {
+        (&[16, 20], &[16], &[16, 20])
+    } else {
+        (&[20, 40, 80, 160], &[20, 40, 80], &[20, 40, 80])
+    };
+    let sym = Integrator::Symplectic;
+    let ordered = |label, filter, order, hdx, textbook, ops, max_n| Case {
+        label,
+        filter,
+        order,
+        hdx,
+        textbook,
+        ops,
+        shifting: 0.0,
+        diffusion: false,
+        remesh: 1,
+        integrator: sym,
+        max_n,
+    };
+    let best_textbook = |label, filter| Case {
+        label,
+        filter,
+        order: 0,
+        hdx: 3.0,
+        textbook: true,
+        ops: Ops::Paper,
+        shifting: 0.3,
+        diffusion: true,
+        remesh: 0,
+        integrator: Integrator::Midpoint,
+        max_n: usize::MAX,
+    };
+    let unordered = |label, filter, order, hdx| Case {
+        label,
+        filter,
+        order,
+        hdx,
+        textbook: false,
+        ops: Ops::Adjoint,
+        shifting: 0.3,
+        diffusion: false,
+        remesh: 0,
+        integrator: sym,
+        max_n: 80,
+    };
+    let m = if quick { 40 } else { 80 };
+    let big = usize::MAX;
+    let b_cases: [(&str, Vec<Case>); 2] = [
         (
-            "wendland-c4",
-            Case {
-                label: "n = 1, h/Δx = 3",
-                order: 1,
-                hdx: 3.0,
-                textbook: false,
-            },
+            "Wendland C6",
+            vec![
+                best_textbook("textbook, h/Δx = 3, shifting + diffusion", "wendland-c6"),
+                ordered("textbook, h/Δx = 3, remeshed", "wendland-c6", 0, 3.0, true, Ops::Paper, big),
+                ordered("SPH-i n = 0, h/Δx = 3, adjoint + remeshed", "wendland-c6", 0, 3.0, false, Ops::Adjoint, m),
+                ordered("SPH-i n = 1, h/Δx = 3, adjoint + remeshed", "wendland-c6", 1, 3.0, false, Ops::Adjoint, big),
+                ordered("SPH-i n = 2, h/Δx = 4, adjoint + remeshed", "wendland-c6", 2, 4.0, false, Ops::Adjoint, m),
+                ordered("SPH-i n = 3, h/Δx = 4, adjoint + remeshed", "wendland-c6", 3, 4.0, false, Ops::Adjoint, m),
+                ordered("SPH-i n = 1, h/Δx = 3, paper + remeshed", "wendland-c6", 1, 3.0, false, Ops::Paper, m),
+                ordered("SPH-i n = 3, h/Δx = 4, paper + remeshed", "wendland-c6", 3, 4.0, false, Ops::Paper, m),
+                unordered("SPH-i n = 1, h/Δx = 3, adjoint + shifting", "wendland-c6", 1, 3.0),
+            ],
         ),
         (
-            "wendland-c4",
-            Case {
-                label: "textbook, h/Δx = 3",
-                order: 0,
-                hdx: 3.0,
-                textbook: true,
-            },
-        ),
-        (
-            "quintic-spline",
-            Case {
-                label: "n = 1, h/Δx = 3",
-                order: 1,
-                hdx: 3.0,
-                textbook: false,
-            },
-        ),
-        (
-            "quintic-spline",
-            Case {
-                label: "textbook, h/Δx = 1.5",
-                order: 0,
-                hdx: 1.5,
-                textbook: true,
-            },
-        ),
-        (
-            "rational-9",
-            Case {
-                label: "n = 1, h/Δx = 2.5",
-                order: 1,
-                hdx: 2.5,
-                textbook: false,
-            },
-        ),
-        (
-            "rational-9",
-            Case {
-                label: "n = 2, h/Δx = 3",
-                order: 2,
-                hdx: 3.0,
-                textbook: false,
-            },
+            "rational G₉",
+            vec![
+                best_textbook("textbook, h/Δx = 3, shifting + diffusion", "rational-9"),
+                ordered("textbook, h/Δx = 3, remeshed", "rational-9", 0, 3.0, true, Ops::Paper, big),
+                ordered("SPH-i n = 1, h/Δx = 3, adjoint + remeshed", "rational-9", 1, 3.0, false, Ops::Adjoint, big),
+                ordered("SPH-i n = 2, h/Δx = 4, adjoint + remeshed", "rational-9", 2, 4.0, false, Ops::Adjoint, big),
+                ordered("SPH-i n = 3, h/Δx = 4, adjoint + remeshed", "rational-9", 3, 4.0, false, Ops::Adjoint, m),
+                ordered("SPH-i n = 4, h/Δx = 5, adjoint + remeshed", "rational-9", 4, 5.0, false, Ops::Adjoint, m),
+                ordered("SPH-i n = 1, h/Δx = 3, paper + remeshed", "rational-9", 1, 3.0, false, Ops::Paper, m),
+                ordered("SPH-i n = 2, h/Δx = 4, paper + remeshed", "rational-9", 2, 4.0, false, Ops::Paper, m),
+                unordered("SPH-i n = 1, h/Δx = 3, adjoint + shifting", "rational-9", 1, 3.0),
+            ],
         ),
     ];
-    for (name, c) in others {
-        eprintln!("validation: {name} {} N = {n}", c.label);
-        let r = run_case(name, n, c, Reg::Shifting, par);
-        let _ = writeln!(md, "| {name} {} | {n} | | {} |", c.label, r.cells());
+    let _ = writeln!(
+        md,
+        "## The ordered and stabilised variants\n\n\
+         *Remeshed*: every step the particles are interpolated back onto their lattice with Λ₄,₂ \
+         (`sphi::model::remesh`), which conserves mass and momentum and reproduces quartics; no shifting. \
+         *Adjoint*: the momentum operators as the negative adjoint of D(u|φ) (`sphi::model::Adjoint`), \
+         energy-conserving and of order 2n + 2; *paper*: (3.24). Both with the symplectic integrator \
+         (`Integrator::Symplectic`); textbook SPH with shifting and diffusion keeps the midpoint one. The \
+         costly rows stop at N = {m}.\n"
+    );
+    for (name, cases) in &b_cases {
+        let _ = writeln!(md, "### {name}, Ma = 0.1\n");
+        let rows = table(&mut md, cases, ordered_n, 0.1, par, &flush);
+        for (label, pts) in rows {
+            if label.contains("remeshed") && !label.contains("paper") || label.contains("shifting + diffusion") {
+                figure.push((format!("{name}: {label}"), pts));
+            }
+        }
     }
-    md.push('\n');
+    // C. A lower Mach number, where the compressibility error is sixteen times smaller.
+    let _ = writeln!(
+        md,
+        "## At Ma = 0.025\n\n\
+         The weakly compressible model converges to the compressible solution, which differs from the \
+         incompressible Taylor–Green vortex by O(Ma²): at Ma = 0.1 that is an error floor of about 1e-3. \
+         The same cases at Ma = 0.025 (four times the steps):\n"
+    );
+    let c_cases = [
+        best_textbook("G₉ textbook, h/Δx = 3, shifting + diffusion", "rational-9"),
+        ordered("G₉ textbook, h/Δx = 3, remeshed", "rational-9", 0, 3.0, true, Ops::Paper, big),
+        ordered("G₉ SPH-i n = 1, h/Δx = 3, adjoint + remeshed", "rational-9", 1, 3.0, false, Ops::Adjoint, big),
+        ordered("G₉ SPH-i n = 2, h/Δx = 4, adjoint + remeshed", "rational-9", 2, 4.0, false, Ops::Adjoint, big),
+    ];
+    let rows = table(&mut md, &c_cases, low_n, 0.025, par, &flush);
+    for (label, pts) in rows {
+        figure.push((format!("Ma = 0.025: {label}"), pts));
+    }
+    // A. The paper's model, as the previous study measured it.
+    let _ = writeln!(
+        md,
+        "## The paper's model (Wendland C6, the midpoint integrator)\n\n\
+         The operators (3.24)–(3.27) as the paper writes them. *SPH-i n = 0, h/Δx = 3* separates the \
+         effect of the deconvolution from that of the FIT at the larger h.\n"
+    );
+    let paper_cases = [
+        Case::paper("textbook SPH, h/Δx = 1.5", 0, 1.5, true),
+        Case::paper("textbook SPH, h/Δx = 3", 0, 3.0, true),
+        Case::paper("SPH-i n = 0, h/Δx = 1.5", 0, 1.5, false),
+        Case::paper("SPH-i n = 0, h/Δx = 3", 0, 3.0, false),
+        Case::paper("SPH-i n = 1, h/Δx = 3", 1, 3.0, false),
+        Case::paper("SPH-i n = 3 (max), h/Δx = 4", 3, 4.0, false),
+    ];
+    for (title, shifting, diffusion) in [
+        ("With Fickian particle shifting (A = 0.3)", 0.3, false),
+        ("Without shifting", 0.0, false),
+        ("With shifting and the thermal diffusion of (4.7) (α = δ h c₀/(γ − 1), δ = 0.3, γ = 1.4)", 0.3, true),
+    ] {
+        let _ = writeln!(md, "### {title}\n");
+        let cases: Vec<Case> = paper_cases
+            .iter()
+            .map(|c| Case {
+                shifting,
+                diffusion,
+                ..*c
+            })
+            .collect();
+        table(&mut md, &cases, paper_n, 0.1, par, &flush);
+    }
+    let mid = paper_n[paper_n.len() / 2];
+    let _ = writeln!(md, "### Other filters at the paper's operators (N = {mid}, shifting 0.3)\n");
+    let other = |label, filter, order, hdx, textbook| Case {
+        filter,
+        max_n: mid,
+        ..Case::paper(label, order, hdx, textbook)
+    };
+    let others = [
+        other("wendland-c4 n = 1, h/Δx = 3", "wendland-c4", 1, 3.0, false),
+        other("wendland-c4 textbook, h/Δx = 3", "wendland-c4", 0, 3.0, true),
+        other("quintic-spline n = 1, h/Δx = 3", "quintic-spline", 1, 3.0, false),
+        other("quintic-spline textbook, h/Δx = 1.5", "quintic-spline", 0, 1.5, true),
+        other("rational-9 n = 1, h/Δx = 2.5", "rational-9", 1, 2.5, false),
+        other("rational-9 n = 2, h/Δx = 3", "rational-9", 2, 3.0, false),
+    ];
+    table(&mut md, &others, &[mid], 0.1, par, &flush);
     md.push_str(include_str!("validation_notes.md"));
-    let png = out.with_extension("png");
-    let ns: Vec<f64> = resolutions.iter().map(|&n| n as f64).collect();
+    flush(&md);
+    // The figure: L2 against wall time.
+    let pts: Vec<(String, Vec<(f64, f64)>)> = figure
+        .into_iter()
+        .map(|(l, p)| (l, p.into_iter().map(|(_, e, s)| (s, e)).collect()))
+        .collect();
     let fig = Figure {
-        title: "Taylor–Green vortex: L2 velocity error at t = 1".into(),
-        x: Axis::log("particles per unit length N").ticks(&ns),
-        y: Axis::log("L2 error"),
-        series: series
+        title: "Taylor–Green vortex: L2 error at t = 1 against wall time (N = 20 … 160)".into(),
+        x: Axis::log("wall time per run, s (2 cores)"),
+        y: Axis::log("L2 velocity error"),
+        series: pts
             .iter()
             .enumerate()
-            .map(|(k, (name, pts))| Series {
-                label: name.clone(),
-                points: pts,
+            .map(|(k, (label, p))| Series {
+                label: label.clone(),
+                points: p,
                 style: Style::nth(k),
             })
             .collect(),
     };
-    let parent = out.parent().filter(|d| !d.as_os_str().is_empty());
-    let written = parent
-        .map_or(Ok(()), std::fs::create_dir_all)
-        .and_then(|()| std::fs::write(&out, &md))
-        .map_err(|e| e.to_string())
-        .and_then(|()| plot::lines(&png, &fig).map_err(|e| e.to_string()));
-    match written {
+    let png = out.with_extension("png");
+    match plot::lines(Path::new(&png), &fig) {
         Ok(()) => {
             println!("wrote {} and {}", out.display(), png.display());
             ExitCode::SUCCESS
         }
         Err(e) => {
-            eprintln!("validation: cannot write {}: {e}", out.display());
+            eprintln!("validation: cannot write {}: {e}", png.display());
             ExitCode::FAILURE
         }
     }

@@ -16,6 +16,33 @@ pub enum ViscousForm {
     Stress,
 }
 
+/// The momentum operators (see `sphi::model::scheme`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SchemeName {
+    /// The paper's (3.24) and (3.26).
+    Paper,
+    /// The negative adjoint of D(u|φ): energy-conserving, order 2n + 2.
+    Adjoint,
+}
+
+/// The time integrator.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum IntegratorName {
+    /// Position Verlet with a midpoint evaluation (two evaluations per step).
+    Midpoint,
+    /// Störmer–Verlet for the acoustic pair too (three evaluations per step).
+    Symplectic,
+}
+
+/// The remeshing kernel.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum RemeshKernelName {
+    /// Λ₄,₂ of Cottet et al. (2014): reproduces quartics.
+    Lambda42,
+    /// Monaghan's M4′: reproduces quadratics.
+    M4prime,
+}
+
 /// The scenes the driver runs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum SceneName {
@@ -28,12 +55,30 @@ pub enum SceneName {
 }
 
 impl SceneName {
-    /// The scene, with its default parameters.
-    pub fn scene(self) -> Box<dyn Scene> {
+    /// The scene, with its default parameters and the Mach number `mach` where given.
+    pub fn scene(self, mach: Option<f64>) -> Box<dyn Scene> {
         match self {
-            SceneName::TaylorGreen => Box::new(TaylorGreen::default()),
-            SceneName::Poiseuille => Box::new(Poiseuille::default()),
-            SceneName::Cavity => Box::new(Cavity::default()),
+            SceneName::TaylorGreen => {
+                let d = TaylorGreen::default();
+                Box::new(TaylorGreen {
+                    mach: mach.unwrap_or(d.mach),
+                    ..d
+                })
+            }
+            SceneName::Poiseuille => {
+                let d = Poiseuille::default();
+                Box::new(Poiseuille {
+                    mach: mach.unwrap_or(d.mach),
+                    ..d
+                })
+            }
+            SceneName::Cavity => {
+                let d = Cavity::default();
+                Box::new(Cavity {
+                    mach: mach.unwrap_or(d.mach),
+                    ..d
+                })
+            }
         }
     }
 }
@@ -46,7 +91,7 @@ pub struct Cli {
     #[arg(value_enum)]
     scene: SceneName,
     /// Filter: gaussian (cut at 4h), wendland-c2, wendland-c4, wendland-c6, cubic-spline,
-    /// quintic-spline, rational-9.
+    /// quintic-spline, rational-9 (default rational-9 for SPH-i, wendland-c6 for --baseline).
     #[arg(long)]
     filter: Option<String>,
     /// Deconvolution order n (0 up to the filter's maximum).
@@ -79,6 +124,22 @@ pub struct Cli {
     /// de-filtered velocity gradient, as (4.8) writes it).
     #[arg(long, value_enum, default_value_t = ViscousForm::Laplacian)]
     viscosity: ViscousForm,
+    /// Momentum operators of SPH-i (default adjoint; textbook SPH is the same either way).
+    #[arg(long, value_enum)]
+    scheme: Option<SchemeName>,
+    /// Time integrator (default symplectic for SPH-i, midpoint for --baseline).
+    #[arg(long, value_enum)]
+    integrator: Option<IntegratorName>,
+    /// Remesh the fluid onto its lattice every k steps (0: never; default 1 for SPH-i, 0 for
+    /// --baseline).
+    #[arg(long)]
+    remesh: Option<usize>,
+    /// The remeshing kernel.
+    #[arg(long, value_enum, default_value_t = RemeshKernelName::Lambda42)]
+    remesh_kernel: RemeshKernelName,
+    /// Mach number U/c₀ of the scene (default 0.1).
+    #[arg(long)]
+    mach: Option<f64>,
     /// Number of output times.
     #[arg(long, default_value_t = 20)]
     outputs: usize,
@@ -104,28 +165,45 @@ pub struct Config {
     pub shifting: f64,
     pub diffusion: f64,
     pub viscosity: ViscousForm,
+    pub scheme: SchemeName,
+    pub integrator: IntegratorName,
+    pub remesh: usize,
+    pub remesh_kernel: RemeshKernelName,
+    pub mach: Option<f64>,
     pub outputs: usize,
     pub out: PathBuf,
     pub par: Par,
 }
 
-/// Default h/Δx per order, from `docs/accuracy.md` ("where deconvolution pays", 2D): order 0
-/// at the usual 1.5; order n ≥ 1 where it starts to beat order 0 on a regular lattice with
-/// margin. Below these, the deconvolved kernels alias on the lattice and lose.
+/// Default h/Δx per order: order 0 at the usual 1.5; order n ≥ 1 where its operators leave the
+/// lattice-sum floor (`docs/accuracy.md`, `docs/diagnosis.md` section 3): 3 for n ≤ 2 (2 for
+/// the Gaussian), 4 above. Below these, the deconvolved kernels alias on the lattice and lose.
 pub fn default_hdx(filter: &str, order: usize) -> f64 {
     match (filter, order) {
         (_, 0) => 1.5,
         ("gaussian", _) => 2.0,
-        ("rational-9", 1) => 2.5,
-        ("rational-9", _) => 3.0,
-        _ => 3.0,
+        (_, 1 | 2) => 3.0,
+        _ => 4.0,
     }
 }
 
 /// Checks the command line; every refusal names the option and its allowed range.
 pub fn config(cli: Cli) -> Result<Config, String> {
-    let scene = cli.scene.scene();
-    let filter = cli.filter.unwrap_or_else(|| "wendland-c6".into());
+    if let Some(m) = cli.mach
+        && !(m.is_finite() && m > 0.0 && m <= 0.3)
+    {
+        return Err(format!(
+            "--mach {m} must be in (0, 0.3] (weakly compressible)"
+        ));
+    }
+    let scene = cli.scene.scene(cli.mach);
+    let filter = cli.filter.unwrap_or_else(|| {
+        if cli.baseline {
+            "wendland-c6".into()
+        } else {
+            "rational-9".into()
+        }
+    });
     let max = max_order(&filter).ok_or_else(|| {
         format!(
             "unknown filter '{filter}': choose {}",
@@ -165,9 +243,16 @@ pub fn config(cli: Cli) -> Result<Config, String> {
     if !(hdx.is_finite() && (1.0..=6.0).contains(&hdx)) {
         return Err(format!("--hdx {hdx} must be in [1, 6]"));
     }
-    let shifting = cli
-        .shifting
-        .unwrap_or(if scene.info().shifted { 0.3 } else { 0.0 });
+    let remesh = cli.remesh.unwrap_or(if cli.baseline { 0 } else { 1 });
+    if remesh > 1_000_000 {
+        return Err(format!("--remesh {remesh} must be at most 1000000 steps"));
+    }
+    // Remeshing keeps the particles ordered: it replaces shifting by default.
+    let shifting = cli.shifting.unwrap_or(if scene.info().shifted && remesh == 0 {
+        0.3
+    } else {
+        0.0
+    });
     if !(shifting.is_finite() && shifting >= 0.0) {
         return Err(format!(
             "--shifting {shifting} must be finite and non-negative"
@@ -205,6 +290,19 @@ pub fn config(cli: Cli) -> Result<Config, String> {
         shifting,
         diffusion: cli.diffusion,
         viscosity: cli.viscosity,
+        scheme: cli.scheme.unwrap_or(if cli.baseline {
+            SchemeName::Paper
+        } else {
+            SchemeName::Adjoint
+        }),
+        integrator: cli.integrator.unwrap_or(if cli.baseline {
+            IntegratorName::Midpoint
+        } else {
+            IntegratorName::Symplectic
+        }),
+        remesh,
+        remesh_kernel: cli.remesh_kernel,
+        mach: cli.mach,
         outputs: cli.outputs,
         out,
         par,
@@ -244,11 +342,18 @@ mod tests {
         let c = parse("taylor-green").unwrap();
         assert_eq!(
             (c.filter.as_str(), c.order, c.resolution),
-            ("wendland-c6", 1, 32)
+            ("rational-9", 1, 32)
         );
-        assert_eq!((c.hdx, c.cfl, c.t_end, c.shifting), (3.0, 0.25, 1.0, 0.3));
+        assert_eq!((c.hdx, c.cfl, c.t_end, c.shifting), (3.0, 0.25, 1.0, 0.0));
+        assert_eq!(
+            (c.scheme, c.integrator, c.remesh),
+            (SchemeName::Adjoint, IntegratorName::Symplectic, 1)
+        );
         let c = parse("cavity --baseline").unwrap();
         assert_eq!((c.order, c.hdx, c.resolution), (0, 1.5, 40));
+        assert_eq!((c.filter.as_str(), c.remesh, c.shifting), ("wendland-c6", 0, 0.3));
+        let c = parse("taylor-green --remesh 0").unwrap();
+        assert_eq!(c.shifting, 0.3);
         let c = parse("poiseuille").unwrap();
         assert_eq!((c.resolution, c.t_end, c.shifting), (20, 1.0, 0.0));
     }
@@ -262,7 +367,7 @@ mod tests {
         refused("taylor-green --cfl 0", "cfl");
         refused("taylor-green --cfl 1.5", "cfl");
         refused("taylor-green --hdx 0.5", "hdx");
-        refused("taylor-green --order 4", "choose 0..=3");
+        refused("taylor-green --filter wendland-c6 --order 4", "choose 0..=3");
         refused(
             "taylor-green --filter wendland-c2 --order 2",
             "choose 0..=1",
@@ -272,6 +377,9 @@ mod tests {
         refused("taylor-green --shifting -1", "shifting");
         refused("taylor-green --diffusion -0.1", "diffusion");
         refused("taylor-green --diffusion nan", "diffusion");
+        refused("taylor-green --mach 0", "mach");
+        refused("taylor-green --mach 0.5", "mach");
+        refused("taylor-green --scheme nope", "adjoint");
         refused("vortex", "taylor-green");
     }
 

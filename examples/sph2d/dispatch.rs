@@ -2,12 +2,12 @@
 //! filters come from the library's catalogue, every (viscosity, diffusion, shifting) is its own
 //! model type, so a term that is off is absent from the compiled step.
 
-use crate::cli::{Config, ViscousForm};
+use crate::cli::{Config, SchemeName, ViscousForm};
 use crate::report;
 use sphi::Filter;
 use sphi::model::{
-    BodyForce, Diffusion, FickianShifting, LaplacianViscosity, Newtonian, NoDiffusion, NoShifting,
-    Shifting, Terms, ThermalDiffusion, UniformBody, Viscosity,
+    Adjoint, BodyForce, Diffusion, FickianShifting, LaplacianViscosity, Newtonian, NoDiffusion,
+    NoShifting, Paper, Scheme, Shifting, Terms, ThermalDiffusion, UniformBody, Viscosity,
 };
 use sphi::scene::wall_layers;
 
@@ -44,13 +44,21 @@ sphi::filters! {table: "gaussian", "wendland-c2", "wendland-c4", "wendland-c6", 
 "quintic-spline", "rational-9"}
 
 fn physics<F: Filter, const N: usize>(cfg: &Config) -> Result<String, String> {
+    // Textbook SPH has the same operators in both schemes: one monomorphisation serves.
+    match (cfg.scheme, cfg.baseline) {
+        (SchemeName::Adjoint, false) => terms::<F, N, Adjoint>(cfg),
+        _ => terms::<F, N, Paper>(cfg),
+    }
+}
+
+fn terms<F: Filter, const N: usize, S: Scheme<f64> + Default>(cfg: &Config) -> Result<String, String> {
     macro_rules! with_terms {
         ($v:ty) => {
             match (cfg.diffusion > 0.0, cfg.shifting > 0.0) {
-                (true, true) => run::<F, N, $v, ThermalDiffusion<f64>, FickianShifting<f64>>(cfg),
-                (true, false) => run::<F, N, $v, ThermalDiffusion<f64>, NoShifting>(cfg),
-                (false, true) => run::<F, N, $v, NoDiffusion, FickianShifting<f64>>(cfg),
-                (false, false) => run::<F, N, $v, NoDiffusion, NoShifting>(cfg),
+                (true, true) => run::<F, N, S, $v, ThermalDiffusion<f64>, FickianShifting<f64>>(cfg),
+                (true, false) => run::<F, N, S, $v, ThermalDiffusion<f64>, NoShifting>(cfg),
+                (false, true) => run::<F, N, S, $v, NoDiffusion, FickianShifting<f64>>(cfg),
+                (false, false) => run::<F, N, S, $v, NoDiffusion, NoShifting>(cfg),
             }
         };
     }
@@ -63,14 +71,15 @@ fn physics<F: Filter, const N: usize>(cfg: &Config) -> Result<String, String> {
 /// Builds the scene and its physics. Every scene gets the same body-force type (zero where a
 /// scene has none) to halve the number of monomorphisations; the library's `NoBodyForce`
 /// removes the term entirely (see `benches/steps.rs`).
-fn run<F, const N: usize, V, H, S>(cfg: &Config) -> Result<String, String>
+fn run<F, const N: usize, Sc, V, H, S>(cfg: &Config) -> Result<String, String>
 where
     F: Filter,
+    Sc: Scheme<f64> + Default,
     V: Viscosity<f64>,
     H: Diffusion<f64>,
     S: Shifting<f64>,
 {
-    let scene = cfg.scene.scene();
+    let scene = cfg.scene.scene(cfg.mach);
     let layers = wall_layers(cfg.hdx * F::SUPPORT);
     let setup = scene
         .setup(cfg.resolution, layers)
@@ -82,5 +91,5 @@ where
         UniformBody::with_acceleration(setup.body),
         S::with_coefficient(cfg.shifting),
     );
-    report::run::<F, N, _>(cfg, &*scene, setup, layers, physics)
+    report::run::<F, N, _, Sc>(cfg, &*scene, setup, layers, physics)
 }

@@ -1,9 +1,12 @@
 //! One run of a scene and everything it writes: the diagnostics CSV and VTK series while it
 //! runs, then the scene's tables, a snapshot and a diagnostics plot, and the summary line.
 
-use crate::cli::Config;
+use crate::cli::{Config, IntegratorName, RemeshKernelName};
 use indicatif::{ProgressBar, ProgressStyle};
-use sphi::model::{Model, ModelParticles, Params, Physics};
+use sphi::model::{
+    Integrator, Lambda42, Lattice, M4Prime, Model, ModelParticles, Params, Physics, Scheme,
+    remesh,
+};
 use sphi::scene::{Sample, Scene, Setup};
 use sphi::{Filter, Real};
 use sphi_support::files::{Csv, Frame, VtkSeries};
@@ -27,7 +30,7 @@ fn io(e: impl std::fmt::Display) -> String {
 
 /// Runs `scene` with filter `F`, order `N` and `physics`, writes every output and returns the
 /// summary line (an error, with the line, when the run stopped early).
-pub fn run<F: Filter, const N: usize, P: Physics<f64, 2>>(
+pub fn run<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64> + Default>(
     cfg: &Config,
     scene: &dyn Scene,
     setup: Setup,
@@ -38,11 +41,16 @@ pub fn run<F: Filter, const N: usize, P: Physics<f64, 2>>(
     let params = Params {
         cfl: cfg.cfl,
         textbook: cfg.baseline,
+        integrator: match cfg.integrator {
+            IntegratorName::Midpoint => Integrator::Midpoint,
+            IntegratorName::Symplectic => Integrator::Symplectic,
+        },
         ..Params::default()
     };
-    let model = Model::<F, 2, N, f64, P>::new(h, setup.eos, physics, params, setup.domain, cfg.par)
-        .map_err(io)?;
-    let o = simulate(cfg, scene, model, setup.particles)?;
+    let model =
+        Model::<F, 2, N, f64, P, S>::new(h, setup.eos, physics, params, setup.domain, cfg.par)
+            .map_err(io)?;
+    let o = simulate(cfg, scene, model, setup.particles, &setup.lattice)?;
     let n = cfg.resolution;
     for t in scene
         .tables(n, layers, h, o.time, &o.particles)
@@ -57,15 +65,27 @@ pub fn run<F: Filter, const N: usize, P: Physics<f64, 2>>(
         .map_err(io)?;
     let fluid = o.particles.extra().iter().filter(|t| !t.wall).count();
     let rate = o.particles.len() as f64 * o.steps as f64 / o.wall_seconds.max(1e-9);
+    let variant = if cfg.baseline {
+        " (textbook SPH)".to_string()
+    } else {
+        format!(" {:?}", cfg.scheme).to_lowercase()
+    };
+    let remeshing = if cfg.remesh > 0 {
+        format!(" remesh={}/{:?}", cfg.remesh, cfg.remesh_kernel).to_lowercase()
+    } else {
+        String::new()
+    };
     let line = format!(
-        "{} | {} n={}{} h/dx={} shifting={} diffusion={} | {} particles ({} fluid) | {} steps to t={:.4} | {} | {:.1} s, {:.3e} particle-steps/s",
+        "{} | {} n={}{} h/dx={} shifting={} diffusion={}{} {:?} | {} particles ({} fluid) | {} steps to t={:.4} | {} | {:.1} s, {:.3e} particle-steps/s",
         scene.info().name,
         F::NAME,
         N,
-        if cfg.baseline { " (textbook SPH)" } else { "" },
+        variant,
         cfg.hdx,
         cfg.shifting,
         cfg.diffusion,
+        remeshing,
+        cfg.integrator,
         o.particles.len(),
         fluid,
         o.steps,
@@ -84,11 +104,12 @@ pub fn run<F: Filter, const N: usize, P: Physics<f64, 2>>(
 }
 
 /// Steps the model to the end time (or a steady state), recording at every output time.
-fn simulate<F: Filter, const N: usize, P: Physics<f64, 2>>(
+fn simulate<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64>>(
     cfg: &Config,
     scene: &dyn Scene,
-    mut model: Model<F, 2, N, f64, P>,
+    mut model: Model<F, 2, N, f64, P, S>,
     mut p: ModelParticles<f64, 2>,
+    lattice: &Lattice<f64, 2>,
 ) -> Result<Outcome, String> {
     let mut header = vec!["time", "step", "kinetic_energy"];
     header.extend(scene.columns());
@@ -100,7 +121,7 @@ fn simulate<F: Filter, const N: usize, P: Physics<f64, 2>>(
             .map_err(io)?,
     );
     let mut rows: Vec<(Sample, Vec<f64>)> = Vec::new();
-    let mut record = |model: &Model<F, 2, N, f64, P>,
+    let mut record = |model: &Model<F, 2, N, f64, P, S>,
                       p: &ModelParticles<f64, 2>,
                       rows: &mut Vec<(Sample, Vec<f64>)>|
      -> Result<(), String> {
@@ -135,6 +156,16 @@ fn simulate<F: Filter, const N: usize, P: Physics<f64, 2>>(
         if let Err(e) = model.step(&mut p, dt) {
             stopped = Some(e.to_string());
             break;
+        }
+        if cfg.remesh > 0 && model.steps() % cfg.remesh == 0 {
+            let remeshed = match cfg.remesh_kernel {
+                RemeshKernelName::Lambda42 => remesh::<Lambda42, f64, 2>(&mut p, lattice),
+                RemeshKernelName::M4prime => remesh::<M4Prime, f64, 2>(&mut p, lattice),
+            };
+            if let Err(e) = remeshed {
+                stopped = Some(format!("remeshing failed: {e}"));
+                break;
+            }
         }
         if model.time() >= target * (1.0 - 1e-12) {
             record(&model, &p, &mut rows)?;

@@ -60,15 +60,17 @@
 //! # Ok::<(), sphi::Error>(())
 //! ```
 
+pub mod remesh;
 pub mod scheme;
 mod stepper;
 pub mod terms;
 
+pub use remesh::{Lambda42, Lattice, M4Prime, RemeshKernel, remesh};
 pub use scheme::{
     Adjoint, AdjointOnW, AdmRelaxation, DissipationOnW, NoRelaxation, Operators, Paper, Relaxation,
     Scheme,
 };
-pub use stepper::{Diagnostics, Model, SphI, Wcsph};
+pub use stepper::{Diagnostics, Model, Rates, SphI, Wcsph};
 pub use terms::{
     BodyForce, Diffusion, Driven, Euler, FickianShifting, Inviscid, LaplacianViscosity, Newtonian,
     NoBodyForce, NoDiffusion, NoShifting, Physics, ShiftedViscous, Shifting, Terms,
@@ -127,6 +129,26 @@ impl<T: Real> Eos<T> {
     pub fn density(&self, p: T) -> T {
         self.rho0 + (p - self.p_background) / (self.c0 * self.c0)
     }
+
+    /// The specific internal energy e(ρ) with de = (p/ρ²) dρ and e(ρ₀) = 0:
+    /// e = p_b (1/ρ₀ − 1/ρ) + c₀² (ln(ρ/ρ₀) + ρ₀/ρ − 1). The last bracket is evaluated as a
+    /// series near ρ₀, where it is ½x² − ⅔x³ + … with x = (ρ − ρ₀)/ρ and cancels badly.
+    pub fn internal_energy(&self, rho: T) -> T {
+        let x = (rho - self.rho0) / rho; // ρ₀/ρ = 1 − x, ln(ρ/ρ₀) = −ln(1 − x)
+        let bracket = if x.abs() < T::of(1e-2) {
+            // −ln(1 − x) − x = Σ_{k≥2} x^k/k
+            let mut s = T::zero();
+            let mut xk = x * x;
+            for k in 2..12 {
+                s += xk / T::of(k as f64);
+                xk *= x;
+            }
+            s
+        } else {
+            -(T::one() - x).ln() - x
+        };
+        self.p_background * x / self.rho0 + self.c0 * self.c0 * bracket
+    }
 }
 
 /// The per-particle record the model keeps beside the fluid fields.
@@ -150,6 +172,23 @@ impl<T: Real, const D: usize> Default for Tag<T, D> {
 /// A particle set for the model: fluid and wall particles, tagged.
 pub type ModelParticles<T, const D: usize> = Particles<T, D, Heap, Tag<T, D>>;
 
+/// The time integrator of [`Model::step`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Integrator {
+    /// Position Verlet for (x, u) with a midpoint evaluation for u, ρ and p: two evaluations per
+    /// step. For the acoustic pair (ρ or p, u) this is the explicit midpoint rule, which
+    /// amplifies an undamped oscillation by √(1 + (ωΔt)⁴/4) per step: the viscous and
+    /// regularising terms must damp the acoustic modes faster than that (`docs/diagnosis.md`
+    /// measures where they do not).
+    #[default]
+    Midpoint,
+    /// Störmer–Verlet with (x, ρ, p) as positions and u as momentum: half a drift of (x, ρ, p)
+    /// with the rates at the start, a kick of u with the rates there, half a drift with the
+    /// rates at the new (x, u). Symplectic for the acoustic pair (no amplification for
+    /// ωΔt < 2), second order; three evaluations per step.
+    Symplectic,
+}
+
 /// Run-time parameters of the stepper.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params<T> {
@@ -166,6 +205,8 @@ pub struct Params<T> {
     /// error grows like Ma², so a particle at Ma 0.5 means the flow has run away even when
     /// the density is still in its band.
     pub max_mach: T,
+    /// The time integrator.
+    pub integrator: Integrator,
 }
 
 impl<T: Real> Params<T> {
@@ -186,6 +227,7 @@ impl<T: Real> Default for Params<T> {
             fit_form: FitForm::Direct,
             density_band: (T::of(0.5), T::of(2.0)),
             max_mach: T::of(0.5),
+            integrator: Integrator::Midpoint,
         }
     }
 }

@@ -2,7 +2,7 @@
 
 use super::scheme::{Paper, Relaxation, Scheme};
 use super::terms::{BodyForce, Diffusion, Physics, ShiftedViscous, Shifting, Viscosity};
-use super::{Eos, ModelParticles, Params};
+use super::{Eos, Integrator, ModelParticles, Params};
 use crate::error::{Error, Quantity};
 use crate::kernel::Filter;
 use crate::math::real::Real;
@@ -27,8 +27,23 @@ pub struct Diagnostics<T: Real, const D: usize> {
     pub momentum: SVector<T, D>,
     /// Σ ½ m |u|².
     pub kinetic_energy: T,
+    /// Σ m e(ρ), the weakly compressible internal energy of [`Eos::internal_energy`]: with the
+    /// kinetic energy, the total energy (3.20) that an inviscid, unforced run conserves when its
+    /// operators are adjoint.
+    pub internal_energy: T,
     /// max |u|.
     pub max_speed: T,
+}
+
+/// The right-hand side of the model at one state, per particle (zero for wall particles).
+#[derive(Clone, Copy, Debug)]
+pub struct Rates<'a, T, const D: usize> {
+    /// dρ/dt.
+    pub density: &'a [T],
+    /// dp/dt.
+    pub pressure: &'a [T],
+    /// du/dt.
+    pub velocity: &'a [SVector<T, D>],
 }
 
 /// The running sums of the momentum pass for one particle, with its own precomputed terms.
@@ -310,6 +325,7 @@ where
             mass: T::zero(),
             momentum: SVector::zeros(),
             kinetic_energy: T::zero(),
+            internal_energy: T::zero(),
             max_speed: T::zero(),
         };
         for i in 0..particles.len() {
@@ -320,9 +336,26 @@ where
             d.mass += m;
             d.momentum += u * m;
             d.kinetic_energy += T::of(0.5) * m * u.dot(&u);
+            d.internal_energy += m * self.eos.internal_energy(particles.rho()[i]);
             d.max_speed = d.max_speed.max(norm(&u));
         }
         d
+    }
+
+    /// The right-hand side dρ/dt, dp/dt, du/dt at the particles' current state, without
+    /// advancing (for a linear stability analysis, an energy balance or an implicit integrator).
+    /// Like [`Model::step`] it first rebuilds the neighbour structure, which reorders the
+    /// particles by cell, and sets the wall particles' extrapolated fields.
+    pub fn rates(&mut self, particles: &mut ModelParticles<T, D>) -> Result<Rates<'_, T, D>, Error> {
+        let radius = self.sph.radius() * T::of(1.0 + SKIN);
+        self.cells.rebuild(particles, &self.domain, radius)?;
+        self.resize(particles.len());
+        self.evaluate(particles)?;
+        Ok(Rates {
+            density: &self.work.drho,
+            pressure: &self.work.dp,
+            velocity: &self.work.du,
+        })
     }
 
     /// Sets the de-filtered pressure from the density with the equation of state.
@@ -369,10 +402,25 @@ where
     }
 
     fn stages(&mut self, particles: &mut ModelParticles<T, D>, dt: T) -> Result<(), Error> {
-        self.rates(particles)?;
-        self.advance(particles, dt * T::of(0.5), false);
-        self.rates(particles)?;
-        self.advance(particles, dt, true);
+        let half = dt * T::of(0.5);
+        match self.params.integrator {
+            Integrator::Midpoint => {
+                self.evaluate(particles)?;
+                self.advance(particles, half, false);
+                self.evaluate(particles)?;
+                self.advance(particles, dt, true);
+            }
+            Integrator::Symplectic => {
+                // (x, ρ, p) drift half a step, u kicks with the rates there, (x, ρ, p) drift
+                // again with the new u: Störmer–Verlet for the acoustic pair as well.
+                self.evaluate(particles)?;
+                self.advance(particles, half, false);
+                self.evaluate(particles)?;
+                self.kick(particles, dt);
+                self.evaluate(particles)?;
+                self.drift_fields(particles, half);
+            }
+        }
         if P::Shifting::ON {
             self.shift(particles)?;
         }
@@ -467,7 +515,7 @@ where
     }
 
     /// Rates dρ/dt, dp/dt, du/dt of every fluid particle at the current state.
-    fn rates(&mut self, particles: &mut ModelParticles<T, D>) -> Result<(), Error> {
+    fn evaluate(&mut self, particles: &mut ModelParticles<T, D>) -> Result<(), Error> {
         self.walls(particles)?;
         {
             let c = particles.columns_mut();
@@ -728,6 +776,36 @@ where
             c.u[i] = u_new;
             c.rho[i] = w.rho0[i] + w.drho[i] * h;
             c.p[i] = w.p0[i] + w.dp[i] * h;
+        }
+    }
+
+    /// The kick of [`Integrator::Symplectic`]: uⁿ⁺¹ = uⁿ + Δt a(y^{n+½}), xⁿ⁺¹ = xⁿ + Δt(uⁿ + uⁿ⁺¹)/2;
+    /// ρ and p keep their half-step values for the second drift.
+    fn kick(&mut self, particles: &mut ModelParticles<T, D>, dt: T) {
+        let w = &self.work;
+        let c = particles.columns_mut();
+        let half = T::of(0.5);
+        for i in 0..c.x.len() {
+            if c.extra[i].wall {
+                continue;
+            }
+            let u_new = w.u0[i] + w.du[i] * dt;
+            c.x[i] = w.x0[i] + (w.u0[i] + u_new) * (dt * half);
+            c.u[i] = u_new;
+        }
+    }
+
+    /// The second drift of [`Integrator::Symplectic`]: ρ and p by half a step with the rates at
+    /// (xⁿ⁺¹, uⁿ⁺¹).
+    fn drift_fields(&mut self, particles: &mut ModelParticles<T, D>, h: T) {
+        let w = &self.work;
+        let c = particles.columns_mut();
+        for i in 0..c.x.len() {
+            if c.extra[i].wall {
+                continue;
+            }
+            c.rho[i] += w.drho[i] * h;
+            c.p[i] += w.dp[i] * h;
         }
     }
 

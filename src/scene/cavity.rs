@@ -3,7 +3,7 @@
 use super::{Sample, Scene, SceneInfo, Setup, Table, check_resolution};
 use crate::error::Error;
 use crate::kernel::WendlandC4;
-use crate::model::{Eos, ModelParticles, Tag};
+use crate::model::{Eos, Lattice, ModelParticles, Tag};
 use crate::neighbours::CellList;
 use crate::ops::Sph;
 use crate::particles::Domain;
@@ -234,6 +234,7 @@ impl Scene for Cavity {
             mu: self.nu() * self.rho0,
             body: Vector2::zeros(),
             dx: 1.0 / n as f64,
+            lattice: Lattice::in_box(self.domain(n, layers)?, [0.0, 0.0], [1.0, 1.0], 1.0 / n as f64)?,
         })
     }
 

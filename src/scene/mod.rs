@@ -15,7 +15,7 @@ pub use poiseuille::{Poiseuille, ProfileErrors};
 pub use taylor_green::{TaylorGreen, TaylorGreenErrors};
 
 use crate::error::Error;
-use crate::model::{Eos, ModelParticles};
+use crate::model::{Eos, Lattice, ModelParticles};
 use crate::particles::Domain;
 use alloc::string::String;
 use alloc::vec::Vec;
@@ -36,6 +36,8 @@ pub struct Setup {
     pub body: Vector2<f64>,
     /// Particle spacing Δx.
     pub dx: f64,
+    /// The fluid's lattice, for remeshing (the box the fluid particles start on).
+    pub lattice: Lattice<f64, 2>,
 }
 
 /// A table a scene writes at the end of a run (a profile, a centreline), as CSV.

@@ -2,7 +2,7 @@
 
 use super::{Sample, Scene, SceneInfo, Setup, Table, check_resolution, fluid};
 use crate::error::Error;
-use crate::model::{Eos, ModelParticles, Tag};
+use crate::model::{Eos, Lattice, ModelParticles, Tag};
 use crate::particles::Domain;
 use alloc::format;
 use alloc::string::String;
@@ -168,6 +168,12 @@ impl Scene for Poiseuille {
             mu: self.nu * self.rho0,
             body: Vector2::new(self.force, 0.0),
             dx: self.width / n as f64,
+            lattice: Lattice::in_box(
+                self.domain(n, layers)?,
+                [0.0, 0.0],
+                [self.length(n, layers), self.width],
+                self.width / n as f64,
+            )?,
         })
     }
 

@@ -2,7 +2,7 @@
 
 use super::{Sample, Scene, SceneInfo, Setup, check_resolution, fluid};
 use crate::error::Error;
-use crate::model::{Eos, ModelParticles};
+use crate::model::{Eos, Lattice, ModelParticles};
 use crate::particles::Domain;
 use alloc::format;
 use alloc::string::String;
@@ -142,6 +142,7 @@ impl Scene for TaylorGreen {
             mu: self.nu() * self.rho0,
             body: Vector2::zeros(),
             dx: 1.0 / n as f64,
+            lattice: Lattice::new(self.domain(), 1.0 / n as f64)?,
         })
     }
 

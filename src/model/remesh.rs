@@ -1,0 +1,264 @@
+//! Remeshing: interpolate the particles back onto a lattice, so that the operators keep seeing
+//! the ordered particles on which their order is measured (`docs/accuracy.md`).
+//!
+//! This is the remeshed-particle idea of vortex methods and of remeshed SPH (Chaniotis,
+//! Poulikakos & Koumoutsakos, J. Comput. Phys. 182 (2002) 67–90): every `k` steps the particles'
+//! mass, momentum and pressure (as p V) are scattered to the lattice nodes with a tensor-product
+//! interpolation kernel and the nodes become the new particles. Because the kernels are
+//! partitions of unity, mass and momentum are conserved to round-off.
+//!
+//! The kernel sets the order of the remeshing: with particles displaced by d from the nodes, a
+//! kernel that reproduces polynomials of degree q interpolates with an error of order
+//! d Δx^q f^{(q+1)}, so the error accumulated over a run is O(Δx^q) whatever the remeshing
+//! frequency (the number of remeshings grows as the displacement per remeshing shrinks).
+//! [`M4Prime`] (q = 2) therefore caps the scheme at second order, [`Lambda42`] (q = 4) at
+//! fourth.
+
+use super::{ModelParticles, Tag};
+use crate::error::{Error, Quantity};
+use crate::math::real::Real;
+use crate::neighbours::{CellList, PointNeighbours};
+use crate::particles::{Domain, Heap, Particles};
+use alloc::vec::Vec;
+use nalgebra::SVector;
+
+/// A one-dimensional interpolation kernel of the lattice spacing, used as a tensor product.
+pub trait RemeshKernel: Copy + Default + Send + Sync {
+    /// The kernel vanishes from |x| = `SUPPORT` lattice spacings on.
+    const SUPPORT: usize;
+    /// Degree of the polynomials it reproduces exactly.
+    const DEGREE: usize;
+    /// Name on command lines.
+    const NAME: &'static str;
+    /// The weight at x (in lattice spacings).
+    fn weight(x: f64) -> f64;
+}
+
+/// Monaghan's M4′ (J. Comput. Phys. 60 (1985) 253–261): C¹, interpolating, reproduces
+/// quadratics; support 2Δx.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct M4Prime;
+
+impl RemeshKernel for M4Prime {
+    const SUPPORT: usize = 2;
+    const DEGREE: usize = 2;
+    const NAME: &'static str = "m4prime";
+    fn weight(x: f64) -> f64 {
+        let x = x.abs();
+        if x < 1.0 {
+            1.0 - x * x * (2.5 - 1.5 * x)
+        } else if x < 2.0 {
+            0.5 * (2.0 - x) * (2.0 - x) * (1.0 - x)
+        } else {
+            0.0
+        }
+    }
+}
+
+/// Λ₄,₂ of Cottet, Etancelin, Perignon & Picard (ESAIM: M2AN 48 (2014) 1029–1060): C²,
+/// interpolating, reproduces polynomials up to degree 4 (the degree-4 moment vanishes by
+/// symmetry of the construction); support 3Δx.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Lambda42;
+
+impl RemeshKernel for Lambda42 {
+    const SUPPORT: usize = 3;
+    const DEGREE: usize = 4;
+    const NAME: &'static str = "lambda42";
+    fn weight(x: f64) -> f64 {
+        let x = x.abs();
+        // Horner forms of the three pieces.
+        if x < 1.0 {
+            1.0 + x * x * (-5.0 / 4.0 + x * (-35.0 / 12.0 + x * (21.0 / 4.0 - 25.0 / 12.0 * x)))
+        } else if x < 2.0 {
+            -4.0 + x
+                * (75.0 / 4.0
+                    + x * (-245.0 / 8.0 + x * (545.0 / 24.0 + x * (-63.0 / 8.0 + 25.0 / 24.0 * x))))
+        } else if x < 3.0 {
+            18.0 + x
+                * (-153.0 / 4.0
+                    + x * (255.0 / 8.0 + x * (-313.0 / 24.0 + x * (21.0 / 8.0 - 5.0 / 24.0 * x))))
+        } else {
+            0.0
+        }
+    }
+}
+
+/// The lattice of the fluid: `counts[a]` nodes on axis a at lo_a + (k + ½)Δx filling the fluid
+/// box [lo, hi], with one spacing Δx on every axis, inside the simulation `domain` (which also
+/// holds the walls on the non-periodic axes).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Lattice<T: Real, const D: usize> {
+    domain: Domain<T, D>,
+    lo: [T; D],
+    spacing: T,
+    counts: [usize; D],
+}
+
+impl<T: Real, const D: usize> Lattice<T, D> {
+    /// The lattice filling the whole of a `domain` periodic on every axis.
+    pub fn new(domain: Domain<T, D>, spacing: T) -> Result<Self, Error> {
+        Self::in_box(domain, domain.lo(), domain.hi(), spacing)
+    }
+
+    /// The lattice filling the fluid box [`lo`, `hi`] of `domain`: on a periodic axis the box
+    /// must be the domain's extent; on the others it lies inside. Each extent must be a whole
+    /// number of spacings (to 1e-9 relative).
+    pub fn in_box(domain: Domain<T, D>, lo: [T; D], hi: [T; D], spacing: T) -> Result<Self, Error> {
+        let bad = |requirement| Error::InvalidParameter {
+            name: "spacing",
+            value: spacing.as_f64(),
+            requirement,
+        };
+        if !(spacing.is_finite() && spacing > T::zero()) {
+            return Err(bad("finite and positive"));
+        }
+        let mut counts = [0; D];
+        for a in 0..D {
+            let inside = lo[a] >= domain.lo()[a] && hi[a] <= domain.hi()[a] && lo[a] < hi[a];
+            let whole = !domain.periodic()[a] || (lo[a] == domain.lo()[a] && hi[a] == domain.hi()[a]);
+            if !(inside && whole) {
+                return Err(Error::InvalidDomain { axis: a });
+            }
+            let n = ((hi[a] - lo[a]) / spacing).as_f64();
+            if (n - n.round()).abs() > 1e-9 * n || n.round() < 1.0 {
+                return Err(bad("a whole fraction of every axis of the fluid box"));
+            }
+            counts[a] = n.round() as usize;
+        }
+        Ok(Lattice {
+            domain,
+            lo,
+            spacing,
+            counts,
+        })
+    }
+
+    /// The integer node coordinate on axis `a` nearest below x (may lie outside the lattice).
+    fn floor_index(&self, a: usize, x: T) -> i64 {
+        ((x - self.lo[a]) / self.spacing - T::of(0.5)).floor().as_f64() as i64
+    }
+
+    /// Number of nodes.
+    pub fn len(&self) -> usize {
+        self.counts.iter().product()
+    }
+
+    /// Whether the lattice has no node (never, for a valid lattice).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Position of node `k` (axis 0 fastest).
+    pub fn node(&self, mut k: usize) -> SVector<T, D> {
+        let mut x = SVector::<T, D>::zeros();
+        for a in 0..D {
+            let i = k % self.counts[a];
+            k /= self.counts[a];
+            x[a] = self.lo[a] + (T::of(i as f64) + T::of(0.5)) * self.spacing;
+        }
+        x
+    }
+}
+
+/// Replaces the fluid particles by the lattice nodes, carrying mass, momentum and p V with the
+/// kernel `K` (see the [module docs](self)); wall particles are kept as they are.
+///
+/// Where a particle's stencil reaches past a non-periodic side of the fluid box (next to a
+/// wall) its weights are renormalised over the nodes inside, so that mass and momentum are
+/// still conserved exactly, at the price of the kernel's order in the last `SUPPORT` layers
+/// (the one-sided kernels that would keep it are not implemented). On error the particles are
+/// left as they were.
+pub fn remesh<K: RemeshKernel, T: Real, const D: usize>(
+    particles: &mut ModelParticles<T, D>,
+    lattice: &Lattice<T, D>,
+) -> Result<(), Error> {
+    let dx = lattice.spacing;
+    let inv = dx.recip();
+    let support = K::SUPPORT as i64;
+    // The per-particle sum of the weights over the nodes that exist: 1 away from walls.
+    let mut norm = Vec::with_capacity(particles.len());
+    for (x, t) in particles.x().iter().zip(particles.extra()) {
+        if t.wall {
+            norm.push(T::one());
+            continue;
+        }
+        let mut s = 1.0;
+        for a in 0..D {
+            if lattice.domain.periodic()[a] {
+                continue;
+            }
+            let base = lattice.floor_index(a, x[a]);
+            let mut sa = 0.0;
+            for k in base - support + 1..=base + support {
+                if k >= 0 && (k as usize) < lattice.counts[a] {
+                    let node = lattice.lo[a] + (T::of(k as f64) + T::of(0.5)) * dx;
+                    sa += K::weight(((x[a] - node) * inv).as_f64());
+                }
+            }
+            s *= sa;
+        }
+        if !(s > 0.0 && s.is_finite()) {
+            return Err(Error::OutsideDomain {
+                index: norm.len(),
+                axis: 0,
+                coordinate: x[0].as_f64(),
+            });
+        }
+        norm.push(T::of(s));
+    }
+    let radius = dx * T::of(K::SUPPORT as f64 * (D as f64).sqrt() + 1e-6);
+    // The fluid particles, each with its weights' normalisation (the cell list reorders them).
+    let mut fluid = Particles::<T, D, Heap, T>::default();
+    for i in 0..particles.len() {
+        if !particles.extra()[i].wall {
+            let (m, rho) = (particles.m()[i], particles.rho()[i]);
+            fluid.push_with(particles.x()[i], particles.u()[i], m, rho, particles.p()[i], norm[i])?;
+        }
+    }
+    let mut cells = CellList::<T, D>::new();
+    cells.rebuild(&mut fluid, &lattice.domain, radius)?;
+    let cell_volume = (0..D).fold(T::one(), |v, _| v * dx);
+    let mut nodes = Vec::with_capacity(lattice.len());
+    for k in 0..lattice.len() {
+        let xk = lattice.node(k);
+        let (mut m, mut mom, mut pv) = (T::zero(), SVector::<T, D>::zeros(), T::zero());
+        cells.for_each_near(fluid.x(), &xk, |j, r, _| {
+            let w = (0..D).fold(1.0, |w, a| w * K::weight((r[a] * inv).as_f64()));
+            if w != 0.0 {
+                let w = T::of(w) / fluid.extra()[j];
+                let mj = fluid.m()[j] * w;
+                m += mj;
+                mom += fluid.u()[j] * mj;
+                pv += fluid.p()[j] * fluid.vol()[j] * w;
+            }
+        });
+        if !(m.is_finite() && m > T::zero()) {
+            return Err(Error::NonPositive {
+                quantity: Quantity::Mass,
+                index: k,
+                value: m.as_f64(),
+            });
+        }
+        nodes.push((xk, mom / m, m, m / cell_volume, pv / cell_volume));
+    }
+    let mut out = ModelParticles::<T, D>::default();
+    for (x, u, m, rho, p) in nodes {
+        out.push_with(x, u, m, rho, p, Tag::default())?;
+    }
+    for i in 0..particles.len() {
+        if particles.extra()[i].wall {
+            let t = particles.extra()[i];
+            out.push_with(
+                particles.x()[i],
+                particles.u()[i],
+                particles.m()[i],
+                particles.rho()[i],
+                particles.p()[i],
+                t,
+            )?;
+        }
+    }
+    *particles = out;
+    Ok(())
+}

@@ -60,7 +60,14 @@ fn model<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64> + Default
 }
 
 /// Rest on the lattice, plus `amp` × (cos or sin)(k·x) in variable `var` (0–1 x, 2–3 u, 4 ρ, 5 p).
-fn perturbed(n: usize, p0: f64, k: Vector2<f64>, var: usize, amp: f64, sin: bool) -> ModelParticles<f64, 2> {
+fn perturbed(
+    n: usize,
+    p0: f64,
+    k: Vector2<f64>,
+    var: usize,
+    amp: f64,
+    sin: bool,
+) -> ModelParticles<f64, 2> {
     let dx = 1.0 / n as f64;
     let mut p = ModelParticles::<f64, 2>::default();
     for idx in 0..n * n {
@@ -76,7 +83,8 @@ fn perturbed(n: usize, p0: f64, k: Vector2<f64>, var: usize, amp: f64, sin: bool
             _ => pr += s,
         }
         // The mass of the unperturbed particle: ρ perturbs the volume m/ρ.
-        p.push(x, u, dx * dx, rho, pr).expect("a valid lattice particle");
+        p.push(x, u, dx * dx, rho, pr)
+            .expect("a valid lattice particle");
     }
     p
 }
@@ -104,7 +112,14 @@ fn symbol<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64>>(
                 let mut acc = [C::new(0.0, 0.0); 6];
                 for i in 0..p.len() {
                     let e = C::from_polar(1.0, -k.dot(&p.x()[i]));
-                    let vals = [p.u()[i].x, p.u()[i].y, r.velocity[i].x, r.velocity[i].y, r.density[i], r.pressure[i]];
+                    let vals = [
+                        p.u()[i].x,
+                        p.u()[i].y,
+                        r.velocity[i].x,
+                        r.velocity[i].y,
+                        r.density[i],
+                        r.pressure[i],
+                    ];
                     for (a, v) in acc.iter_mut().zip(vals) {
                         *a += e * v;
                     }
@@ -203,7 +218,6 @@ fn step_matrix(j: &Sym, dt: f64, integrator: Integrator) -> Sym {
     a
 }
 
-
 /// Growth per unit time below which a run to t = 1 counts as stable.
 const GROWTH_TOL: f64 = 0.1;
 
@@ -241,11 +255,15 @@ fn linear<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64> + Defaul
     }
     let h = hdx / n as f64;
     let mut cfl = [0.0; 2];
-    for (slot, integrator) in [Integrator::Midpoint, Integrator::Symplectic].into_iter().enumerate() {
+    for (slot, integrator) in [Integrator::Midpoint, Integrator::Symplectic]
+        .into_iter()
+        .enumerate()
+    {
         let stable = |c: f64| {
             let dt = c * h / c0;
-            syms.iter()
-                .all(|(_, j)| log_spectral_radius(&step_matrix(j, dt, integrator)) / dt <= GROWTH_TOL)
+            syms.iter().all(|(_, j)| {
+                log_spectral_radius(&step_matrix(j, dt, integrator)) / dt <= GROWTH_TOL
+            })
         };
         let (mut lo, mut hi) = (0.0, 2.0);
         if stable(hi) {
@@ -283,7 +301,14 @@ fn energy<F: Filter, const N: usize, S: Scheme<f64> + Default>(
             integrator,
             ..Params::default()
         };
-        let mut m = Model::<F, 2, N, f64, Euler, S>::new(hdx / n as f64, tg.eos(), Euler::default(), params, tg.domain(), par())?;
+        let mut m = Model::<F, 2, N, f64, Euler, S>::new(
+            hdx / n as f64,
+            tg.eos(),
+            Euler::default(),
+            params,
+            tg.domain(),
+            par(),
+        )?;
         let total = |d: Diagnostics<f64, 2>| d.kinetic_energy + d.internal_energy;
         let d0 = m.diagnostics(&p);
         let mut worst = 0.0f64;
@@ -323,8 +348,21 @@ fn rel(a: &[Vector2<f64>], b: &[Vector2<f64>]) -> f64 {
 fn turned(n: usize) -> ModelParticles<f64, 2> {
     let tg = TaylorGreen::default();
     let mut p = tg.particles(n).expect("valid resolution");
-    let physics = Terms::new(LaplacianViscosity { mu: tg.nu() }, NoDiffusion, NoBodyForce, FickianShifting { coefficient: 0.3 });
-    let mut m = Model::<sphi::WendlandC6, 2, 0, f64, _, Paper>::new(1.5 / n as f64, tg.eos(), physics, Params::textbook(), tg.domain(), par()).expect("valid model");
+    let physics = Terms::new(
+        LaplacianViscosity { mu: tg.nu() },
+        NoDiffusion,
+        NoBodyForce,
+        FickianShifting { coefficient: 0.3 },
+    );
+    let mut m = Model::<sphi::WendlandC6, 2, 0, f64, _, Paper>::new(
+        1.5 / n as f64,
+        tg.eos(),
+        physics,
+        Params::textbook(),
+        tg.domain(),
+        par(),
+    )
+    .expect("valid model");
     while m.time() < 1.0 - 1e-12 {
         let dt = m.dt(&p).min(1.0 - m.time());
         m.step(&mut p, dt).expect("a stable textbook run");
@@ -349,14 +387,22 @@ fn term<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64> + Default>
     for x in base.x() {
         let pr = if pressure { tg.pressure(x, 0.0) } else { 0.0 };
         let rho = eos.density(pr);
-        p.push(*x, tg.velocity(x, 0.0), rho * dx2, rho, pr).expect("valid");
+        p.push(*x, tg.velocity(x, 0.0), rho * dx2, rho, pr)
+            .expect("valid");
     }
     let mut run = || -> Result<f64, sphi::Error> {
         let params = Params {
             textbook,
             ..Params::default()
         };
-        let mut m = Model::<F, 2, N, f64, P, S>::new(hdx / n as f64, eos, physics, params, tg.domain(), par())?;
+        let mut m = Model::<F, 2, N, f64, P, S>::new(
+            hdx / n as f64,
+            eos,
+            physics,
+            params,
+            tg.domain(),
+            par(),
+        )?;
         let r = m.rates(&mut p)?;
         let got = r.velocity.to_vec();
         let k = 4.0 * PI;
@@ -410,7 +456,12 @@ fn main() -> ExitCode {
     );
     // 1. Linear stability.
     let tg = TaylorGreen::default();
-    let lap = Terms::new(LaplacianViscosity { mu: tg.nu() }, NoDiffusion, NoBodyForce, NoShifting);
+    let lap = Terms::new(
+        LaplacianViscosity { mu: tg.nu() },
+        NoDiffusion,
+        NoBodyForce,
+        NoShifting,
+    );
     let _ = writeln!(
         md,
         "## 1. Linear stability about rest\n\n\
@@ -439,17 +490,87 @@ fn main() -> ExitCode {
             }
         };
     }
-    lin!("textbook W6, h/Δx = 1.5", sphi::WendlandC6, 0, Paper, 1.5, true);
-    lin!("textbook W6, h/Δx = 3", sphi::WendlandC6, 0, Paper, 3.0, true);
-    lin!("SPH-i W6 n = 0, h/Δx = 3", sphi::WendlandC6, 0, Paper, 3.0, false);
-    lin!("SPH-i W6 n = 1, h/Δx = 3", sphi::WendlandC6, 1, Paper, 3.0, false);
-    lin!("SPH-i W6 n = 1, h/Δx = 3, adjoint", sphi::WendlandC6, 1, Adjoint, 3.0, false);
+    lin!(
+        "textbook W6, h/Δx = 1.5",
+        sphi::WendlandC6,
+        0,
+        Paper,
+        1.5,
+        true
+    );
+    lin!(
+        "textbook W6, h/Δx = 3",
+        sphi::WendlandC6,
+        0,
+        Paper,
+        3.0,
+        true
+    );
+    lin!(
+        "SPH-i W6 n = 0, h/Δx = 3",
+        sphi::WendlandC6,
+        0,
+        Paper,
+        3.0,
+        false
+    );
+    lin!(
+        "SPH-i W6 n = 1, h/Δx = 3",
+        sphi::WendlandC6,
+        1,
+        Paper,
+        3.0,
+        false
+    );
+    lin!(
+        "SPH-i W6 n = 1, h/Δx = 3, adjoint",
+        sphi::WendlandC6,
+        1,
+        Adjoint,
+        3.0,
+        false
+    );
     if !quick {
-        lin!("SPH-i W6 n = 3, h/Δx = 4", sphi::WendlandC6, 3, Paper, 4.0, false);
-        lin!("SPH-i W6 n = 3, h/Δx = 4, adjoint", sphi::WendlandC6, 3, Adjoint, 4.0, false);
-        lin!("SPH-i G9 n = 1, h/Δx = 3", sphi::Rational<9>, 1, Paper, 3.0, false);
-        lin!("SPH-i G9 n = 1, h/Δx = 3, adjoint", sphi::Rational<9>, 1, Adjoint, 3.0, false);
-        lin!("SPH-i G9 n = 2, h/Δx = 4, adjoint", sphi::Rational<9>, 2, Adjoint, 4.0, false);
+        lin!(
+            "SPH-i W6 n = 3, h/Δx = 4",
+            sphi::WendlandC6,
+            3,
+            Paper,
+            4.0,
+            false
+        );
+        lin!(
+            "SPH-i W6 n = 3, h/Δx = 4, adjoint",
+            sphi::WendlandC6,
+            3,
+            Adjoint,
+            4.0,
+            false
+        );
+        lin!(
+            "SPH-i G9 n = 1, h/Δx = 3",
+            sphi::Rational<9>,
+            1,
+            Paper,
+            3.0,
+            false
+        );
+        lin!(
+            "SPH-i G9 n = 1, h/Δx = 3, adjoint",
+            sphi::Rational<9>,
+            1,
+            Adjoint,
+            3.0,
+            false
+        );
+        lin!(
+            "SPH-i G9 n = 2, h/Δx = 4, adjoint",
+            sphi::Rational<9>,
+            2,
+            Adjoint,
+            4.0,
+            false
+        );
     }
     md.push('\n');
     // 2. Energy balance.
@@ -463,7 +584,10 @@ fn main() -> ExitCode {
     );
     macro_rules! en {
         ($label:expr, $f:ty, $n:literal, $s:ty, $hdx:expr, $tb:expr) => {
-            for (integ, iname) in [(Integrator::Midpoint, "midpoint"), (Integrator::Symplectic, "symplectic")] {
+            for (integ, iname) in [
+                (Integrator::Midpoint, "midpoint"),
+                (Integrator::Symplectic, "symplectic"),
+            ] {
                 for cfl in [0.25, 0.125] {
                     eprintln!("diagnosis: energy {} {iname} {cfl}", $label);
                     let cell = energy::<$f, $n, $s>($hdx, $tb, cfl, integ);
@@ -472,22 +596,79 @@ fn main() -> ExitCode {
             }
         };
     }
-    en!("textbook W6, h/Δx = 3", sphi::WendlandC6, 0, Paper, 3.0, true);
-    en!("SPH-i W6 n = 0, h/Δx = 3, paper", sphi::WendlandC6, 0, Paper, 3.0, false);
-    en!("SPH-i W6 n = 0, h/Δx = 3, adjoint", sphi::WendlandC6, 0, Adjoint, 3.0, false);
-    en!("SPH-i W6 n = 1, h/Δx = 3, paper", sphi::WendlandC6, 1, Paper, 3.0, false);
-    en!("SPH-i W6 n = 1, h/Δx = 3, adjoint", sphi::WendlandC6, 1, Adjoint, 3.0, false);
+    en!(
+        "textbook W6, h/Δx = 3",
+        sphi::WendlandC6,
+        0,
+        Paper,
+        3.0,
+        true
+    );
+    en!(
+        "SPH-i W6 n = 0, h/Δx = 3, paper",
+        sphi::WendlandC6,
+        0,
+        Paper,
+        3.0,
+        false
+    );
+    en!(
+        "SPH-i W6 n = 0, h/Δx = 3, adjoint",
+        sphi::WendlandC6,
+        0,
+        Adjoint,
+        3.0,
+        false
+    );
+    en!(
+        "SPH-i W6 n = 1, h/Δx = 3, paper",
+        sphi::WendlandC6,
+        1,
+        Paper,
+        3.0,
+        false
+    );
+    en!(
+        "SPH-i W6 n = 1, h/Δx = 3, adjoint",
+        sphi::WendlandC6,
+        1,
+        Adjoint,
+        3.0,
+        false
+    );
     if !quick {
-        en!("SPH-i W6 n = 3, h/Δx = 4, paper", sphi::WendlandC6, 3, Paper, 4.0, false);
-        en!("SPH-i W6 n = 3, h/Δx = 4, adjoint", sphi::WendlandC6, 3, Adjoint, 4.0, false);
+        en!(
+            "SPH-i W6 n = 3, h/Δx = 4, paper",
+            sphi::WendlandC6,
+            3,
+            Paper,
+            4.0,
+            false
+        );
+        en!(
+            "SPH-i W6 n = 3, h/Δx = 4, adjoint",
+            sphi::WendlandC6,
+            3,
+            Adjoint,
+            4.0,
+            false
+        );
     }
     md.push('\n');
     // 3. Per-term errors.
     let resolutions: &[usize] = if quick { &[32] } else { &[32, 64, 128] };
     let mu = tg.nu();
-    let lap_mu = Terms::new(LaplacianViscosity { mu }, NoDiffusion, NoBodyForce, NoShifting);
+    let lap_mu = Terms::new(
+        LaplacianViscosity { mu },
+        NoDiffusion,
+        NoBodyForce,
+        NoShifting,
+    );
     let stress = Terms::new(Newtonian { mu }, NoDiffusion, NoBodyForce, NoShifting);
-    for (title, after) in [("on the lattice (t = 0)", false), ("after one vortex turn (textbook particles at t = 1)", true)] {
+    for (title, after) in [
+        ("on the lattice (t = 0)", false),
+        ("after one vortex turn (textbook particles at t = 1)", true),
+    ] {
         let _ = writeln!(
             md,
             "## 3. Each term against its exact value, {title}\n\n\
@@ -496,12 +677,21 @@ fn main() -> ExitCode {
              of the exact (divergence-free) field is below 1e-3 of k U in every case.\n"
         );
         let head: Vec<String> = resolutions.iter().map(|n| format!("N = {n}")).collect();
-        let _ = writeln!(md, "| term | configuration | {} |\n|---|---|{}", head.join(" | "), "---|".repeat(resolutions.len()));
+        let _ = writeln!(
+            md,
+            "| term | configuration | {} |\n|---|---|{}",
+            head.join(" | "),
+            "---|".repeat(resolutions.len())
+        );
         let bases: Vec<(usize, ModelParticles<f64, 2>)> = resolutions
             .iter()
             .map(|&n| {
                 eprintln!("diagnosis: positions N = {n}");
-                let base = if after { turned(n) } else { tg.particles(n).expect("valid") };
+                let base = if after {
+                    turned(n)
+                } else {
+                    tg.particles(n).expect("valid")
+                };
                 (n, base)
             })
             .collect();
@@ -509,24 +699,159 @@ fn main() -> ExitCode {
             ($name:expr, $label:expr, $f:ty, $n:literal, $s:ty, $hdx:expr, $tb:expr, $phys:expr, $pres:expr) => {
                 let cells: Vec<String> = bases
                     .iter()
-                    .map(|(n, b)| format!("{:.2e}", term::<$f, $n, _, $s>(b, *n, $hdx, $tb, $phys, $pres)))
+                    .map(|(n, b)| {
+                        format!(
+                            "{:.2e}",
+                            term::<$f, $n, _, $s>(b, *n, $hdx, $tb, $phys, $pres)
+                        )
+                    })
                     .collect();
                 let _ = writeln!(md, "| {} | {} | {} |", $name, $label, cells.join(" | "));
             };
         }
-        row!("G", "textbook W6, h/Δx = 1.5", sphi::WendlandC6, 0, Paper, 1.5, true, Euler::default(), true);
-        row!("G", "textbook W6, h/Δx = 3", sphi::WendlandC6, 0, Paper, 3.0, true, Euler::default(), true);
-        row!("G", "W6 n = 1, h/Δx = 3, (3.24)", sphi::WendlandC6, 1, Paper, 3.0, false, Euler::default(), true);
-        row!("G", "W6 n = 1, h/Δx = 3, adjoint", sphi::WendlandC6, 1, Adjoint, 3.0, false, Euler::default(), true);
-        row!("G", "G9 n = 1, h/Δx = 3, adjoint", sphi::Rational<9>, 1, Adjoint, 3.0, false, Euler::default(), true);
-        row!("G", "G9 n = 2, h/Δx = 4, adjoint", sphi::Rational<9>, 2, Adjoint, 4.0, false, Euler::default(), true);
-        row!("νΔu", "textbook W6, h/Δx = 3 (Morris)", sphi::WendlandC6, 0, Paper, 3.0, true, lap_mu, false);
-        row!("νΔu", "W6 n = 1, h/Δx = 3, Morris on φ₁", sphi::WendlandC6, 1, Paper, 3.0, false, lap_mu, false);
-        row!("νΔu", "W6 n = 1, h/Δx = 3, Morris on w", sphi::WendlandC6, 1, sphi::model::DissipationOnW, 3.0, false, lap_mu, false);
-        row!("νΔu", "W6 n = 3, h/Δx = 4, Morris on φ₃", sphi::WendlandC6, 3, Paper, 4.0, false, lap_mu, false);
-        row!("νΔu", "W6 n = 1, h/Δx = 3, adjoint stress", sphi::WendlandC6, 1, Adjoint, 3.0, false, stress, false);
-        row!("νΔu", "G9 n = 1, h/Δx = 3, Morris on φ₁", sphi::Rational<9>, 1, Paper, 3.0, false, lap_mu, false);
-        row!("νΔu", "G9 n = 2, h/Δx = 4, Morris on φ₂", sphi::Rational<9>, 2, Paper, 4.0, false, lap_mu, false);
+        row!(
+            "G",
+            "textbook W6, h/Δx = 1.5",
+            sphi::WendlandC6,
+            0,
+            Paper,
+            1.5,
+            true,
+            Euler::default(),
+            true
+        );
+        row!(
+            "G",
+            "textbook W6, h/Δx = 3",
+            sphi::WendlandC6,
+            0,
+            Paper,
+            3.0,
+            true,
+            Euler::default(),
+            true
+        );
+        row!(
+            "G",
+            "W6 n = 1, h/Δx = 3, (3.24)",
+            sphi::WendlandC6,
+            1,
+            Paper,
+            3.0,
+            false,
+            Euler::default(),
+            true
+        );
+        row!(
+            "G",
+            "W6 n = 1, h/Δx = 3, adjoint",
+            sphi::WendlandC6,
+            1,
+            Adjoint,
+            3.0,
+            false,
+            Euler::default(),
+            true
+        );
+        row!(
+            "G",
+            "G9 n = 1, h/Δx = 3, adjoint",
+            sphi::Rational<9>,
+            1,
+            Adjoint,
+            3.0,
+            false,
+            Euler::default(),
+            true
+        );
+        row!(
+            "G",
+            "G9 n = 2, h/Δx = 4, adjoint",
+            sphi::Rational<9>,
+            2,
+            Adjoint,
+            4.0,
+            false,
+            Euler::default(),
+            true
+        );
+        row!(
+            "νΔu",
+            "textbook W6, h/Δx = 3 (Morris)",
+            sphi::WendlandC6,
+            0,
+            Paper,
+            3.0,
+            true,
+            lap_mu,
+            false
+        );
+        row!(
+            "νΔu",
+            "W6 n = 1, h/Δx = 3, Morris on φ₁",
+            sphi::WendlandC6,
+            1,
+            Paper,
+            3.0,
+            false,
+            lap_mu,
+            false
+        );
+        row!(
+            "νΔu",
+            "W6 n = 1, h/Δx = 3, Morris on w",
+            sphi::WendlandC6,
+            1,
+            sphi::model::DissipationOnW,
+            3.0,
+            false,
+            lap_mu,
+            false
+        );
+        row!(
+            "νΔu",
+            "W6 n = 3, h/Δx = 4, Morris on φ₃",
+            sphi::WendlandC6,
+            3,
+            Paper,
+            4.0,
+            false,
+            lap_mu,
+            false
+        );
+        row!(
+            "νΔu",
+            "W6 n = 1, h/Δx = 3, adjoint stress",
+            sphi::WendlandC6,
+            1,
+            Adjoint,
+            3.0,
+            false,
+            stress,
+            false
+        );
+        row!(
+            "νΔu",
+            "G9 n = 1, h/Δx = 3, Morris on φ₁",
+            sphi::Rational<9>,
+            1,
+            Paper,
+            3.0,
+            false,
+            lap_mu,
+            false
+        );
+        row!(
+            "νΔu",
+            "G9 n = 2, h/Δx = 4, Morris on φ₂",
+            sphi::Rational<9>,
+            2,
+            Paper,
+            4.0,
+            false,
+            lap_mu,
+            false
+        );
         md.push('\n');
     }
     md.push_str(include_str!("diagnosis_notes.md"));

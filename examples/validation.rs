@@ -12,8 +12,8 @@
 
 use sphi::model::{
     Adjoint, Diffusion, FickianShifting, Integrator, Lambda42, LaplacianViscosity, Model,
-    NoBodyForce, NoDiffusion, NoShifting, Paper, Params, Scheme, Shifting, Terms,
-    ThermalDiffusion, remesh,
+    NoBodyForce, NoDiffusion, NoShifting, Paper, Params, Scheme, Shifting, Terms, ThermalDiffusion,
+    remesh,
 };
 use sphi::scene::{TaylorGreen, TaylorGreenErrors};
 use sphi::{Filter, Par};
@@ -124,7 +124,13 @@ impl Run {
     }
 }
 
-fn run<F: Filter, const N: usize, S: Scheme<f64> + Default, Sh: Shifting<f64>, H: Diffusion<f64>>(
+fn run<
+    F: Filter,
+    const N: usize,
+    S: Scheme<f64> + Default,
+    Sh: Shifting<f64>,
+    H: Diffusion<f64>,
+>(
     n: usize,
     c: &Case,
     mach: f64,
@@ -156,10 +162,11 @@ fn run<F: Filter, const N: usize, S: Scheme<f64> + Default, Sh: Shifting<f64>, H
         Ok(l) => l,
         Err(e) => return Run::Refused(e.to_string()),
     };
-    let mut model = match Model::<F, 2, N, f64, _, S>::new(h, tg.eos(), physics, params, tg.domain(), par) {
-        Ok(m) => m,
-        Err(e) => return Run::Refused(e.to_string()),
-    };
+    let mut model =
+        match Model::<F, 2, N, f64, _, S>::new(h, tg.eos(), physics, params, tg.domain(), par) {
+            Ok(m) => m,
+            Err(e) => return Run::Refused(e.to_string()),
+        };
     let ke0 = model.diagnostics(&p).kinetic_energy;
     let start = Instant::now();
     while model.time() < T_END * (1.0 - 1e-12) {
@@ -237,7 +244,9 @@ fn table(
             // Observed order from the previous resolution: −Δlog e / Δlog N.
             let order = pts
                 .last()
-                .map(|&(n0, e0, _)| (e0.log2() - e.log2()) / ((n as f64).log2() - (n0 as f64).log2()))
+                .map(|&(n0, e0, _)| {
+                    (e0.log2() - e.log2()) / ((n as f64).log2() - (n0 as f64).log2())
+                })
                 .filter(|o| o.is_finite())
                 .map_or(String::new(), |o| format!("{o:.2}"));
             let _ = writeln!(md, "| {} | {n} | {order} | {} |", c.label, r.cells());
@@ -357,28 +366,150 @@ fn main() -> ExitCode {
             "Wendland C6",
             vec![
                 best_textbook("textbook, h/Δx = 3, shifting + diffusion", "wendland-c6"),
-                ordered("textbook, h/Δx = 3, remeshed", "wendland-c6", 0, 3.0, true, Ops::Paper, big),
-                ordered("SPH-i n = 0, h/Δx = 3, adjoint + remeshed", "wendland-c6", 0, 3.0, false, Ops::Adjoint, m),
-                ordered("SPH-i n = 1, h/Δx = 3, adjoint + remeshed", "wendland-c6", 1, 3.0, false, Ops::Adjoint, big),
-                ordered("SPH-i n = 2, h/Δx = 4, adjoint + remeshed", "wendland-c6", 2, 4.0, false, Ops::Adjoint, m),
-                ordered("SPH-i n = 3, h/Δx = 4, adjoint + remeshed", "wendland-c6", 3, 4.0, false, Ops::Adjoint, m),
-                ordered("SPH-i n = 1, h/Δx = 3, paper + remeshed", "wendland-c6", 1, 3.0, false, Ops::Paper, m),
-                ordered("SPH-i n = 3, h/Δx = 4, paper + remeshed", "wendland-c6", 3, 4.0, false, Ops::Paper, m),
-                unordered("SPH-i n = 1, h/Δx = 3, adjoint + shifting", "wendland-c6", 1, 3.0),
+                ordered(
+                    "textbook, h/Δx = 3, remeshed",
+                    "wendland-c6",
+                    0,
+                    3.0,
+                    true,
+                    Ops::Paper,
+                    big,
+                ),
+                ordered(
+                    "SPH-i n = 0, h/Δx = 3, adjoint + remeshed",
+                    "wendland-c6",
+                    0,
+                    3.0,
+                    false,
+                    Ops::Adjoint,
+                    m,
+                ),
+                ordered(
+                    "SPH-i n = 1, h/Δx = 3, adjoint + remeshed",
+                    "wendland-c6",
+                    1,
+                    3.0,
+                    false,
+                    Ops::Adjoint,
+                    big,
+                ),
+                ordered(
+                    "SPH-i n = 2, h/Δx = 4, adjoint + remeshed",
+                    "wendland-c6",
+                    2,
+                    4.0,
+                    false,
+                    Ops::Adjoint,
+                    m,
+                ),
+                ordered(
+                    "SPH-i n = 3, h/Δx = 4, adjoint + remeshed",
+                    "wendland-c6",
+                    3,
+                    4.0,
+                    false,
+                    Ops::Adjoint,
+                    m,
+                ),
+                ordered(
+                    "SPH-i n = 1, h/Δx = 3, paper + remeshed",
+                    "wendland-c6",
+                    1,
+                    3.0,
+                    false,
+                    Ops::Paper,
+                    m,
+                ),
+                ordered(
+                    "SPH-i n = 3, h/Δx = 4, paper + remeshed",
+                    "wendland-c6",
+                    3,
+                    4.0,
+                    false,
+                    Ops::Paper,
+                    m,
+                ),
+                unordered(
+                    "SPH-i n = 1, h/Δx = 3, adjoint + shifting",
+                    "wendland-c6",
+                    1,
+                    3.0,
+                ),
             ],
         ),
         (
             "rational G₉",
             vec![
                 best_textbook("textbook, h/Δx = 3, shifting + diffusion", "rational-9"),
-                ordered("textbook, h/Δx = 3, remeshed", "rational-9", 0, 3.0, true, Ops::Paper, big),
-                ordered("SPH-i n = 1, h/Δx = 3, adjoint + remeshed", "rational-9", 1, 3.0, false, Ops::Adjoint, big),
-                ordered("SPH-i n = 2, h/Δx = 4, adjoint + remeshed", "rational-9", 2, 4.0, false, Ops::Adjoint, big),
-                ordered("SPH-i n = 3, h/Δx = 4, adjoint + remeshed", "rational-9", 3, 4.0, false, Ops::Adjoint, m),
-                ordered("SPH-i n = 4, h/Δx = 5, adjoint + remeshed", "rational-9", 4, 5.0, false, Ops::Adjoint, m),
-                ordered("SPH-i n = 1, h/Δx = 3, paper + remeshed", "rational-9", 1, 3.0, false, Ops::Paper, m),
-                ordered("SPH-i n = 2, h/Δx = 4, paper + remeshed", "rational-9", 2, 4.0, false, Ops::Paper, m),
-                unordered("SPH-i n = 1, h/Δx = 3, adjoint + shifting", "rational-9", 1, 3.0),
+                ordered(
+                    "textbook, h/Δx = 3, remeshed",
+                    "rational-9",
+                    0,
+                    3.0,
+                    true,
+                    Ops::Paper,
+                    big,
+                ),
+                ordered(
+                    "SPH-i n = 1, h/Δx = 3, adjoint + remeshed",
+                    "rational-9",
+                    1,
+                    3.0,
+                    false,
+                    Ops::Adjoint,
+                    big,
+                ),
+                ordered(
+                    "SPH-i n = 2, h/Δx = 4, adjoint + remeshed",
+                    "rational-9",
+                    2,
+                    4.0,
+                    false,
+                    Ops::Adjoint,
+                    big,
+                ),
+                ordered(
+                    "SPH-i n = 3, h/Δx = 4, adjoint + remeshed",
+                    "rational-9",
+                    3,
+                    4.0,
+                    false,
+                    Ops::Adjoint,
+                    m,
+                ),
+                ordered(
+                    "SPH-i n = 4, h/Δx = 5, adjoint + remeshed",
+                    "rational-9",
+                    4,
+                    5.0,
+                    false,
+                    Ops::Adjoint,
+                    m,
+                ),
+                ordered(
+                    "SPH-i n = 1, h/Δx = 3, paper + remeshed",
+                    "rational-9",
+                    1,
+                    3.0,
+                    false,
+                    Ops::Paper,
+                    m,
+                ),
+                ordered(
+                    "SPH-i n = 2, h/Δx = 4, paper + remeshed",
+                    "rational-9",
+                    2,
+                    4.0,
+                    false,
+                    Ops::Paper,
+                    m,
+                ),
+                unordered(
+                    "SPH-i n = 1, h/Δx = 3, adjoint + shifting",
+                    "rational-9",
+                    1,
+                    3.0,
+                ),
             ],
         ),
     ];
@@ -396,7 +527,9 @@ fn main() -> ExitCode {
         let _ = writeln!(md, "### {name}, Ma = 0.1\n");
         let rows = table(&mut md, cases, ordered_n, 0.1, par, &flush);
         for (label, pts) in rows {
-            if label.contains("remeshed") && !label.contains("paper") || label.contains("shifting + diffusion") {
+            if label.contains("remeshed") && !label.contains("paper")
+                || label.contains("shifting + diffusion")
+            {
                 figure.push((format!("{name}: {label}"), pts));
             }
         }
@@ -411,9 +544,33 @@ fn main() -> ExitCode {
     );
     let c_cases = [
         best_textbook("G₉ textbook, h/Δx = 3, shifting + diffusion", "rational-9"),
-        ordered("G₉ textbook, h/Δx = 3, remeshed", "rational-9", 0, 3.0, true, Ops::Paper, big),
-        ordered("G₉ SPH-i n = 1, h/Δx = 3, adjoint + remeshed", "rational-9", 1, 3.0, false, Ops::Adjoint, big),
-        ordered("G₉ SPH-i n = 2, h/Δx = 4, adjoint + remeshed", "rational-9", 2, 4.0, false, Ops::Adjoint, big),
+        ordered(
+            "G₉ textbook, h/Δx = 3, remeshed",
+            "rational-9",
+            0,
+            3.0,
+            true,
+            Ops::Paper,
+            big,
+        ),
+        ordered(
+            "G₉ SPH-i n = 1, h/Δx = 3, adjoint + remeshed",
+            "rational-9",
+            1,
+            3.0,
+            false,
+            Ops::Adjoint,
+            big,
+        ),
+        ordered(
+            "G₉ SPH-i n = 2, h/Δx = 4, adjoint + remeshed",
+            "rational-9",
+            2,
+            4.0,
+            false,
+            Ops::Adjoint,
+            big,
+        ),
     ];
     let rows = table(&mut md, &c_cases, low_n, 0.025, par, &flush);
     for (label, pts) in rows {
@@ -437,7 +594,11 @@ fn main() -> ExitCode {
     for (title, shifting, diffusion) in [
         ("With Fickian particle shifting (A = 0.3)", 0.3, false),
         ("Without shifting", 0.0, false),
-        ("With shifting and the thermal diffusion of (4.7) (α = δ h c₀/(γ − 1), δ = 0.3, γ = 1.4)", 0.3, true),
+        (
+            "With shifting and the thermal diffusion of (4.7) (α = δ h c₀/(γ − 1), δ = 0.3, γ = 1.4)",
+            0.3,
+            true,
+        ),
     ] {
         let _ = writeln!(md, "### {title}\n");
         let cases: Vec<Case> = paper_cases
@@ -451,7 +612,10 @@ fn main() -> ExitCode {
         table(&mut md, &cases, paper_n, 0.1, par, &flush);
     }
     let mid = paper_n[paper_n.len() / 2];
-    let _ = writeln!(md, "### Other filters at the paper's operators (N = {mid}, shifting 0.3)\n");
+    let _ = writeln!(
+        md,
+        "### Other filters at the paper's operators (N = {mid}, shifting 0.3)\n"
+    );
     let other = |label, filter, order, hdx, textbook| Case {
         filter,
         max_n: mid,
@@ -459,9 +623,27 @@ fn main() -> ExitCode {
     };
     let others = [
         other("wendland-c4 n = 1, h/Δx = 3", "wendland-c4", 1, 3.0, false),
-        other("wendland-c4 textbook, h/Δx = 3", "wendland-c4", 0, 3.0, true),
-        other("quintic-spline n = 1, h/Δx = 3", "quintic-spline", 1, 3.0, false),
-        other("quintic-spline textbook, h/Δx = 1.5", "quintic-spline", 0, 1.5, true),
+        other(
+            "wendland-c4 textbook, h/Δx = 3",
+            "wendland-c4",
+            0,
+            3.0,
+            true,
+        ),
+        other(
+            "quintic-spline n = 1, h/Δx = 3",
+            "quintic-spline",
+            1,
+            3.0,
+            false,
+        ),
+        other(
+            "quintic-spline textbook, h/Δx = 1.5",
+            "quintic-spline",
+            0,
+            1.5,
+            true,
+        ),
         other("rational-9 n = 1, h/Δx = 2.5", "rational-9", 1, 2.5, false),
         other("rational-9 n = 2, h/Δx = 3", "rational-9", 2, 3.0, false),
     ];

@@ -1,22 +1,51 @@
 use sphi::model::*;
 use sphi::scene::TaylorGreen;
-fn run<S: Scheme<f64> + Default, const N: usize>(label: &str, textbook: bool, cfl: f64, n: usize, hdx: f64, t_end: f64) {
+fn run<S: Scheme<f64> + Default, const N: usize>(
+    label: &str,
+    textbook: bool,
+    cfl: f64,
+    n: usize,
+    hdx: f64,
+    t_end: f64,
+) {
     let tg = TaylorGreen::default();
     let mut p = tg.particles(n).unwrap();
-    let params = Params { cfl, textbook, ..Params::default() };
-    let mut m = Model::<sphi::WendlandC6, 2, N, f64, Euler, S>::new(hdx / n as f64, tg.eos(), Euler::default(), params, tg.domain(), sphi::Par::rayon()).unwrap();
+    let params = Params {
+        cfl,
+        textbook,
+        ..Params::default()
+    };
+    let mut m = Model::<sphi::WendlandC6, 2, N, f64, Euler, S>::new(
+        hdx / n as f64,
+        tg.eos(),
+        Euler::default(),
+        params,
+        tg.domain(),
+        sphi::Par::rayon(),
+    )
+    .unwrap();
     let d0 = m.diagnostics(&p);
     let e0 = d0.kinetic_energy + d0.internal_energy;
     let mut worst = 0.0f64;
     let mut res = String::new();
     while m.time() < t_end - 1e-12 {
         let dt = m.dt(&p).min(t_end - m.time());
-        if let Err(e) = m.step(&mut p, dt) { res = format!("{e}"); break; }
+        if let Err(e) = m.step(&mut p, dt) {
+            res = format!("{e}");
+            break;
+        }
         let d = m.diagnostics(&p);
         worst = worst.max(((d.kinetic_energy + d.internal_energy) - e0).abs() / d0.kinetic_energy);
     }
     let d = m.diagnostics(&p);
-    println!("{label:30} cfl {cfl}: KE/KE0 {:.4} Eint/KE0 {:.2e} (E-E0)/KE0 {:+.3e} worst {:.3e} steps {} {res}", d.kinetic_energy/d0.kinetic_energy, d.internal_energy/d0.kinetic_energy, (d.kinetic_energy+d.internal_energy-e0)/d0.kinetic_energy, worst, m.steps());
+    println!(
+        "{label:30} cfl {cfl}: KE/KE0 {:.4} Eint/KE0 {:.2e} (E-E0)/KE0 {:+.3e} worst {:.3e} steps {} {res}",
+        d.kinetic_energy / d0.kinetic_energy,
+        d.internal_energy / d0.kinetic_energy,
+        (d.kinetic_energy + d.internal_energy - e0) / d0.kinetic_energy,
+        worst,
+        m.steps()
+    );
 }
 fn main() {
     let a: Vec<String> = std::env::args().collect();

@@ -130,8 +130,8 @@ pub struct Cli {
     /// Time integrator (default symplectic for SPH-i, midpoint for --baseline).
     #[arg(long, value_enum)]
     integrator: Option<IntegratorName>,
-    /// Remesh the fluid onto its lattice every k steps (0: never; default 1 for SPH-i, 0 for
-    /// --baseline).
+    /// Remesh the fluid onto its lattice every k steps (0: never; default 1 for SPH-i on the
+    /// Taylor–Green vortex, 0 for --baseline and for the scenes with walls).
     #[arg(long)]
     remesh: Option<usize>,
     /// The remeshing kernel.
@@ -243,16 +243,24 @@ pub fn config(cli: Cli) -> Result<Config, String> {
     if !(hdx.is_finite() && (1.0..=6.0).contains(&hdx)) {
         return Err(format!("--hdx {hdx} must be in [1, 6]"));
     }
-    let remesh = cli.remesh.unwrap_or(if cli.baseline { 0 } else { 1 });
+    let remesh = cli
+        .remesh
+        .unwrap_or(if cli.baseline || !scene.info().remeshed {
+            0
+        } else {
+            1
+        });
     if remesh > 1_000_000 {
         return Err(format!("--remesh {remesh} must be at most 1000000 steps"));
     }
     // Remeshing keeps the particles ordered: it replaces shifting by default.
-    let shifting = cli.shifting.unwrap_or(if scene.info().shifted && remesh == 0 {
-        0.3
-    } else {
-        0.0
-    });
+    let shifting = cli
+        .shifting
+        .unwrap_or(if scene.info().shifted && remesh == 0 {
+            0.3
+        } else {
+            0.0
+        });
     if !(shifting.is_finite() && shifting >= 0.0) {
         return Err(format!(
             "--shifting {shifting} must be finite and non-negative"
@@ -351,7 +359,10 @@ mod tests {
         );
         let c = parse("cavity --baseline").unwrap();
         assert_eq!((c.order, c.hdx, c.resolution), (0, 1.5, 40));
-        assert_eq!((c.filter.as_str(), c.remesh, c.shifting), ("wendland-c6", 0, 0.3));
+        assert_eq!(
+            (c.filter.as_str(), c.remesh, c.shifting),
+            ("wendland-c6", 0, 0.3)
+        );
         let c = parse("taylor-green --remesh 0").unwrap();
         assert_eq!(c.shifting, 0.3);
         let c = parse("poiseuille").unwrap();
@@ -367,7 +378,10 @@ mod tests {
         refused("taylor-green --cfl 0", "cfl");
         refused("taylor-green --cfl 1.5", "cfl");
         refused("taylor-green --hdx 0.5", "hdx");
-        refused("taylor-green --filter wendland-c6 --order 4", "choose 0..=3");
+        refused(
+            "taylor-green --filter wendland-c6 --order 4",
+            "choose 0..=3",
+        );
         refused(
             "taylor-green --filter wendland-c2 --order 2",
             "choose 0..=1",

@@ -51,11 +51,15 @@ fn physics<F: Filter, const N: usize>(cfg: &Config) -> Result<String, String> {
     }
 }
 
-fn terms<F: Filter, const N: usize, S: Scheme<f64> + Default>(cfg: &Config) -> Result<String, String> {
+fn terms<F: Filter, const N: usize, S: Scheme<f64> + Default>(
+    cfg: &Config,
+) -> Result<String, String> {
     macro_rules! with_terms {
         ($v:ty) => {
             match (cfg.diffusion > 0.0, cfg.shifting > 0.0) {
-                (true, true) => run::<F, N, S, $v, ThermalDiffusion<f64>, FickianShifting<f64>>(cfg),
+                (true, true) => {
+                    run::<F, N, S, $v, ThermalDiffusion<f64>, FickianShifting<f64>>(cfg)
+                }
                 (true, false) => run::<F, N, S, $v, ThermalDiffusion<f64>, NoShifting>(cfg),
                 (false, true) => run::<F, N, S, $v, NoDiffusion, FickianShifting<f64>>(cfg),
                 (false, false) => run::<F, N, S, $v, NoDiffusion, NoShifting>(cfg),

@@ -4,8 +4,7 @@
 use crate::cli::{Config, IntegratorName, RemeshKernelName};
 use indicatif::{ProgressBar, ProgressStyle};
 use sphi::model::{
-    Integrator, Lambda42, Lattice, M4Prime, Model, ModelParticles, Params, Physics, Scheme,
-    remesh,
+    Integrator, Lambda42, Lattice, M4Prime, Model, ModelParticles, Params, Physics, Scheme, remesh,
 };
 use sphi::scene::{Sample, Scene, Setup};
 use sphi::{Filter, Real};
@@ -57,6 +56,7 @@ pub fn run<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64> + Defau
         .map_err(io)?
     {
         Csv::write(&cfg.out.join(t.file), t.header, &t.rows).map_err(io)?;
+        table_figure(cfg, scene, &t)?;
     }
     figures(cfg, scene, &o)?;
     let (sample, last) = o.rows.last().cloned().ok_or("no output was recorded")?;
@@ -196,6 +196,38 @@ fn simulate<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64>>(
 
 fn xy<T: Real>(v: &[nalgebra::Vector2<T>]) -> Vec<[f64; 2]> {
     v.iter().map(|a| [a.x.as_f64(), a.y.as_f64()]).collect()
+}
+
+/// The table as a PNG beside its CSV: every column against the first, with the reference
+/// points drawn over them.
+fn table_figure(cfg: &Config, scene: &dyn Scene, t: &sphi::scene::Table) -> Result<(), String> {
+    let cols: Vec<Vec<(f64, f64)>> = (1..t.header.len())
+        .map(|c| t.rows.iter().map(|r| (r[0], r[c])).collect())
+        .collect();
+    let mut series: Vec<Series<'_>> = cols
+        .iter()
+        .enumerate()
+        .map(|(k, pts)| Series {
+            label: t.header[k + 1].to_string(),
+            points: pts,
+            style: Style::nth(k).plain(),
+        })
+        .collect();
+    if !t.reference.1.is_empty() {
+        series.push(Series {
+            label: t.reference.0.to_string(),
+            points: &t.reference.1,
+            style: Style::nth(cols.len()).points(),
+        });
+    }
+    let fig = Figure {
+        title: format!("{}: {}", scene.info().name, t.file.trim_end_matches(".csv")),
+        x: Axis::linear(t.header[0]),
+        y: Axis::linear(&t.header[1..].join(", ")),
+        series,
+    };
+    let png = cfg.out.join(t.file).with_extension("png");
+    plot::lines(&png, &fig).map_err(io)
 }
 
 /// `snapshot.png` (the final speed of every particle, walls grey) and `diagnostics.png` (the

@@ -116,7 +116,8 @@ impl<T: Real, const D: usize> Lattice<T, D> {
         let mut counts = [0; D];
         for a in 0..D {
             let inside = lo[a] >= domain.lo()[a] && hi[a] <= domain.hi()[a] && lo[a] < hi[a];
-            let whole = !domain.periodic()[a] || (lo[a] == domain.lo()[a] && hi[a] == domain.hi()[a]);
+            let whole =
+                !domain.periodic()[a] || (lo[a] == domain.lo()[a] && hi[a] == domain.hi()[a]);
             if !(inside && whole) {
                 return Err(Error::InvalidDomain { axis: a });
             }
@@ -136,7 +137,9 @@ impl<T: Real, const D: usize> Lattice<T, D> {
 
     /// The integer node coordinate on axis `a` nearest below x (may lie outside the lattice).
     fn floor_index(&self, a: usize, x: T) -> i64 {
-        ((x - self.lo[a]) / self.spacing - T::of(0.5)).floor().as_f64() as i64
+        ((x - self.lo[a]) / self.spacing - T::of(0.5))
+            .floor()
+            .as_f64() as i64
     }
 
     /// Number of nodes.
@@ -213,7 +216,14 @@ pub fn remesh<K: RemeshKernel, T: Real, const D: usize>(
     for i in 0..particles.len() {
         if !particles.extra()[i].wall {
             let (m, rho) = (particles.m()[i], particles.rho()[i]);
-            fluid.push_with(particles.x()[i], particles.u()[i], m, rho, particles.p()[i], norm[i])?;
+            fluid.push_with(
+                particles.x()[i],
+                particles.u()[i],
+                m,
+                rho,
+                particles.p()[i],
+                norm[i],
+            )?;
         }
     }
     let mut cells = CellList::<T, D>::new();

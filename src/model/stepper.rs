@@ -346,7 +346,10 @@ where
     /// advancing (for a linear stability analysis, an energy balance or an implicit integrator).
     /// Like [`Model::step`] it first rebuilds the neighbour structure, which reorders the
     /// particles by cell, and sets the wall particles' extrapolated fields.
-    pub fn rates(&mut self, particles: &mut ModelParticles<T, D>) -> Result<Rates<'_, T, D>, Error> {
+    pub fn rates(
+        &mut self,
+        particles: &mut ModelParticles<T, D>,
+    ) -> Result<Rates<'_, T, D>, Error> {
         let radius = self.sph.radius() * T::of(1.0 + SKIN);
         self.cells.rebuild(particles, &self.domain, radius)?;
         self.resize(particles.len());

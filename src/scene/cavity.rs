@@ -36,10 +36,11 @@ impl Centrelines {
         line[i] * (1.0 - t) + line[i + 1] * t
     }
 
-    /// Largest |u − u_Ghia| and |v − v_Ghia| over Ghia's interior points (in units of U).
+    /// Largest |u − u_Ghia| and |v − v_Ghia| over all of Ghia's points, the wall points
+    /// included (in units of U).
     pub fn deviation(&self) -> (f64, f64) {
         let worst = |line: &[f64], table: &[(f64, f64)]| {
-            table[1..table.len() - 1]
+            table
                 .iter()
                 .map(|&(s, g)| (Self::at(line, s) - g).abs())
                 .filter(|e| e.is_finite())
@@ -174,8 +175,11 @@ impl Cavity {
 
 impl Cavity {
     /// The centreline velocities of `particles` by Shepard interpolation (Wendland C4 at
-    /// smoothing length `h`, fluid particles only), for a run at resolution `n` with `layers`
-    /// wall layers.
+    /// smoothing length `h`), for a run at resolution `n` with `layers` wall layers. The wall
+    /// particles take part with their prescribed velocity (the lid's U, zero elsewhere), not the
+    /// extrapolated ghost velocity the model gives them, so that the profiles meet the no-slip
+    /// condition; on the walls themselves (the first and last point of each line) the sampler
+    /// returns the wall's velocity.
     pub fn centrelines(
         &self,
         n: usize,
@@ -188,20 +192,19 @@ impl Cavity {
         // A private copy for the query structure (rebuilding reorders it).
         let mut copy = particles.clone();
         cells.rebuild(&mut copy, &self.domain(n, layers)?, sph.radius())?;
-        // Walls get zero volume: the profiles interpolate the fluid only.
-        let fluid_only = |f: fn(f64, &Vector2<f64>) -> f64| -> Vec<f64> {
-            copy.vol()
-                .iter()
-                .zip(copy.u())
-                .zip(copy.extra())
-                .map(|((&v, u), t)| if t.wall { 0.0 } else { f(v, u) })
-                .collect()
+        // Volumes m/ρ; walls carry their prescribed velocity.
+        let vol: Vec<f64> = copy
+            .m()
+            .iter()
+            .zip(copy.rho())
+            .map(|(m, r)| m / r)
+            .collect();
+        let velocity = |i: usize| {
+            let t = copy.extra()[i];
+            if t.wall { t.wall_velocity } else { copy.u()[i] }
         };
-        let (vol, ux, uy) = (
-            fluid_only(|v, _| v),
-            fluid_only(|_, u| u.x),
-            fluid_only(|_, u| u.y),
-        );
+        let ux: Vec<f64> = (0..copy.len()).map(|i| velocity(i).x).collect();
+        let uy: Vec<f64> = (0..copy.len()).map(|i| velocity(i).y).collect();
         let k = CENTRELINE_POINTS;
         let s = |i: usize| i as f64 / (k - 1) as f64;
         let ys: Vec<Vector2<f64>> = (0..k).map(|i| Vector2::new(0.5, s(i))).collect();
@@ -209,6 +212,8 @@ impl Cavity {
         let (mut u, mut v) = (vec![0.0; k], vec![0.0; k]);
         sph.interpolate(&cells, copy.x(), &vol, &ux, &ys, &mut u)?;
         sph.interpolate(&cells, copy.x(), &vol, &uy, &xs, &mut v)?;
+        // On the walls: no slip (u = 0 at the bottom, U at the lid; v = 0 on both sides).
+        (u[0], u[k - 1], v[0], v[k - 1]) = (0.0, self.lid, 0.0, 0.0);
         for x in u.iter_mut().chain(v.iter_mut()) {
             *x /= self.lid;
         }
@@ -222,6 +227,7 @@ impl Scene for Cavity {
             name: "cavity",
             resolution: 40,
             t_end: 40.0,
+            remeshed: false,
             shifted: true,
         }
     }
@@ -234,7 +240,12 @@ impl Scene for Cavity {
             mu: self.nu() * self.rho0,
             body: Vector2::zeros(),
             dx: 1.0 / n as f64,
-            lattice: Lattice::in_box(self.domain(n, layers)?, [0.0, 0.0], [1.0, 1.0], 1.0 / n as f64)?,
+            lattice: Lattice::in_box(
+                self.domain(n, layers)?,
+                [0.0, 0.0],
+                [1.0, 1.0],
+                1.0 / n as f64,
+            )?,
         })
     }
 
@@ -309,11 +320,13 @@ impl Scene for Cavity {
                 file: "centerline_u.csv",
                 header: &["y", "u"],
                 rows: line(&c.u),
+                reference: ("Ghia et al. (1982)", GHIA_U_RE100.to_vec()),
             },
             Table {
                 file: "centerline_v.csv",
                 header: &["x", "v"],
                 rows: line(&c.v),
+                reference: ("Ghia et al. (1982)", GHIA_V_RE100.to_vec()),
             },
         ])
     }

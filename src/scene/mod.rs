@@ -48,6 +48,9 @@ pub struct Table {
     pub header: &'static [&'static str],
     /// Rows.
     pub rows: Vec<Vec<f64>>,
+    /// Reference points (x, y) to draw over the second column against the first, with their
+    /// source (empty where the table is its own reference).
+    pub reference: (&'static str, Vec<(f64, f64)>),
 }
 
 /// The time and kinetic energy of an earlier sample, for diagnostics that compare.
@@ -70,6 +73,10 @@ pub struct SceneInfo {
     pub t_end: f64,
     /// Whether the scene's particles need shifting to stay ordered (the driver's default).
     pub shifted: bool,
+    /// Whether remeshing suits the scene (the driver's default for SPH-i): a fluid filling a
+    /// periodic box. Next to walls the renormalised kernel of `sphi::model::remesh` conserves
+    /// mass and momentum but the cavity goes unstable within a hundred steps with it.
+    pub remeshed: bool,
 }
 
 /// A 2D scene as a driver runs it. Object safe: a driver holds `&dyn Scene` and monomorphises

@@ -156,6 +156,7 @@ impl Scene for Poiseuille {
             name: "poiseuille",
             resolution: 20,
             t_end: 1.0,
+            remeshed: false,
             shifted: false,
         }
     }
@@ -227,6 +228,7 @@ impl Scene for Poiseuille {
         Ok(vec![Table {
             file: "profile.csv",
             header: &["y", "u_sph", "u_exact"],
+            reference: ("", Vec::new()),
             rows: pts
                 .into_iter()
                 .map(|(y, u)| vec![y, u, self.velocity(y, t)])

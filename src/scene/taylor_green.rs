@@ -130,6 +130,7 @@ impl Scene for TaylorGreen {
             name: "taylor-green",
             resolution: 32,
             t_end: 1.0,
+            remeshed: true,
             shifted: true,
         }
     }

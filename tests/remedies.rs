@@ -1,0 +1,418 @@
+//! The remedies of `docs/diagnosis.md` (adjoint momentum, remeshing, the symplectic integrator,
+//! ADM relaxation), each checked against an independent fact: a conservation law, the
+//! polynomial reproduction of a kernel, the scale selectivity of a filter, or the failure of
+//! the plain variant on the same run. And the remedies off reproduce the previous results bit
+//! for bit.
+
+use nalgebra::Vector2;
+use sphi::model::{
+    Adjoint, AdmRelaxation, Diagnostics, Eos, Euler, FickianShifting, Integrator, Lambda42,
+    LaplacianViscosity, Lattice, M4Prime, Model, ModelParticles, NoBodyForce, NoDiffusion,
+    NoShifting, Operators, Paper, Params, RemeshKernel, Scheme, Terms, remesh,
+};
+use sphi::scene::TaylorGreen;
+use sphi::{Error, Filter, Par, Rational, WendlandC6};
+use std::f64::consts::PI;
+
+fn total(d: Diagnostics<f64, 2>) -> f64 {
+    d.kinetic_energy + d.internal_energy
+}
+
+/// Steps an inviscid, unshifted Taylor–Green run to `t_end`; the largest |E − E₀|/KE₀.
+fn energy_drift<F: Filter, const N: usize, S: Scheme<f64> + Default>(
+    n: usize,
+    hdx: f64,
+    cfl: f64,
+    t_end: f64,
+    integrator: Integrator,
+) -> Result<f64, Error> {
+    let tg = TaylorGreen::default();
+    let mut p = tg.particles(n)?;
+    let params = Params {
+        cfl,
+        integrator,
+        ..Params::default()
+    };
+    let mut m = Model::<F, 2, N, f64, Euler, S>::new(
+        hdx / n as f64,
+        tg.eos(),
+        Euler::default(),
+        params,
+        tg.domain(),
+        Par::Seq,
+    )?;
+    let d0 = m.diagnostics(&p);
+    let mut worst = 0.0f64;
+    while m.time() < t_end - 1e-12 {
+        let dt = m.dt(&p).min(t_end - m.time());
+        m.step(&mut p, dt)?;
+        worst = worst.max((total(m.diagnostics(&p)) - total(d0)).abs() / d0.kinetic_energy);
+    }
+    Ok(worst)
+}
+
+/// (3.24) with (3.25) is not adjoint: an inviscid run creates energy at a rate that does not
+/// fall with the time step. The adjoint pair conserves the semi-discrete energy, so its drift is
+/// the integrator's and falls at least like Δt² (measured: 3.3e-3 → 5.5e-4 at N = 32).
+#[test]
+fn the_adjoint_momentum_conserves_energy_and_the_paper_form_does_not() {
+    let (n, hdx, t) = (20, 3.0, 0.25);
+    let mid = Integrator::Midpoint;
+    let adj = |cfl| energy_drift::<WendlandC6, 0, Adjoint>(n, hdx, cfl, t, mid).unwrap();
+    let paper = |cfl| energy_drift::<WendlandC6, 0, Paper>(n, hdx, cfl, t, mid).unwrap();
+    let (a1, a2) = (adj(0.25), adj(0.125));
+    let (p1, p2) = (paper(0.25), paper(0.125));
+    eprintln!("energy drift: adjoint {a1:.2e} -> {a2:.2e}, paper {p1:.2e} -> {p2:.2e}");
+    assert!(
+        a1 / a2 > 3.0,
+        "adjoint drift does not fall with dt: {a1:e} -> {a2:e}"
+    );
+    assert!(p1 / p2 < 1.5, "paper drift falls with dt: {p1:e} -> {p2:e}");
+    assert!(p2 > 20.0 * a2, "paper {p2:e} vs adjoint {a2:e}");
+}
+
+/// The adjoint of an operator that annihilates constant velocities sums to zero over the
+/// particles: momentum is conserved to round-off, on disordered particles, with shifting.
+#[test]
+fn the_adjoint_momentum_conserves_momentum() {
+    let tg = TaylorGreen::default();
+    let n = 20;
+    let mut p = tg.particles(n).unwrap();
+    let physics = Terms::new(
+        LaplacianViscosity { mu: tg.nu() },
+        NoDiffusion,
+        NoBodyForce,
+        FickianShifting { coefficient: 0.3 },
+    );
+    let mut m = Model::<Rational<9>, 2, 1, f64, _, Adjoint>::new(
+        3.0 / n as f64,
+        tg.eos(),
+        physics,
+        Params::default(),
+        tg.domain(),
+        Par::Seq,
+    )
+    .unwrap();
+    let scale: f64 = p.m().iter().zip(p.u()).map(|(m, u)| m * u.norm()).sum();
+    let d0 = m.diagnostics(&p);
+    for _ in 0..30 {
+        let dt = m.dt(&p);
+        m.step(&mut p, dt).unwrap();
+    }
+    let drift = (m.diagnostics(&p).momentum - d0.momentum).norm() / scale;
+    assert!(drift < 1e-13, "momentum drift {drift:e}");
+}
+
+/// The error of −G(p)/ρ of the exact Taylor–Green pressure on the lattice at resolution `n`.
+fn gradient_error<S: Scheme<f64> + Default>(n: usize) -> f64 {
+    let tg = TaylorGreen::default();
+    let mut p = tg.particles(n).unwrap();
+    let mut m = Model::<Rational<9>, 2, 1, f64, Euler, S>::new(
+        3.0 / n as f64,
+        tg.eos(),
+        Euler::default(),
+        Params::default(),
+        tg.domain(),
+        Par::Seq,
+    )
+    .unwrap();
+    let r = m.rates(&mut p).unwrap();
+    let (mut e, mut s) = (0.0, 0.0);
+    let k = 4.0 * PI;
+    for ((x, rho), du) in p.x().iter().zip(p.rho()).zip(r.velocity) {
+        let exact = Vector2::new((k * x.x).sin(), (k * x.y).sin()) * (k / 4.0 / rho);
+        e += (du - exact).norm_squared();
+        s += exact.norm_squared();
+    }
+    (e / s).sqrt()
+}
+
+/// (3.24) is O(h²) for every n; the adjoint gradient is O(h^{2n+2}) until the lattice floor:
+/// G₉, n = 1, h/Δx = 3, N = 32 → 64 (`docs/diagnosis.md` section 3).
+#[test]
+fn the_adjoint_pressure_gradient_gains_order() {
+    let paper = gradient_error::<Paper>(32) / gradient_error::<Paper>(64);
+    let adjoint = gradient_error::<Adjoint>(32) / gradient_error::<Adjoint>(64);
+    eprintln!("error ratio N = 32 -> 64: paper {paper:.2}, adjoint {adjoint:.2}");
+    assert!((3.0..5.0).contains(&paper), "paper ratio {paper}");
+    assert!(adjoint > 8.0, "adjoint ratio {adjoint}");
+}
+
+/// Σ_j (x − j)^m K(x − j) = δ_{m0} for every m up to the kernel's degree, at any x; the kernel
+/// interpolates (K(0) = 1, K(±k) = 0) and is continuous at its knots.
+fn reproduces<K: RemeshKernel>() {
+    let s = K::SUPPORT as i64;
+    for t in 0..50 {
+        let x = t as f64 / 50.0 - 0.37;
+        for m in 0..=K::DEGREE + 1 {
+            let sum: f64 = (-s - 1..=s + 1)
+                .map(|j| (x - j as f64).powi(m as i32) * K::weight(x - j as f64))
+                .sum();
+            let want = if m == 0 { 1.0 } else { 0.0 };
+            // Round-off of a sum of terms up to (s + 1)^m.
+            let tol = 1e-13 * ((s + 1) as f64).powi(m as i32);
+            if m <= K::DEGREE {
+                assert!(
+                    (sum - want).abs() < tol,
+                    "{} moment {m} at {x}: {sum}",
+                    K::NAME
+                );
+            } else if t == 13 {
+                // One degree more is not reproduced (the kernel's order is what it claims).
+                assert!((sum - want).abs() > 1e-6, "{} moment {m} vanishes", K::NAME);
+            }
+        }
+    }
+    assert_eq!(K::weight(0.0), 1.0);
+    for k in 1..=s {
+        assert!(K::weight(k as f64).abs() < 1e-14);
+        let e = 1e-9;
+        assert!((K::weight(k as f64 - e) - K::weight(k as f64 + e)).abs() < 1e-7);
+    }
+    assert_eq!(K::weight(s as f64 + 0.01), 0.0);
+}
+
+#[test]
+fn remeshing_kernels_reproduce_their_degree() {
+    reproduces::<M4Prime>();
+    reproduces::<Lambda42>();
+}
+
+fn sums(p: &ModelParticles<f64, 2>) -> (f64, Vector2<f64>) {
+    let mass: f64 = p.m().iter().sum();
+    let mom = p.m().iter().zip(p.u()).map(|(m, u)| u * *m).sum();
+    (mass, mom)
+}
+
+/// Remeshing conserves mass and momentum (partition of unity) on disordered particles, and
+/// leaves particles that sit on the nodes as they were (an interpolating kernel).
+#[test]
+fn remeshing_conserves_mass_and_momentum_and_keeps_a_lattice() {
+    let tg = TaylorGreen::default();
+    let n = 16;
+    let lattice = Lattice::new(tg.domain(), 1.0 / n as f64).unwrap();
+    // On the nodes: unchanged (up to the order of the particles).
+    let on = tg.particles(n).unwrap();
+    let mut p = on.clone();
+    remesh::<Lambda42, f64, 2>(&mut p, &lattice).unwrap();
+    let key = |x: &Vector2<f64>| ((x.y * n as f64) as usize) * n + (x.x * n as f64) as usize;
+    for i in 0..p.len() {
+        let j = on
+            .x()
+            .iter()
+            .position(|x| key(x) == key(&p.x()[i]))
+            .unwrap();
+        assert!((p.u()[i] - on.u()[j]).norm() < 1e-14);
+        assert!((p.m()[i] - on.m()[j]).abs() < 1e-17);
+        assert!((p.p()[i] - on.p()[j]).abs() < 1e-12);
+    }
+    // Disordered: conserved.
+    let mut q = tg.particles(n).unwrap();
+    {
+        let c = q.columns_mut();
+        for (k, x) in c.x.iter_mut().enumerate() {
+            let s = (k as f64 * 0.618).fract() - 0.5;
+            *x += Vector2::new(s, -0.7 * s) * (0.3 / n as f64);
+        }
+    }
+    let (m0, p0) = sums(&q);
+    for _ in 0..3 {
+        remesh::<M4Prime, f64, 2>(&mut q, &lattice).unwrap();
+        remesh::<Lambda42, f64, 2>(&mut q, &lattice).unwrap();
+    }
+    let (m1, p1) = sums(&q);
+    assert!((m1 - m0).abs() < 1e-14 * m0, "mass {m0} -> {m1}");
+    assert!((p1 - p0).norm() < 1e-15, "momentum {p0} -> {p1}");
+    assert_eq!(q.len(), n * n);
+}
+
+/// SPH-i G₉ n = 1 on the Taylor–Green vortex without remeshing loses its particle order and
+/// most of its energy by t = 0.5 (`docs/validation.md`); remeshed every step it stays accurate.
+#[test]
+fn remeshing_rescues_the_run_that_disorder_ruins() {
+    let tg = TaylorGreen::default();
+    let n = 24;
+    let lattice = Lattice::new(tg.domain(), 1.0 / n as f64).unwrap();
+    let run = |every: usize| {
+        let mut p = tg.particles(n).unwrap();
+        let physics = Terms::new(
+            LaplacianViscosity { mu: tg.nu() },
+            NoDiffusion,
+            NoBodyForce,
+            NoShifting,
+        );
+        let params = Params {
+            integrator: Integrator::Symplectic,
+            ..Params::default()
+        };
+        let mut m = Model::<Rational<9>, 2, 1, f64, _, Adjoint>::new(
+            3.0 / n as f64,
+            tg.eos(),
+            physics,
+            params,
+            tg.domain(),
+            Par::Seq,
+        )
+        .unwrap();
+        while m.time() < 0.5 - 1e-12 {
+            let dt = m.dt(&p).min(0.5 - m.time());
+            m.step(&mut p, dt).unwrap();
+            if every > 0 && m.steps() % every == 0 {
+                remesh::<Lambda42, f64, 2>(&mut p, &lattice).unwrap();
+            }
+        }
+        tg.errors(0.5, &p).l2
+    };
+    let (plain, remeshed) = (run(0), run(1));
+    eprintln!("L2 at t = 0.5: without remeshing {plain:.2e}, remeshed {remeshed:.2e}");
+    assert!(plain > 0.1, "{plain}");
+    assert!(remeshed < 1e-2, "{remeshed}");
+}
+
+/// An undamped acoustic wave (inviscid textbook SPH, a resting lattice with a pressure wave):
+/// the midpoint rule amplifies it by √(1 + (ωΔt)⁴/4) per step, the symplectic integrator does
+/// not, so its energy stays at its initial value to the integrator's O(Δt²) error.
+#[test]
+fn the_symplectic_integrator_does_not_amplify_sound() {
+    let n = 16;
+    let eos = Eos::new(1.0, 10.0, 0.0).unwrap();
+    let run = |integrator| {
+        let mut p = ModelParticles::<f64, 2>::default();
+        let dx = 1.0 / n as f64;
+        for k in 0..n * n {
+            let x = Vector2::new((k % n) as f64 + 0.5, (k / n) as f64 + 0.5) * dx;
+            let pr = 0.5 * (2.0 * PI * x.x).sin();
+            let rho = eos.density(pr);
+            p.push(x, Vector2::zeros(), rho * dx * dx, rho, pr).unwrap();
+        }
+        let params = Params {
+            cfl: 0.5,
+            integrator,
+            ..Params::textbook()
+        };
+        let domain = sphi::Domain::unit_periodic();
+        let mut m = Model::<WendlandC6, 2, 0, f64, Euler, Paper>::new(
+            1.5 * dx,
+            eos,
+            Euler::default(),
+            params,
+            domain,
+            Par::Seq,
+        )
+        .unwrap();
+        let e0 = total(m.diagnostics(&p));
+        for _ in 0..600 {
+            let dt = m.dt(&p);
+            m.step(&mut p, dt).unwrap();
+        }
+        total(m.diagnostics(&p)) / e0
+    };
+    let (mid, sym) = (run(Integrator::Midpoint), run(Integrator::Symplectic));
+    eprintln!("acoustic energy after 600 steps: midpoint {mid:.4}, symplectic {sym:.4}");
+    assert!((sym - 1.0).abs() < 1e-2, "symplectic {sym}");
+    assert!(
+        mid > 1.0 + 10.0 * (sym - 1.0).abs(),
+        "midpoint {mid} vs symplectic {sym}"
+    );
+}
+
+/// ADM relaxation −χ(I − S)^{n+1}u removes the particle-scale (checkerboard) mode at the rate χ
+/// and leaves a resolved mode nearly alone.
+#[test]
+fn relaxation_is_scale_selective() {
+    let n = 32;
+    let tg = TaylorGreen::default();
+    let chi = 10.0;
+    let rates = |mode: &dyn Fn(usize, usize) -> f64| {
+        let mut p = ModelParticles::<f64, 2>::default();
+        let dx = 1.0 / n as f64;
+        for k in 0..n * n {
+            let (i, j) = (k % n, k / n);
+            let x = Vector2::new(i as f64 + 0.5, j as f64 + 0.5) * dx;
+            p.push(x, Vector2::new(mode(i, j), 0.0), dx * dx, 1.0, 0.0)
+                .unwrap();
+        }
+        let scheme = Operators::<false, false, AdmRelaxation<f64>> {
+            relaxation: AdmRelaxation { chi },
+        };
+        let mut m = Model::<WendlandC6, 2, 1, f64, Euler, _>::with_scheme(
+            3.0 * dx,
+            tg.eos(),
+            Euler::default(),
+            scheme,
+            Params::default(),
+            tg.domain(),
+            Par::Seq,
+        )
+        .unwrap();
+        // Inviscid with p uniform: du/dt is the relaxation alone.
+        let r = m.rates(&mut p).unwrap();
+        let (mut proj, mut norm) = (0.0, 0.0);
+        for (k, du) in r.velocity.iter().enumerate() {
+            let u = p.u()[k].x;
+            proj += du.x * u;
+            norm += u * u;
+        }
+        proj / norm / chi
+    };
+    let checker = rates(&|i, j| if (i + j) % 2 == 0 { 1.0 } else { -1.0 });
+    let smooth = rates(&|i, _| (2.0 * PI * (i as f64 + 0.5) / n as f64).sin());
+    eprintln!("relaxation rate / chi: checkerboard {checker:.4}, resolved {smooth:.2e}");
+    assert!((checker + 1.0).abs() < 0.05, "{checker}");
+    assert!(smooth.abs() < 1e-3, "{smooth}");
+}
+
+/// The state of the driver's previous default Taylor–Green run after 12 steps (Wendland C6,
+/// n = 1, h/Δx = 3, Laplacian viscosity, shifting 0.3, the paper's operators, the midpoint
+/// integrator), as a hash of every bit: the value was produced by the tree before the remedies
+/// existed, so the remedies off must reproduce it exactly.
+#[test]
+fn the_remedies_off_reproduce_the_previous_results_bit_for_bit() {
+    let tg = TaylorGreen::default();
+    let n = 16;
+    let mut p = tg.particles(n).unwrap();
+    let physics = Terms::new(
+        LaplacianViscosity {
+            mu: tg.nu() * tg.rho0,
+        },
+        NoDiffusion,
+        NoBodyForce,
+        FickianShifting { coefficient: 0.3 },
+    );
+    let mut m = Model::<WendlandC6, 2, 1, f64, _, Paper>::new(
+        3.0 / n as f64,
+        tg.eos(),
+        physics,
+        Params::default(),
+        tg.domain(),
+        Par::Seq,
+    )
+    .unwrap();
+    for _ in 0..12 {
+        let dt = m.dt(&p);
+        m.step(&mut p, dt).unwrap();
+    }
+    assert_eq!(state_hash(&p), PREVIOUS_HASH);
+}
+
+/// FNV-1a over the bits of x, u, ρ, p in particle order.
+fn state_hash(p: &ModelParticles<f64, 2>) -> u64 {
+    let mut h: u64 = 0xcbf29ce484222325;
+    let mut eat = |v: f64| {
+        for b in v.to_bits().to_le_bytes() {
+            h ^= b as u64;
+            h = h.wrapping_mul(0x100000001b3);
+        }
+    };
+    for i in 0..p.len() {
+        eat(p.x()[i].x);
+        eat(p.x()[i].y);
+        eat(p.u()[i].x);
+        eat(p.u()[i].y);
+        eat(p.rho()[i]);
+        eat(p.p()[i]);
+    }
+    h
+}
+
+const PREVIOUS_HASH: u64 = 15377317447173902146;

@@ -15,9 +15,9 @@
 //! * `c_dissip`, `c_instab`: the paper's coefficients (5.45), (5.46) on 0 ≤ κ ≤ π with
 //!   E(k) ∝ k^{−5/3} and E_e(k) ∝ k².
 //!
-//! Transforms use the ν-dimensional Hankel kernel (cos, J₀, sin x/x) and Gauss–Legendre on 64
-//! panels per unit of q; the Gaussian is transformed without its cut-off, and its table adds
-//! the L¹ fraction of φ_n beyond 3h, 4h and 5h (what the run-time cut-off drops).
+//! The transfer functions and coefficients come from `sphi::spectrum` (Hankel transforms by
+//! Gauss–Legendre quadrature; the Gaussian in closed form, without its cut-off); the Gaussian's
+//! table adds the L¹ fraction of φ_n beyond 3h, 4h and 5h (what the run-time cut-off drops).
 
 #[path = "../tests/common/mod.rs"]
 #[allow(unused_macros)]
@@ -61,34 +61,23 @@ fn row<F: Filter, const D: usize, const N: usize>(out: &mut String) {
         })
         .fold(0.0, f64::max)
         / (f32::EPSILON as f64 * scale);
-    // transfer function on a κ grid
-    let transfer = |k: f64| {
-        let w = radial(&|q| common::phi_full::<F, D, 0>(q) * common::omega(D, k * q));
-        let p = radial(&|q| common::phi_full::<F, D, N>(q) * common::omega(D, k * q));
-        (w, p * w)
-    };
+    // The transfer φ̂_nŵ from the library's spectra, on a κ grid.
+    type S<F, const D: usize> = sphi::spectrum::Spectrum<F, D>;
     let dk = 0.01;
     let mut kappa_1 = f64::NAN;
     let mut max_t: f64 = 0.0;
-    let (mut exact, mut restored, mut err_num, mut err_den) = (0.0, 0.0, 0.0, 0.0);
     let mut i = 1;
     loop {
         let k = i as f64 * dk;
         if k > std::f64::consts::PI && !kappa_1.is_nan() {
             break;
         }
-        let (_, t) = transfer(k);
+        let t = S::<F, D>::identity(N, k);
         if kappa_1.is_nan() && (t - 1.0).abs() > 0.01 {
             kappa_1 = k - dk;
         }
         if k <= std::f64::consts::PI {
             max_t = max_t.max(t);
-            // (5.45)/(5.46) by the midpoint rule on the same grid: k² E with E ∝ k^{−5/3}
-            let (e, ee) = (k.powf(2.0 - 5.0 / 3.0), k.powi(4));
-            exact += e;
-            restored += e * t * t;
-            err_num += ee * t * t;
-            err_den += ee;
         }
         if k > 12.0 {
             break; // never left the 1% band: report the scan limit
@@ -123,8 +112,8 @@ fn row<F: Filter, const D: usize, const N: usize>(out: &mut String) {
         "| {} | {D} | {N} | {peak:.4} | {l1:.3} | {:.0e} | {eps32:.1} | {kappa_1} | {max_t:.3} | {:.3} | {:.3} |{tails}",
         F::NAME,
         total - 1.0,
-        (exact - restored) / exact,
-        err_num / err_den,
+        S::<F, D>::c_dissip(N),
+        S::<F, D>::c_instab(N),
     )
     .unwrap();
 }

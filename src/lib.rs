@@ -78,6 +78,8 @@
 //! * [`kernel`]: the filters ([`Filter`], zero-sized types), their moment tables
 //!   ([`Moments<F, D>`]) and the deconvolution filters ([`Adf<F, D, N>`]), all computed at
 //!   compile time; [`filters!`] is the catalogue of every filter with its admissible orders.
+//! * [`spectrum`]: the Fourier transfer functions ŵ, φ̂_n, φ̂_nŵ and the paper's dissipation and
+//!   instability coefficients (5.45)–(5.46).
 //! * [`particles`]: structure-of-arrays storage over `Vec` or `heapless::Vec` columns, the
 //!   [`Domain`], and the borrowed [`Fields`] view the operators read.
 //! * [`neighbours`]: the cell-linked list and the cached pair list, behind [`Neighbours`].
@@ -140,6 +142,7 @@ pub mod par;
 pub mod particles;
 #[cfg(feature = "alloc")]
 pub mod scene;
+pub mod spectrum;
 
 pub use error::{Error, Quantity};
 pub use kernel::{

@@ -1,17 +1,18 @@
 //! The crate's layers: a module imports only from the layers below it (`ARCHITECTURE.md`).
 //!
-//! error, par ← math ← kernel ← particles ← neighbours ← ops ← model ← scene, and inside the
+//! error, par ← math ← kernel ← {spectrum, particles} ← neighbours ← ops ← model ← scene, and inside the
 //! kernel layer: filter ← moments ← adf. Read from the sources (comments stripped), so that a
 //! new `use` that runs up a layer fails here.
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
-const LAYERS: [(&str, u32); 10] = [
+const LAYERS: [(&str, u32); 11] = [
     ("error", 0),
     ("par", 0),
     ("math", 1),
     ("kernel", 2),
+    ("spectrum", 3),
     ("particles", 3),
     ("neighbours", 4),
     ("ops", 5),

@@ -8,7 +8,9 @@
 //! ```
 //!
 //! `--quick` runs two coarse resolutions of a few rows (a check that the study still runs). The
-//! file is rewritten after every table, so a long run that is stopped leaves what it measured.
+//! file is rewritten after every row, so a long run that is stopped leaves what it measured, and
+//! `--resume <file>` takes the rows that a previous (stopped) output already holds, under the
+//! same section, case and N, instead of running them again.
 
 use sphi::model::{
     Adjoint, Diffusion, FickianShifting, Integrator, Lambda42, LaplacianViscosity, Model,
@@ -18,6 +20,7 @@ use sphi::model::{
 use sphi::scene::{TaylorGreen, TaylorGreenErrors};
 use sphi::{Filter, Par};
 use sphi_support::plot::{self, Axis, Figure, Series, Style};
+use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -223,45 +226,107 @@ sphi::filters! {runners: "wendland-c6", "wendland-c4", "quintic-spline", "ration
 const HEADER: &str = "| case | N | L2 order | L2 | L∞ | decay amplitude | L1 speed | KE/exact | steps | wall s | particle-steps/s |\n\
                       |---|---|---|---|---|---|---|---|---|---|---|";
 
-/// Runs every case at every resolution, appending a table to `md`; returns (label, (N, L2,
-/// wall s)) per case for the figure.
-fn table(
-    md: &mut String,
-    cases: &[Case],
-    resolutions: &[usize],
-    mach: f64,
-    par: Par,
-    flush: &dyn Fn(&str),
-) -> Vec<(String, Vec<(usize, f64, f64)>)> {
-    let _ = writeln!(md, "{HEADER}");
-    let mut out = Vec::new();
-    for c in cases {
-        let mut pts: Vec<(usize, f64, f64)> = Vec::new();
-        for &n in resolutions.iter().filter(|&&n| n <= c.max_n) {
-            eprintln!("validation: {} N = {n} (Ma {mach})", c.label);
-            let r = run_case(c, n, mach, par);
-            let e = r.l2();
-            // Observed order from the previous resolution: −Δlog e / Δlog N.
-            let order = pts
-                .last()
-                .map(|&(n0, e0, _)| {
-                    (e0.log2() - e.log2()) / ((n as f64).log2() - (n0 as f64).log2())
-                })
-                .filter(|o| o.is_finite())
-                .map_or(String::new(), |o| format!("{o:.2}"));
-            let _ = writeln!(md, "| {} | {n} | {order} | {} |", c.label, r.cells());
-            flush(md);
-            pts.push((n, e, r.seconds()));
+/// (N, L2, wall s) per resolution of one case.
+type Points = Vec<(usize, f64, f64)>;
+
+/// Rows of a previous output, keyed by (section heading, case label, N): the cells after the
+/// order column, the L2 error and the wall time.
+type Previous = HashMap<(String, String, usize), (String, f64, f64)>;
+
+/// Reads the table rows of a previous output of this study (see `--resume`).
+fn previous_rows(md: &str) -> Previous {
+    let mut rows = Previous::new();
+    let mut section = String::new();
+    for line in md.lines() {
+        if line.starts_with('#') {
+            section = line.trim_start_matches('#').trim().to_string();
+            continue;
         }
-        out.push((c.label.to_string(), pts));
+        let cols: Vec<&str> = line.split(" | ").collect();
+        if cols.len() < 4 || !line.starts_with("| ") {
+            continue;
+        }
+        let Ok(n) = cols[1].trim().parse::<usize>() else {
+            continue;
+        };
+        let label = cols[0].trim_start_matches('|').trim().to_string();
+        let cells = cols[3..].join(" | ");
+        let cells = cells
+            .trim_end()
+            .trim_end_matches('|')
+            .trim_end()
+            .to_string();
+        let number = |k: usize| cols.get(k).and_then(|c| c.trim().parse::<f64>().ok());
+        let l2 = number(3).unwrap_or(f64::NAN);
+        let seconds = number(9).unwrap_or(f64::NAN);
+        rows.insert((section.clone(), label, n), (cells, l2, seconds));
     }
-    md.push('\n');
-    out
+    rows
+}
+
+/// Where and how the study writes: the output so far, the rows of a previous output, the
+/// current section heading, and the file flush.
+struct Study<'a> {
+    md: String,
+    previous: Previous,
+    section: String,
+    par: Par,
+    flush: &'a dyn Fn(&str),
+}
+
+impl Study<'_> {
+    /// Appends a heading line (`## …` or `### …`) and makes it the current section.
+    fn heading(&mut self, line: &str) {
+        self.section = line.trim_start_matches('#').trim().to_string();
+        let _ = writeln!(self.md, "{line}\n");
+    }
+
+    /// Runs (or takes from the previous output) every case at every resolution, appending a
+    /// table; returns (label, points) per case for the figure.
+    fn table(&mut self, cases: &[Case], resolutions: &[usize], mach: f64) -> Vec<(String, Points)> {
+        let _ = writeln!(self.md, "{HEADER}");
+        let mut out = Vec::new();
+        for c in cases {
+            let mut pts = Points::new();
+            for &n in resolutions.iter().filter(|&&n| n <= c.max_n) {
+                let key = (self.section.clone(), c.label.to_string(), n);
+                let (cells, e, seconds) = match self.previous.get(&key) {
+                    Some(row) => {
+                        eprintln!(
+                            "validation: {} N = {n} (Ma {mach}): from the previous output",
+                            c.label
+                        );
+                        row.clone()
+                    }
+                    None => {
+                        eprintln!("validation: {} N = {n} (Ma {mach})", c.label);
+                        let r = run_case(c, n, mach, self.par);
+                        (r.cells(), r.l2(), r.seconds())
+                    }
+                };
+                // Observed order from the previous resolution: −Δlog e / Δlog N.
+                let order = pts
+                    .last()
+                    .map(|&(n0, e0, _)| {
+                        (e0.log2() - e.log2()) / ((n as f64).log2() - (n0 as f64).log2())
+                    })
+                    .filter(|o| o.is_finite())
+                    .map_or(String::new(), |o| format!("{o:.2}"));
+                let _ = writeln!(self.md, "| {} | {n} | {order} | {cells} |", c.label);
+                (self.flush)(&self.md);
+                pts.push((n, e, seconds));
+            }
+            out.push((c.label.to_string(), pts));
+        }
+        self.md.push('\n');
+        out
+    }
 }
 
 fn main() -> ExitCode {
     let mut out = PathBuf::from("docs/validation.md");
     let mut quick = false;
+    let mut previous = Previous::new();
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
@@ -273,8 +338,24 @@ fn main() -> ExitCode {
                 }
             },
             "--quick" => quick = true,
+            "--resume" => match args
+                .next()
+                .map(|p| std::fs::read_to_string(&p).map_err(|e| (p, e)))
+            {
+                Some(Ok(md)) => previous = previous_rows(&md),
+                Some(Err((p, e))) => {
+                    eprintln!("validation: cannot read {p}: {e}");
+                    return ExitCode::FAILURE;
+                }
+                None => {
+                    eprintln!("validation: --resume needs a file name");
+                    return ExitCode::FAILURE;
+                }
+            },
             _ => {
-                eprintln!("validation: unknown argument '{a}': use --out <file>, --quick");
+                eprintln!(
+                    "validation: unknown argument '{a}': use --out <file>, --quick, --resume <file>"
+                );
                 return ExitCode::FAILURE;
             }
         }
@@ -311,7 +392,14 @@ fn main() -> ExitCode {
          The L2 order is measured from the previous resolution. Wall time (s) is for this machine (2 cores, \
          rayon) and only indicative; particle-steps/s is particles × steps over it.\n"
     );
-    let mut figure: Vec<(String, Vec<(usize, f64, f64)>)> = Vec::new();
+    let mut study = Study {
+        md,
+        previous,
+        section: String::new(),
+        par,
+        flush: &flush,
+    };
+    let mut figure: Vec<(String, Points)> = Vec::new();
 
     // B. The ordered and stabilised variants at the scene's Mach number.
     let (ordered_n, low_n, paper_n): (&[usize], &[usize], &[usize]) = if quick {
@@ -466,7 +554,7 @@ fn main() -> ExitCode {
                     4.0,
                     false,
                     Ops::Adjoint,
-                    big,
+                    m,
                 ),
                 ordered(
                     "SPH-i n = 3, h/Δx = 4, adjoint + remeshed",
@@ -513,9 +601,10 @@ fn main() -> ExitCode {
             ],
         ),
     ];
+    study.heading("## The ordered and stabilised variants");
     let _ = writeln!(
-        md,
-        "## The ordered and stabilised variants\n\n\
+        study.md,
+        "\
          *Remeshed*: every step the particles are interpolated back onto their lattice with Λ₄,₂ \
          (`sphi::model::remesh`), which conserves mass and momentum and reproduces quartics; no shifting. \
          *Adjoint*: the momentum operators as the negative adjoint of D(u|φ) (`sphi::model::Adjoint`), \
@@ -524,8 +613,8 @@ fn main() -> ExitCode {
          costly rows stop at N = {m}.\n"
     );
     for (name, cases) in &b_cases {
-        let _ = writeln!(md, "### {name}, Ma = 0.1\n");
-        let rows = table(&mut md, cases, ordered_n, 0.1, par, &flush);
+        study.heading(&format!("### {name}, Ma = 0.1"));
+        let rows = study.table(cases, ordered_n, 0.1);
         for (label, pts) in rows {
             if label.contains("remeshed") && !label.contains("paper")
                 || label.contains("shifting + diffusion")
@@ -535,9 +624,10 @@ fn main() -> ExitCode {
         }
     }
     // C. A lower Mach number, where the compressibility error is sixteen times smaller.
+    study.heading("## At Ma = 0.025");
     let _ = writeln!(
-        md,
-        "## At Ma = 0.025\n\n\
+        study.md,
+        "\
          The weakly compressible model converges to the compressible solution, which differs from the \
          incompressible Taylor–Green vortex by O(Ma²): at Ma = 0.1 that is an error floor of about 1e-3. \
          The same cases at Ma = 0.025 (four times the steps):\n"
@@ -572,14 +662,15 @@ fn main() -> ExitCode {
             big,
         ),
     ];
-    let rows = table(&mut md, &c_cases, low_n, 0.025, par, &flush);
+    let rows = study.table(&c_cases, low_n, 0.025);
     for (label, pts) in rows {
         figure.push((format!("Ma = 0.025: {label}"), pts));
     }
     // A. The paper's model, as the previous study measured it.
+    study.heading("## The paper's model (Wendland C6, the midpoint integrator)");
     let _ = writeln!(
-        md,
-        "## The paper's model (Wendland C6, the midpoint integrator)\n\n\
+        study.md,
+        "\
          The operators (3.24)–(3.27) as the paper writes them. *SPH-i n = 0, h/Δx = 3* separates the \
          effect of the deconvolution from that of the FIT at the larger h.\n"
     );
@@ -600,7 +691,7 @@ fn main() -> ExitCode {
             true,
         ),
     ] {
-        let _ = writeln!(md, "### {title}\n");
+        study.heading(&format!("### {title}"));
         let cases: Vec<Case> = paper_cases
             .iter()
             .map(|c| Case {
@@ -609,13 +700,12 @@ fn main() -> ExitCode {
                 ..*c
             })
             .collect();
-        table(&mut md, &cases, paper_n, 0.1, par, &flush);
+        study.table(&cases, paper_n, 0.1);
     }
     let mid = paper_n[paper_n.len() / 2];
-    let _ = writeln!(
-        md,
-        "### Other filters at the paper's operators (N = {mid}, shifting 0.3)\n"
-    );
+    study.heading(&format!(
+        "### Other filters at the paper's operators (N = {mid}, shifting 0.3)"
+    ));
     let other = |label, filter, order, hdx, textbook| Case {
         filter,
         max_n: mid,
@@ -647,9 +737,9 @@ fn main() -> ExitCode {
         other("rational-9 n = 1, h/Δx = 2.5", "rational-9", 1, 2.5, false),
         other("rational-9 n = 2, h/Δx = 3", "rational-9", 2, 3.0, false),
     ];
-    table(&mut md, &others, &[mid], 0.1, par, &flush);
-    md.push_str(include_str!("validation_notes.md"));
-    flush(&md);
+    study.table(&others, &[mid], 0.1);
+    study.md.push_str(include_str!("validation_notes.md"));
+    flush(&study.md);
     // The figure: L2 against wall time.
     let pts: Vec<(String, Vec<(f64, f64)>)> = figure
         .into_iter()

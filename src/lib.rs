@@ -146,8 +146,8 @@ pub mod spectrum;
 
 pub use error::{Error, Quantity};
 pub use kernel::{
-    Adf, CubicSpline, Filter, Gaussian, Kernel, Moments, Profile, QuinticSpline, Rational, Scaled,
-    Smoothing, WendlandC2, WendlandC4, WendlandC6,
+    Adf, CubicSpline, Filter, Gaussian, Kernel, Moments, Polynomial7, Profile, QuinticSpline,
+    Rational, Scaled, Smoothing, WendlandC2, WendlandC4, WendlandC6,
 };
 pub use math::tables::TABLE_LEN;
 pub use math::{Dim, Real};

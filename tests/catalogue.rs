@@ -13,7 +13,7 @@ macro_rules! entries {
 #[test]
 fn every_entry_matches_its_filter() {
     let all: Vec<(&str, &str, usize, Vec<usize>)> = sphi::filters!(entries);
-    assert_eq!(all.len(), 6 + sphi::kernel::RATIONAL_MAX_P as usize);
+    assert_eq!(all.len(), 7 + sphi::kernel::RATIONAL_MAX_P as usize);
     for (name, type_name, max, orders) in &all {
         assert_eq!(name, type_name, "catalogue name vs Filter::NAME");
         assert_eq!(*orders, (0..=*max).collect::<Vec<_>>(), "orders of {name}");

@@ -10,8 +10,8 @@
 /// Expands a callback macro over the filter catalogue.
 ///
 /// `filters!(cb)` invokes `cb! { name => Type: [orders]; ... }` once, with one entry per filter:
-/// the Gaussian, Wendland C2/C4/C6, the cubic and quintic B-splines and the rational filter for
-/// every exponent 1 ≤ p ≤ 16. `filters!(cb: "wendland-c6", "rational-9")` passes only the named
+/// the Gaussian, Wendland C2/C4/C6, the cubic and quintic B-splines, the polynomial filter (5.44)
+/// and the rational filter for every exponent 1 ≤ p ≤ 16. `filters!(cb: "wendland-c6", "rational-9")` passes only the named
 /// entries, in that order (a name that is not in the catalogue does not compile). The orders are
 /// every admissible one, 0 ..= [`Filter::MAX_ORDER`](crate::Filter::MAX_ORDER).
 /// `filters!(cb(args...))` and `filters!(cb(args...): names...)` put `args...` before the
@@ -32,7 +32,7 @@ macro_rules! filters {
     ($cb:ident $(($($args:tt)*))?) => {
         $crate::filters! {$cb $(($($args)*))?:
             "gaussian", "wendland-c2", "wendland-c4", "wendland-c6", "cubic-spline",
-            "quintic-spline", "rational-1", "rational-2", "rational-3", "rational-4", "rational-5",
+            "quintic-spline", "polynomial-7", "rational-1", "rational-2", "rational-3", "rational-4", "rational-5",
             "rational-6", "rational-7", "rational-8", "rational-9", "rational-10", "rational-11",
             "rational-12", "rational-13", "rational-14", "rational-15", "rational-16"}
     };
@@ -65,6 +65,10 @@ macro_rules! __filter_entries {
     ($cb:ident $args:tt [$($acc:tt)*] "quintic-spline" $($rest:tt)*) => {
         $crate::__filter_entries! {$cb $args [$($acc)*
             "quintic-spline" => $crate::QuinticSpline: [0 1 2];] $($rest)*}
+    };
+    ($cb:ident $args:tt [$($acc:tt)*] "polynomial-7" $($rest:tt)*) => {
+        $crate::__filter_entries! {$cb $args [$($acc)*
+            "polynomial-7" => $crate::Polynomial7: [0 1 2 3];] $($rest)*}
     };
     ($cb:ident $args:tt [$($acc:tt)*] "rational-1" $($rest:tt)*) => {
         $crate::__filter_entries! {$cb $args [$($acc)* "rational-1" => $crate::Rational<1>: [0];] $($rest)*}

@@ -15,7 +15,7 @@ pub mod moments;
 
 pub use adf::{Adf, Kernel, Scaled, Smoothing};
 pub use filter::{
-    CubicSpline, Filter, Gaussian, ORDER_LIMIT, Profile, QuinticSpline, RATIONAL_MAX_P, Rational,
-    WendlandC2, WendlandC4, WendlandC6,
+    CubicSpline, Filter, Gaussian, ORDER_LIMIT, Polynomial7, Profile, QuinticSpline,
+    RATIONAL_MAX_P, Rational, WendlandC2, WendlandC4, WendlandC6,
 };
 pub use moments::Moments;

@@ -63,6 +63,15 @@ pub fn textbook(name: &str, q: f64) -> f64 {
         "quintic-spline" => {
             pos(3.0 - q).powi(5) - 6.0 * pos(2.0 - q).powi(5) + 15.0 * pos(1.0 - q).powi(5)
         }
+        "polynomial-7" => {
+            // (5.44) as the paper prints it.
+            let s = q * q;
+            let poly = 2048.0 - 3072.0 * s + 2816.0 * s * s - 1984.0 * s.powi(3)
+                + 1184.0 * s.powi(4)
+                - 628.0 * s.powi(5)
+                + 305.0 * s.powi(6);
+            pos(1.0 - s / 4.0).powi(8) * poly
+        }
         _ => {
             let p: i32 = name.strip_prefix("rational-").unwrap().parse().unwrap();
             let t = q * q / 4.0;
@@ -87,7 +96,7 @@ pub fn extent(name: &str, support: f64) -> f64 {
 macro_rules! for_all_filters {
     ($m:ident) => {
         sphi::filters!(each_entry($m;): "gaussian", "wendland-c2", "wendland-c4", "wendland-c6",
-            "cubic-spline", "quintic-spline", "rational-1", "rational-2", "rational-3",
+            "cubic-spline", "quintic-spline", "polynomial-7", "rational-1", "rational-2", "rational-3",
             "rational-5", "rational-7", "rational-9", "rational-12", "rational-16");
     };
 }

@@ -14,17 +14,20 @@
 //! | [`CubicSpline`] (M4) | 2h | C² | 1 |
 //! | [`QuinticSpline`] (M6) | 3h | C⁴ | 2 |
 //! | [`Rational<P>`] (5.41) | 2h | C^{P−1} | ⌊P/2⌋ |
+//! | [`Polynomial7`] (5.44) | 2h | C⁷ | 4 |
 //!
 //! The maximum order is not typed in: [`Filter::MAX_ORDER`] is derived from the profile by the
 //! same algebra that builds φ_n (Δ^j w must be C¹ for j < n, so that Δⁿw is a function), and the
 //! test suite checks it against the table above.
 
 mod gaussian;
+mod polynomial;
 pub(crate) mod rational;
 mod spline;
 mod wendland;
 
 pub use gaussian::Gaussian;
+pub use polynomial::Polynomial7;
 pub use rational::{RATIONAL_MAX_P, Rational};
 pub use spline::{CubicSpline, QuinticSpline};
 pub use wendland::{WendlandC2, WendlandC4, WendlandC6};
@@ -84,8 +87,20 @@ pub trait Filter: sealed::Sealed + Copy + Default + Debug + Send + Sync + 'stati
     const CONTINUITY: u32;
     /// Support radius in units of h (the run-time cut-off for the Gaussian).
     const SUPPORT: f64 = Self::PROFILE.support();
-    /// Largest admissible deconvolution order n: Δⁿw is a function in ν = 1, 2 and 3.
-    const MAX_ORDER: usize = Self::PROFILE.max_order();
+    /// Largest order whose f64 closed form keeps the crate's accuracy (its moments within 1e-11
+    /// of the exact ones); [`ORDER_LIMIT`] unless a filter's coefficients outgrow f64 before its
+    /// admissible order (see [`Polynomial7`]).
+    const PRECISION_LIMIT: usize = ORDER_LIMIT;
+    /// Largest deconvolution order n offered: Δⁿw is a function in ν = 1, 2 and 3 (derived from
+    /// the profile by [`Profile::max_order`]), at most [`Filter::PRECISION_LIMIT`].
+    const MAX_ORDER: usize = {
+        let n = Self::PROFILE.max_order();
+        if n < Self::PRECISION_LIMIT {
+            n
+        } else {
+            Self::PRECISION_LIMIT
+        }
+    };
     /// Normalisation constant α_ν (w = α_ν h^{−ν} × profile) for ν = 1, 2, 3.
     const NORMALISATION: [f64; 3] = [
         Self::PROFILE.normalisation(1),
@@ -268,7 +283,7 @@ const fn is_c1(f: &Radial) -> bool {
 
 /// Declares a fixed (parameter-free) filter type.
 macro_rules! fixed_filter {
-    ($(#[$doc:meta])* $name:ident, $cli:literal, $continuity:expr, $profile:expr) => {
+    ($(#[$doc:meta])* $name:ident, $cli:literal, $continuity:expr, $profile:expr $(, precision = $cap:expr)?) => {
         $(#[$doc])*
         #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
         pub struct $name;
@@ -277,6 +292,7 @@ macro_rules! fixed_filter {
             const NAME: &'static str = $cli;
             const PROFILE: crate::kernel::filter::Profile = $profile;
             const CONTINUITY: u32 = $continuity;
+            $(const PRECISION_LIMIT: usize = $cap;)?
         }
     };
 }

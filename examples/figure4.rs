@@ -57,38 +57,55 @@ const PRINTED: [[(f64, bool); 5]; 5] = [
 
 /// Adaptive Simpson on [a, b] to absolute tolerance `tol`.
 fn simpson(f: &dyn Fn(f64) -> f64, a: f64, b: f64, tol: f64) -> f64 {
-    fn step(
-        f: &dyn Fn(f64) -> f64,
+    /// An interval with its end and mid values and its Simpson estimate.
+    struct Panel {
         a: f64,
         b: f64,
         fa: f64,
         fm: f64,
         fb: f64,
         whole: f64,
-        tol: f64,
-        depth: u32,
-    ) -> f64 {
-        let m = 0.5 * (a + b);
-        let (lm, rm) = (0.5 * (a + m), 0.5 * (m + b));
+    }
+    fn step(f: &dyn Fn(f64) -> f64, p: Panel, tol: f64, depth: u32) -> f64 {
+        let m = 0.5 * (p.a + p.b);
+        let (lm, rm) = (0.5 * (p.a + m), 0.5 * (m + p.b));
         let (flm, frm) = (f(lm), f(rm));
-        let left = (m - a) / 6.0 * (fa + 4.0 * flm + fm);
-        let right = (b - m) / 6.0 * (fm + 4.0 * frm + fb);
-        if depth == 0 || (left + right - whole).abs() <= 15.0 * tol {
-            left + right + (left + right - whole) / 15.0
+        let left = (m - p.a) / 6.0 * (p.fa + 4.0 * flm + p.fm);
+        let right = (p.b - m) / 6.0 * (p.fm + 4.0 * frm + p.fb);
+        if depth == 0 || (left + right - p.whole).abs() <= 15.0 * tol {
+            left + right + (left + right - p.whole) / 15.0
         } else {
-            step(f, a, m, fa, flm, fm, left, tol / 2.0, depth - 1)
-                + step(f, m, b, fm, frm, fb, right, tol / 2.0, depth - 1)
+            let l = Panel {
+                a: p.a,
+                b: m,
+                fa: p.fa,
+                fm: flm,
+                fb: p.fm,
+                whole: left,
+            };
+            let r = Panel {
+                a: m,
+                b: p.b,
+                fa: p.fm,
+                fm: frm,
+                fb: p.fb,
+                whole: right,
+            };
+            step(f, l, tol / 2.0, depth - 1) + step(f, r, tol / 2.0, depth - 1)
         }
     }
     let (fa, fb, fm) = (f(a), f(b), f(0.5 * (a + b)));
+    let whole = (b - a) / 6.0 * (fa + 4.0 * fm + fb);
     step(
         f,
-        a,
-        b,
-        fa,
-        fm,
-        fb,
-        (b - a) / 6.0 * (fa + 4.0 * fm + fb),
+        Panel {
+            a,
+            b,
+            fa,
+            fm,
+            fb,
+            whole,
+        },
         tol,
         40,
     )

@@ -21,7 +21,7 @@ fn romberg_hat<F: Filter, const D: usize, const N: usize>(kappa: f64) -> f64 {
 }
 
 fn transforms_agree<F: Filter, const D: usize, const N: usize>() {
-    for kappa in [0.0, 0.3, 1.0, 2.0, 3.14, 6.0] {
+    for kappa in [0.0, 0.3, 1.0, 2.0, 3.1, 6.0] {
         let w = Spectrum::<F, D>::w_hat(kappa);
         let w_ref = romberg_hat::<F, D, 0>(kappa);
         assert!(

@@ -169,7 +169,7 @@ fn main() -> ExitCode {
     writeln!(out, "## Compactly supported filters\n").unwrap();
     header(&mut out, false);
     sphi::filters!(rows: "wendland-c2", "wendland-c4", "wendland-c6", "cubic-spline",
-        "quintic-spline", "rational-2", "rational-5", "rational-9", "rational-12", "rational-16");
+        "quintic-spline", "polynomial-7", "rational-2", "rational-5", "rational-9", "rational-12", "rational-16");
     writeln!(out, "\n## Gaussian (transformed without its cut-off)\n").unwrap();
     header(&mut out, true);
     sphi::filters!(rows: "gaussian");

@@ -91,7 +91,7 @@ pub struct Cli {
     #[arg(value_enum)]
     scene: SceneName,
     /// Filter: gaussian (cut at 4h), wendland-c2, wendland-c4, wendland-c6, cubic-spline,
-    /// quintic-spline, rational-9 (default rational-9 for SPH-i, wendland-c6 for --baseline).
+    /// quintic-spline, polynomial-7, rational-9 (default rational-9 for SPH-i, wendland-c6 for --baseline).
     #[arg(long)]
     filter: Option<String>,
     /// Deconvolution order n (0 up to the filter's maximum).

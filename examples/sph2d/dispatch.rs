@@ -41,7 +41,7 @@ macro_rules! table {
 // Every fixed filter, the Gaussian (cut at 4h) and one rational filter: the build time of the
 // driver grows with each (filter, order) it compiles.
 sphi::filters! {table: "gaussian", "wendland-c2", "wendland-c4", "wendland-c6", "cubic-spline",
-"quintic-spline", "rational-9"}
+"quintic-spline", "polynomial-7", "rational-9"}
 
 fn physics<F: Filter, const N: usize>(cfg: &Config) -> Result<String, String> {
     // Textbook SPH has the same operators in both schemes: one monomorphisation serves.

@@ -13,6 +13,7 @@
 //! | [`Sph::laplacian`] | L(κ,p\|φ)_i = ½ Σ_j V_j [(⟨κ⟩_i+⟨κ⟩_j)(p_i−p_j) + (κ_i+κ_j)(⟨p⟩_i−⟨p⟩_j)] r_ij·∇φ_ij/r_ij² | (3.27) |
 //! | [`Sph::operators`] | all four in one pass over the pairs | |
 //! | [`Sph::kernel_volumes`] | V_i = 1/√(Σ_j φ_ij Σ_j w_ij) | (5.8) |
+//! | [`Sph::sub_particle_stress`] | ⟨F⟩_i = ⟨ρ⟩(ũ⊗u~ − ũ⊗ũ)_i, direct or difference form | (2.13) |
 //!
 //! ∇φ_ij is the gradient with respect to x_i of φ_h(x_i − x_j). G and D(σ) are antisymmetric
 //! in i ↔ j, so Σ_i V_i G_i = 0: total momentum is conserved to round-off.
@@ -34,6 +35,7 @@
 pub mod defiltered;
 pub mod filtering;
 mod gather;
+mod subparticle;
 mod volume;
 
 pub use defiltered::{LaplacianInputs, OperatorOutputs};

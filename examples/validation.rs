@@ -10,12 +10,14 @@
 //! `--quick` runs two coarse resolutions of a few rows (a check that the study still runs). The
 //! file is rewritten after every row, so a long run that is stopped leaves what it measured, and
 //! `--resume <file>` takes the rows that a previous (stopped) output already holds, under the
-//! same section, case and N, instead of running them again.
+//! same section, case and N, instead of running them again (give it several times to merge
+//! outputs); `--only <text>` runs only the cases whose label contains the text, `--skip <text>`
+//! (repeatable) leaves out those that contain it.
 
 use sphi::model::{
-    Adjoint, Diffusion, FickianShifting, Integrator, Lambda42, LaplacianViscosity, Model,
-    NoBodyForce, NoDiffusion, NoShifting, Paper, Params, Scheme, Shifting, Terms, ThermalDiffusion,
-    remesh,
+    Adjoint, AdjointOnW, AdmRelaxation, Diffusion, DissipationOnW, FickianShifting, Integrator,
+    Lambda42, LaplacianViscosity, Model, NoBodyForce, NoDiffusion, NoShifting, Operators, Paper,
+    Params, Scheme, Shifting, Terms, ThermalDiffusion, remesh,
 };
 use sphi::scene::{TaylorGreen, TaylorGreenErrors};
 use sphi::{Filter, Par};
@@ -31,11 +33,15 @@ const T_END: f64 = 1.0;
 const DELTA: f64 = 0.3;
 const GAMMA: f64 = 1.4;
 
-/// The momentum operators of a case.
+/// The operator scheme of a case (`sphi::model::Scheme`).
 #[derive(Clone, Copy, PartialEq)]
 enum Ops {
     Paper,
     Adjoint,
+    /// `DissipationOnW`: viscosity and diffusion on w.
+    PaperOnW,
+    /// `AdjointOnW`.
+    AdjointOnW,
 }
 
 /// One configuration of the study.
@@ -52,6 +58,8 @@ struct Case {
     /// Remesh with Λ₄,₂ every this many steps (0: never).
     remesh: usize,
     integrator: Integrator,
+    /// The ADM relaxation rate χ (0: off).
+    chi: f64,
     /// Largest resolution run (the costly ones stop earlier).
     max_n: usize,
 }
@@ -69,6 +77,7 @@ impl Case {
             diffusion: false,
             remesh: 0,
             integrator: Integrator::Midpoint,
+            chi: 0.0,
             max_n: usize::MAX,
         }
     }
@@ -127,13 +136,8 @@ impl Run {
     }
 }
 
-fn run<
-    F: Filter,
-    const N: usize,
-    S: Scheme<f64> + Default,
-    Sh: Shifting<f64>,
-    H: Diffusion<f64>,
->(
+fn run<F: Filter, const N: usize, S: Scheme<f64>, Sh: Shifting<f64>, H: Diffusion<f64>>(
+    scheme: S,
     n: usize,
     c: &Case,
     mach: f64,
@@ -165,11 +169,19 @@ fn run<
         Ok(l) => l,
         Err(e) => return Run::Refused(e.to_string()),
     };
-    let mut model =
-        match Model::<F, 2, N, f64, _, S>::new(h, tg.eos(), physics, params, tg.domain(), par) {
-            Ok(m) => m,
-            Err(e) => return Run::Refused(e.to_string()),
-        };
+    let model = Model::<F, 2, N, f64, _, S>::with_scheme(
+        h,
+        tg.eos(),
+        physics,
+        scheme,
+        params,
+        tg.domain(),
+        par,
+    );
+    let mut model = match model {
+        Ok(m) => m,
+        Err(e) => return Run::Refused(e.to_string()),
+    };
     let ke0 = model.diagnostics(&p).kinetic_energy;
     let start = Instant::now();
     while model.time() < T_END * (1.0 - 1e-12) {
@@ -201,18 +213,22 @@ macro_rules! runners {
             macro_rules! terms {
                 ($ff:ty, $kk:literal, $s:ty) => {
                     match (c.shifting > 0.0, c.diffusion) {
-                        (true, true) => run::<$ff, $kk, $s, FickianShifting<f64>, ThermalDiffusion<f64>>(n, c, mach, par),
-                        (true, false) => run::<$ff, $kk, $s, FickianShifting<f64>, NoDiffusion>(n, c, mach, par),
-                        (false, true) => run::<$ff, $kk, $s, NoShifting, ThermalDiffusion<f64>>(n, c, mach, par),
-                        (false, false) => run::<$ff, $kk, $s, NoShifting, NoDiffusion>(n, c, mach, par),
+                        (true, true) => run::<$ff, $kk, $s, FickianShifting<f64>, ThermalDiffusion<f64>>(<$s>::default(), n, c, mach, par),
+                        (true, false) => run::<$ff, $kk, $s, FickianShifting<f64>, NoDiffusion>(<$s>::default(), n, c, mach, par),
+                        (false, true) => run::<$ff, $kk, $s, NoShifting, ThermalDiffusion<f64>>(<$s>::default(), n, c, mach, par),
+                        (false, false) => run::<$ff, $kk, $s, NoShifting, NoDiffusion>(<$s>::default(), n, c, mach, par),
                     }
                 };
+            }
+            if c.chi > 0.0 || matches!(c.ops, Ops::PaperOnW | Ops::AdjointOnW) {
+                return run_remedy(c, n, mach, par);
             }
             match (c.filter, c.order) {
                 $($(
                     ($name, $k) => match c.ops {
                         Ops::Paper => terms!($f, $k, Paper),
                         Ops::Adjoint => terms!($f, $k, Adjoint),
+                        _ => unreachable!("dispatched to run_remedy above"),
                     },
                 )*)*
                 (f, k) => Run::Refused(format!("order {k} is not built for {f}")),
@@ -222,6 +238,50 @@ macro_rules! runners {
 }
 
 sphi::filters! {runners: "wendland-c6", "wendland-c4", "quintic-spline", "rational-9"}
+
+/// The remedies measured one at a time (dissipation on w, ADM relaxation), built only for
+/// order 1 of Wendland C6 and G₉ with shifting: each (filter, scheme) is one more model to
+/// compile.
+fn run_remedy(c: &Case, n: usize, mach: f64, par: Par) -> Run {
+    type Sh = FickianShifting<f64>;
+    type Relax<const A: bool, const W: bool> = Operators<A, W, AdmRelaxation<f64>>;
+    macro_rules! variants {
+        ($f:ty) => {{
+            let relax = AdmRelaxation { chi: c.chi };
+            match (c.ops, c.chi > 0.0) {
+                (Ops::Paper, true) => run::<$f, 1, _, Sh, NoDiffusion>(
+                    Relax::<false, false> { relaxation: relax },
+                    n,
+                    c,
+                    mach,
+                    par,
+                ),
+                (Ops::Adjoint, true) => run::<$f, 1, _, Sh, NoDiffusion>(
+                    Relax::<true, false> { relaxation: relax },
+                    n,
+                    c,
+                    mach,
+                    par,
+                ),
+                (Ops::PaperOnW, false) => {
+                    run::<$f, 1, _, Sh, NoDiffusion>(DissipationOnW::default(), n, c, mach, par)
+                }
+                (Ops::AdjointOnW, false) => {
+                    run::<$f, 1, _, Sh, NoDiffusion>(AdjointOnW::default(), n, c, mach, par)
+                }
+                _ => Run::Refused("this remedy combination is not built".into()),
+            }
+        }};
+    }
+    if c.order != 1 || c.shifting <= 0.0 || c.diffusion {
+        return Run::Refused("remedies are built for n = 1 with shifting only".into());
+    }
+    match c.filter {
+        "wendland-c6" => variants!(sphi::WendlandC6),
+        "rational-9" => variants!(sphi::Rational<9>),
+        f => Run::Refused(format!("remedies are not built for {f}")),
+    }
+}
 
 const HEADER: &str = "| case | N | L2 order | L2 | L∞ | decay amplitude | L1 speed | KE/exact | steps | wall s | particle-steps/s |\n\
                       |---|---|---|---|---|---|---|---|---|---|---|";
@@ -270,6 +330,10 @@ struct Study<'a> {
     md: String,
     previous: Previous,
     section: String,
+    /// Run only the cases whose label contains this text (`--only`).
+    only: Option<String>,
+    /// Leave out the cases whose label contains one of these (`--skip`).
+    skip: Vec<String>,
     par: Par,
     flush: &'a dyn Fn(&str),
 }
@@ -287,6 +351,11 @@ impl Study<'_> {
         let _ = writeln!(self.md, "{HEADER}");
         let mut out = Vec::new();
         for c in cases {
+            if self.only.as_deref().is_some_and(|t| !c.label.contains(t))
+                || self.skip.iter().any(|t| c.label.contains(t.as_str()))
+            {
+                continue;
+            }
             let mut pts = Points::new();
             for &n in resolutions.iter().filter(|&&n| n <= c.max_n) {
                 let key = (self.section.clone(), c.label.to_string(), n);
@@ -327,6 +396,8 @@ fn main() -> ExitCode {
     let mut out = PathBuf::from("docs/validation.md");
     let mut quick = false;
     let mut previous = Previous::new();
+    let mut only: Option<String> = None;
+    let mut skip: Vec<String> = Vec::new();
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
@@ -338,11 +409,25 @@ fn main() -> ExitCode {
                 }
             },
             "--quick" => quick = true,
+            "--only" => match args.next() {
+                Some(t) => only = Some(t),
+                None => {
+                    eprintln!("validation: --only needs a text that the case labels contain");
+                    return ExitCode::FAILURE;
+                }
+            },
+            "--skip" => match args.next() {
+                Some(t) => skip.push(t),
+                None => {
+                    eprintln!("validation: --skip needs a text that the case labels contain");
+                    return ExitCode::FAILURE;
+                }
+            },
             "--resume" => match args
                 .next()
                 .map(|p| std::fs::read_to_string(&p).map_err(|e| (p, e)))
             {
-                Some(Ok(md)) => previous = previous_rows(&md),
+                Some(Ok(md)) => previous.extend(previous_rows(&md)),
                 Some(Err((p, e))) => {
                     eprintln!("validation: cannot read {p}: {e}");
                     return ExitCode::FAILURE;
@@ -354,7 +439,7 @@ fn main() -> ExitCode {
             },
             _ => {
                 eprintln!(
-                    "validation: unknown argument '{a}': use --out <file>, --quick, --resume <file>"
+                    "validation: unknown argument '{a}': use --out <file>, --quick, --resume <file>, --only <text>, --skip <text>"
                 );
                 return ExitCode::FAILURE;
             }
@@ -396,6 +481,8 @@ fn main() -> ExitCode {
         md,
         previous,
         section: String::new(),
+        only,
+        skip,
         par,
         flush: &flush,
     };
@@ -405,7 +492,7 @@ fn main() -> ExitCode {
     let (ordered_n, low_n, paper_n): (&[usize], &[usize], &[usize]) = if quick {
         (&[16, 20], &[16], &[16, 20])
     } else {
-        (&[20, 40, 80, 160], &[20, 40, 80], &[20, 40, 80])
+        (&[20, 40, 80, 160], &[20, 40, 80, 160], &[20, 40, 80])
     };
     let sym = Integrator::Symplectic;
     let ordered = |label, filter, order, hdx, textbook, ops, max_n| Case {
@@ -419,6 +506,7 @@ fn main() -> ExitCode {
         diffusion: false,
         remesh: 1,
         integrator: sym,
+        chi: 0.0,
         max_n,
     };
     let best_textbook = |label, filter| Case {
@@ -432,6 +520,7 @@ fn main() -> ExitCode {
         diffusion: true,
         remesh: 0,
         integrator: Integrator::Midpoint,
+        chi: 0.0,
         max_n: usize::MAX,
     };
     let unordered = |label, filter, order, hdx| Case {
@@ -445,6 +534,7 @@ fn main() -> ExitCode {
         diffusion: false,
         remesh: 0,
         integrator: sym,
+        chi: 0.0,
         max_n: 80,
     };
     let m = if quick { 40 } else { 80 };
@@ -630,10 +720,13 @@ fn main() -> ExitCode {
         "\
          The weakly compressible model converges to the compressible solution, which differs from the \
          incompressible Taylor–Green vortex by O(Ma²): at Ma = 0.1 that is an error floor of about 1e-3. \
-         The same cases at Ma = 0.025 (four times the steps):\n"
+         The same cases at Ma = 0.025 (four times the steps; SPH-i n = 1 to N = 160, n = 2 to N = 40):\n"
     );
     let c_cases = [
-        best_textbook("G₉ textbook, h/Δx = 3, shifting + diffusion", "rational-9"),
+        Case {
+            max_n: m,
+            ..best_textbook("G₉ textbook, h/Δx = 3, shifting + diffusion", "rational-9")
+        },
         ordered(
             "G₉ textbook, h/Δx = 3, remeshed",
             "rational-9",
@@ -641,7 +734,7 @@ fn main() -> ExitCode {
             3.0,
             true,
             Ops::Paper,
-            big,
+            m,
         ),
         ordered(
             "G₉ SPH-i n = 1, h/Δx = 3, adjoint + remeshed",
@@ -659,12 +752,72 @@ fn main() -> ExitCode {
             4.0,
             false,
             Ops::Adjoint,
-            big,
+            m / 2,
         ),
     ];
     let rows = study.table(&c_cases, low_n, 0.025);
     for (label, pts) in rows {
         figure.push((format!("Ma = 0.025: {label}"), pts));
+    }
+    // D. The remedies one at a time, at order 1.
+    study.heading("## The remedies one at a time");
+    let _ = writeln!(
+        study.md,
+        "Order 1 at h/Δx = 3, the symplectic integrator, Fickian shifting (A = 0.3) unless remeshed. \
+         *On w*: the Laplacian viscosity on w instead of φ₁ (`DissipationOnW`, `AdjointOnW`); *ADM χ*: \
+         the relaxation −χ(I − S)²u of Stolz & Adams (`AdmRelaxation`), χ in units of U/L.\n"
+    );
+    let remedy_n: &[usize] = if quick { &[16] } else { &[20, 40] };
+    let remedy = |label, filter, ops, chi, remesh| Case {
+        label,
+        filter,
+        order: 1,
+        hdx: 3.0,
+        textbook: false,
+        ops,
+        shifting: if remesh > 0 { 0.0 } else { 0.3 },
+        diffusion: false,
+        remesh,
+        integrator: sym,
+        chi,
+        max_n: usize::MAX,
+    };
+    for (name, filter) in [("Wendland C6", "wendland-c6"), ("G₉", "rational-9")] {
+        study.heading(&format!("### {name}, n = 1"));
+        let cases = [
+            remedy("paper + shifting", filter, Ops::Paper, 0.0, 0),
+            remedy("adjoint + shifting", filter, Ops::Adjoint, 0.0, 0),
+            remedy("paper, on w + shifting", filter, Ops::PaperOnW, 0.0, 0),
+            remedy("adjoint, on w + shifting", filter, Ops::AdjointOnW, 0.0, 0),
+            remedy("paper + shifting + ADM χ = 1", filter, Ops::Paper, 1.0, 0),
+            remedy("paper + shifting + ADM χ = 5", filter, Ops::Paper, 5.0, 0),
+            remedy("paper + shifting + ADM χ = 10", filter, Ops::Paper, 10.0, 0),
+            remedy("paper + shifting + ADM χ = 40", filter, Ops::Paper, 40.0, 0),
+            remedy(
+                "adjoint + shifting + ADM χ = 10",
+                filter,
+                Ops::Adjoint,
+                10.0,
+                0,
+            ),
+            remedy(
+                "adjoint + shifting + ADM χ = 40",
+                filter,
+                Ops::Adjoint,
+                40.0,
+                0,
+            ),
+            remedy("paper + remeshed", filter, Ops::Paper, 0.0, 1),
+            remedy("adjoint + remeshed", filter, Ops::Adjoint, 0.0, 1),
+            remedy(
+                "adjoint + remeshed every 5 steps",
+                filter,
+                Ops::Adjoint,
+                0.0,
+                5,
+            ),
+        ];
+        study.table(&cases, remedy_n, 0.1);
     }
     // A. The paper's model, as the previous study measured it.
     study.heading("## The paper's model (Wendland C6, the midpoint integrator)");
@@ -682,13 +835,21 @@ fn main() -> ExitCode {
         Case::paper("SPH-i n = 1, h/Δx = 3", 1, 3.0, false),
         Case::paper("SPH-i n = 3 (max), h/Δx = 4", 3, 4.0, false),
     ];
-    for (title, shifting, diffusion) in [
-        ("With Fickian particle shifting (A = 0.3)", 0.3, false),
-        ("Without shifting", 0.0, false),
+    // The costly subsections stop one resolution earlier.
+    let short = &paper_n[..paper_n.len() - 1];
+    for (title, shifting, diffusion, resolutions) in [
+        (
+            "With Fickian particle shifting (A = 0.3)",
+            0.3,
+            false,
+            paper_n,
+        ),
+        ("Without shifting", 0.0, false, short),
         (
             "With shifting and the thermal diffusion of (4.7) (α = δ h c₀/(γ − 1), δ = 0.3, γ = 1.4)",
             0.3,
             true,
+            short,
         ),
     ] {
         study.heading(&format!("### {title}"));
@@ -700,7 +861,7 @@ fn main() -> ExitCode {
                 ..*c
             })
             .collect();
-        study.table(&cases, paper_n, 0.1);
+        study.table(&cases, resolutions, 0.1);
     }
     let mid = paper_n[paper_n.len() / 2];
     study.heading(&format!(

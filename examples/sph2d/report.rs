@@ -7,7 +7,7 @@ use sphi::model::{
     Integrator, Lambda42, Lattice, M4Prime, Model, ModelParticles, Params, Physics, Scheme, remesh,
 };
 use sphi::scene::{Sample, Scene, Setup};
-use sphi::{Filter, Real};
+use sphi::{CellList, Filter, FitForm, Real};
 use sphi_support::files::{Csv, Frame, VtkSeries};
 use sphi_support::plot::{self, Axis, Figure, Series, Style};
 use std::time::Instant;
@@ -111,7 +111,7 @@ fn simulate<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64>>(
     mut p: ModelParticles<f64, 2>,
     lattice: &Lattice<f64, 2>,
 ) -> Result<Outcome, String> {
-    let mut header = vec!["time", "step", "kinetic_energy"];
+    let mut header = vec!["time", "step", "kinetic_energy", "sub_particle_stress"];
     header.extend(scene.columns());
     let mut csv = Csv::create(&cfg.out.join("diagnostics.csv"), &header).map_err(io)?;
     let mut vtk = VtkSeries::new(&cfg.out);
@@ -132,15 +132,45 @@ fn simulate<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64>>(
         let first = rows.first().map_or(now, |r| r.0);
         let previous = rows.last().map(|r| r.0);
         let diag = scene.diagnostics(cfg.resolution, now, p, first, previous);
-        let mut row = vec![now.time, model.steps() as f64, now.kinetic_energy];
+        // The sub-particle stress (2.13) on a copy sorted by a cell list of its own (the
+        // model's belongs to the particle order of its last step, before any remeshing).
+        let mut q = p.clone();
+        let mut cells = CellList::new();
+        cells
+            .rebuild(&mut q, model.domain(), model.sph().radius())
+            .map_err(io)?;
+        let mut stress = vec![nalgebra::Matrix2::zeros(); q.len()];
+        model
+            .sph()
+            .sub_particle_stress(cfg.par, &cells, FitForm::Direct, &q.fields(), &mut stress)
+            .map_err(io)?;
+        let rho0 = model.eos().rho0;
+        let norm: Vec<f64> = stress.iter().map(|f| f.norm() / rho0).collect();
+        let fluid: Vec<f64> = norm
+            .iter()
+            .zip(q.extra())
+            .filter(|(_, t)| !t.wall)
+            .map(|(n, _)| *n)
+            .collect();
+        let mean = fluid.iter().sum::<f64>() / fluid.len().max(1) as f64;
+        let mut row = vec![now.time, model.steps() as f64, now.kinetic_energy, mean];
         row.extend(&diag);
         csv.row(&row).map_err(io)?;
         rows.push((now, diag));
-        let (x, u) = (xy(p.x()), xy(p.u()));
-        let wall: Vec<bool> = p.extra().iter().map(|t| t.wall).collect();
+        let (x, u) = (xy(q.x()), xy(q.u()));
+        let wall: Vec<bool> = q.extra().iter().map(|t| t.wall).collect();
+        let component = |r: usize, c: usize| stress.iter().map(|f| f[(r, c)]).collect::<Vec<_>>();
+        let (fxx, fxy, fyy) = (component(0, 0), component(0, 1), component(1, 1));
         let frame = Frame {
             x: &x,
-            scalars: &[("pressure", p.p()), ("density", p.rho())],
+            scalars: &[
+                ("pressure", q.p()),
+                ("density", q.rho()),
+                ("sub_particle_stress", &norm),
+                ("sub_particle_stress_xx", &fxx),
+                ("sub_particle_stress_xy", &fxy),
+                ("sub_particle_stress_yy", &fyy),
+            ],
             vectors: &[("velocity", &u)],
             wall: &wall,
         };

@@ -285,6 +285,10 @@ where
     pub fn steps(&self) -> usize {
         self.steps
     }
+    /// The domain.
+    pub fn domain(&self) -> &Domain<T, D> {
+        &self.domain
+    }
     /// The neighbour structure of the last step (valid for the particle order it left).
     pub fn cells(&self) -> &CellList<T, D> {
         &self.cells

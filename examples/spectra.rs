@@ -31,15 +31,7 @@ fn parse() -> Result<Args, String> {
         let mut value = |name: &str| it.next().ok_or(format!("{name} needs a value"));
         match flag.as_str() {
             "--filter" => filter = Some(value("--filter")?),
-            "--dim" => {
-                let v = value("--dim")?;
-                dim = Some(match v.as_str() {
-                    "1" => 1,
-                    "2" => 2,
-                    "3" => 3,
-                    _ => return Err(format!("unknown dimension '{v}': choose 1, 2 or 3")),
-                });
-            }
+            "--dim" => dim = Some(sphi_support::args::dimension(&value("--dim")?)?),
             "--plots" => plots = Some(PathBuf::from(value("--plots")?)),
             _ => {
                 return Err(format!(

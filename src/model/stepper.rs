@@ -35,6 +35,17 @@ pub struct Diagnostics<T: Real, const D: usize> {
     pub max_speed: T,
 }
 
+/// Which update [`Model`]'s `advance` makes.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Stage {
+    /// Half step: x with uⁿ; u, ρ, p with the rates.
+    Half,
+    /// Full step: x with (uⁿ + uⁿ⁺¹)/2; u, ρ, p with the rates.
+    Full,
+    /// Full step of u and x only.
+    Kick,
+}
+
 /// The right-hand side of the model at one state, per particle (zero for wall particles).
 #[derive(Clone, Copy, Debug)]
 pub struct Rates<'a, T, const D: usize> {
@@ -413,17 +424,17 @@ where
         match self.params.integrator {
             Integrator::Midpoint => {
                 self.evaluate(particles)?;
-                self.advance(particles, half, false);
+                self.advance(particles, half, Stage::Half);
                 self.evaluate(particles)?;
-                self.advance(particles, dt, true);
+                self.advance(particles, dt, Stage::Full);
             }
             Integrator::Symplectic => {
                 // (x, ρ, p) drift half a step, u kicks with the rates there, (x, ρ, p) drift
                 // again with the new u: Störmer–Verlet for the acoustic pair as well.
                 self.evaluate(particles)?;
-                self.advance(particles, half, false);
+                self.advance(particles, half, Stage::Half);
                 self.evaluate(particles)?;
-                self.kick(particles, dt);
+                self.advance(particles, dt, Stage::Kick);
                 self.evaluate(particles)?;
                 self.drift_fields(particles, half);
             }
@@ -761,12 +772,14 @@ where
         Ok(())
     }
 
-    /// y = y⁰ + h·k for the fluid particles. The half step moves positions with uⁿ; the full
-    /// step with (uⁿ + uⁿ⁺¹)/2, which makes the scheme position Verlet: its step matrix for an
-    /// undamped oscillation has determinant 1 and is stable for ωΔt < 2. (The explicit midpoint
-    /// rule, xⁿ⁺¹ = xⁿ + Δt u^{n+½}, amplifies every oscillation by √(1 + (ωΔt)⁴/4) per step,
-    /// which the acoustic modes of weakly compressible SPH do not survive.)
-    fn advance(&mut self, particles: &mut ModelParticles<T, D>, h: T, full: bool) {
+    /// y = y⁰ + h·k for the fluid particles. [`Stage::Half`] moves positions with uⁿ;
+    /// [`Stage::Full`] with (uⁿ + uⁿ⁺¹)/2, which makes the scheme position Verlet: its step
+    /// matrix for an undamped oscillation has determinant 1 and is stable for ωΔt < 2. (The
+    /// explicit midpoint rule, xⁿ⁺¹ = xⁿ + Δt u^{n+½}, amplifies every oscillation by
+    /// √(1 + (ωΔt)⁴/4) per step, which the acoustic modes of weakly compressible SPH do not
+    /// survive.) [`Stage::Kick`] is the full step of u and x only: the kick of
+    /// [`Integrator::Symplectic`], whose ρ and p keep their half-step values for the second drift.
+    fn advance(&mut self, particles: &mut ModelParticles<T, D>, h: T, stage: Stage) {
         let w = &self.work;
         let c = particles.columns_mut();
         let half = T::of(0.5);
@@ -775,30 +788,16 @@ where
                 continue;
             }
             let u_new = w.u0[i] + w.du[i] * h;
-            c.x[i] = if full {
-                w.x0[i] + (w.u0[i] + u_new) * (h * half)
-            } else {
+            c.x[i] = if stage == Stage::Half {
                 w.x0[i] + w.u0[i] * h
+            } else {
+                w.x0[i] + (w.u0[i] + u_new) * (h * half)
             };
             c.u[i] = u_new;
-            c.rho[i] = w.rho0[i] + w.drho[i] * h;
-            c.p[i] = w.p0[i] + w.dp[i] * h;
-        }
-    }
-
-    /// The kick of [`Integrator::Symplectic`]: uⁿ⁺¹ = uⁿ + Δt a(y^{n+½}), xⁿ⁺¹ = xⁿ + Δt(uⁿ + uⁿ⁺¹)/2;
-    /// ρ and p keep their half-step values for the second drift.
-    fn kick(&mut self, particles: &mut ModelParticles<T, D>, dt: T) {
-        let w = &self.work;
-        let c = particles.columns_mut();
-        let half = T::of(0.5);
-        for i in 0..c.x.len() {
-            if c.extra[i].wall {
-                continue;
+            if stage != Stage::Kick {
+                c.rho[i] = w.rho0[i] + w.drho[i] * h;
+                c.p[i] = w.p0[i] + w.dp[i] * h;
             }
-            let u_new = w.u0[i] + w.du[i] * dt;
-            c.x[i] = w.x0[i] + (w.u0[i] + u_new) * (dt * half);
-            c.u[i] = u_new;
         }
     }
 

@@ -392,10 +392,27 @@ fn an_unstable_step_names_step_time_and_particle_and_keeps_the_state() {
         let dt = model.dt(&p);
         model.step(&mut p, dt).unwrap();
     }
-    let (t, before) = (model.time(), state(&p));
-    // Fifty times the stable step: the density leaves its band in the first stage.
-    let dt = 50.0 * model.dt(&p);
-    let err = model.step(&mut p, dt).unwrap_err();
+    let before = state(&p);
+    // A step beyond the largest that `step` accepts is refused before anything moves.
+    let h_over_c0 = 3.0 / n as f64 / tg.eos().c0;
+    let too_long = 1.01 * sphi::model::MAX_CFL * h_over_c0;
+    assert!(matches!(
+        model.step(&mut p, too_long),
+        Err(Error::InvalidParameter { name: "dt", .. })
+    ));
+    assert_eq!(state(&p), before, "a refused step changed the particles");
+    // The largest accepted step, 0.99 MAX_CFL h/c₀, is far beyond the midpoint integrator's
+    // limit (about 0.2 for this model, `docs/diagnosis.md`): the acoustic modes grow until a
+    // step fails.
+    let dt = 0.99 * sphi::model::MAX_CFL * h_over_c0;
+    let (err, t, before) = loop {
+        let (t, before) = (model.time(), state(&p));
+        match model.step(&mut p, dt) {
+            Ok(()) => assert!(model.steps() < 200, "no instability within 200 steps"),
+            Err(e) => break (e, t, before),
+        }
+    };
+    let steps = model.steps();
     match err {
         Error::Unstable {
             step,
@@ -404,7 +421,7 @@ fn an_unstable_step_names_step_time_and_particle_and_keeps_the_state() {
             quantity,
             ..
         } => {
-            assert_eq!(step, 3);
+            assert_eq!(step, steps);
             assert_eq!(time, t);
             assert!(index < p.len());
             assert!(matches!(
@@ -415,9 +432,12 @@ fn an_unstable_step_names_step_time_and_particle_and_keeps_the_state() {
         e => panic!("expected Unstable, got {e:?}"),
     }
     let msg = err.to_string();
-    assert!(msg.contains("step 3") && msg.contains("particle"), "{msg}");
+    assert!(
+        msg.contains(&format!("step {steps}")) && msg.contains("particle"),
+        "{msg}"
+    );
     assert_eq!(state(&p), before, "a failed step changed the particles");
-    assert_eq!(model.steps(), 3);
+    assert_eq!(model.steps(), steps);
     assert!(matches!(
         model.step(&mut p, f64::NAN),
         Err(Error::InvalidParameter { name: "dt", .. })
@@ -434,9 +454,29 @@ fn a_runaway_velocity_is_reported_even_with_a_sane_density() {
     let c0 = tg.eos().c0;
     let k = 37;
     p.columns_mut().u[k] = Vector2::new(0.6 * c0, 0.0);
+    // Volumes that are not m/ρ, so that a step which rewrites them and fails is seen.
+    for v in p.columns_mut().vol.iter_mut() {
+        *v *= 1.25;
+    }
     let mut model = plain_taylor_green(n);
     let dt = model.dt(&p);
-    match model.step(&mut p, dt).unwrap_err() {
+    let volumes = |p: &ModelParticles<f64, 2>| {
+        let mut v: Vec<(u64, u64, u64)> = (0..p.len())
+            .map(|i| {
+                (
+                    p.x()[i].x.to_bits(),
+                    p.x()[i].y.to_bits(),
+                    p.vol()[i].to_bits(),
+                )
+            })
+            .collect();
+        v.sort_unstable();
+        v
+    };
+    let before = volumes(&p);
+    let result = model.step(&mut p, dt);
+    assert_eq!(volumes(&p), before, "a failed step left rewritten volumes");
+    match result.unwrap_err() {
         Error::Unstable {
             index,
             quantity: Quantity::Velocity,

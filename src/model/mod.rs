@@ -70,7 +70,7 @@ pub use scheme::{
     Adjoint, AdjointOnW, AdmRelaxation, DissipationOnW, NoRelaxation, Operators, Paper, Relaxation,
     Scheme,
 };
-pub use stepper::{Diagnostics, Model, Rates, SphI, Wcsph};
+pub use stepper::{Diagnostics, MAX_CFL, Model, Rates, SphI, Wcsph};
 pub use terms::{
     BodyForce, Diffusion, Driven, Euler, FickianShifting, Inviscid, LaplacianViscosity, Newtonian,
     NoBodyForce, NoDiffusion, NoShifting, Physics, ShiftedViscous, Shifting, Terms,

@@ -18,6 +18,11 @@ use nalgebra::{SMatrix, SVector};
 /// stages (particles move far less than this in a CFL-limited step).
 const SKIN: f64 = 0.1;
 
+/// The largest time step [`Model::step`] accepts, in acoustic units h/c₀: above the measured
+/// stability limit of both integrators (`docs/diagnosis.md`, section 1), so that a larger step
+/// is a mistake rather than an experiment.
+pub const MAX_CFL: f64 = 2.0;
+
 /// Conserved and monitored quantities of the fluid particles.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Diagnostics<T: Real, const D: usize> {
@@ -97,6 +102,8 @@ impl<T: Real, const D: usize> Default for Pair<T, D> {
 /// Per-step scratch, allocated once; the fields of terms that are off stay empty.
 struct Work<T, const D: usize> {
     x0: Vec<SVector<T, D>>,
+    /// The volume column at the start of the step (the stages rewrite it).
+    vol0: Vec<T>,
     u0: Vec<SVector<T, D>>,
     rho0: Vec<T>,
     p0: Vec<T>,
@@ -124,6 +131,7 @@ impl<T: Real, const D: usize> Default for Work<T, D> {
     fn default() -> Self {
         Work {
             x0: Vec::new(),
+            vol0: Vec::new(),
             u0: Vec::new(),
             rho0: Vec::new(),
             p0: Vec::new(),
@@ -388,12 +396,21 @@ where
     /// the step (see [`CellList::rebuild`]). An unstable step (a non-finite value, a density
     /// outside [`Params::density_band`], a speed above [`Params::max_mach`] c₀, a particle
     /// leaving a non-periodic domain) is reported
-    /// with its step number, time, particle and quantity, and leaves positions, velocities,
-    /// densities and pressures as they were at the start of the step (in cell order; the
-    /// filtered columns are scratch).
+    /// with its step number, time, particle and quantity, and leaves positions, volumes,
+    /// velocities, densities and pressures as they were at the start of the step (in cell
+    /// order; the filtered columns are scratch). `dt` must be positive and at most
+    /// [`MAX_CFL`] h/c₀, beyond the stability limit of either integrator
+    /// (`docs/diagnosis.md`: at most 1.7).
     pub fn step(&mut self, particles: &mut ModelParticles<T, D>, dt: T) -> Result<(), Error> {
         if !(dt.is_finite() && dt > T::zero()) {
             return Err(bad("dt", dt, "finite and positive"));
+        }
+        if dt > T::of(MAX_CFL) * self.sph.h() / self.eos.c0 {
+            return Err(bad(
+                "dt",
+                dt,
+                "at most MAX_CFL = 2 acoustic time units h/c0",
+            ));
         }
         let radius = self.sph.radius() * T::of(1.0 + SKIN);
         self.cells.rebuild(particles, &self.domain, radius)?;
@@ -401,6 +418,7 @@ where
         {
             let c = particles.columns_mut();
             self.work.x0.copy_from_slice(c.x);
+            self.work.vol0.copy_from_slice(c.vol);
             self.work.u0.copy_from_slice(c.u);
             self.work.rho0.copy_from_slice(c.rho);
             self.work.p0.copy_from_slice(c.p);
@@ -409,6 +427,7 @@ where
             // Leave the caller the state the step started from (in cell order).
             let c = particles.columns_mut();
             c.x.copy_from_slice(&self.work.x0);
+            c.vol.copy_from_slice(&self.work.vol0);
             c.u.copy_from_slice(&self.work.u0);
             c.rho.copy_from_slice(&self.work.rho0);
             c.p.copy_from_slice(&self.work.p0);
@@ -450,6 +469,7 @@ where
         let z = SVector::<T, D>::zeros();
         let zt = T::zero();
         w.x0.resize(n, z);
+        w.vol0.resize(n, zt);
         w.u0.resize(n, z);
         w.rho0.resize(n, zt);
         w.p0.resize(n, zt);

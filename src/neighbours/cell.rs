@@ -182,7 +182,8 @@ impl<T: Real, const D: usize, S: Store, C: Store> CellList<T, D, S, C> {
             self.start[c] = self.start[c - 1];
         }
         self.start[0] = 0;
-        particles.permute(&mut self.order);
+        // `order` comes from the counting sort above: a permutation by construction.
+        particles.permute(&mut self.order)?;
         for (c, range) in (0..total).map(|c| (c, self.start[c]..self.start[c + 1])) {
             for k in range {
                 self.cell_of[k as usize] = c as u32;

@@ -36,15 +36,56 @@ pub trait ParticleSet<T: Real, const D: usize> {
     fn positions_mut(&mut self) -> &mut [SVector<T, D>];
     /// Reorders every per-particle column: new index k holds old index `order[k]`.
     ///
-    /// `order` is a permutation of `0..len`; it is used as scratch and restored on return.
-    fn permute(&mut self, order: &mut [u32]);
+    /// `order` must be a permutation of `0..len` (else an error, and nothing moves); it is used
+    /// as scratch and restored on return.
+    fn permute(&mut self, order: &mut [u32]) -> Result<(), Error>;
+}
+
+const MARK: u32 = 1 << 31;
+
+/// Checks that `order` is a permutation of `0..len` (every entry below `len` and none twice),
+/// marking entries in the top bit of `order` and restoring them. On failure the error names the
+/// first offending position.
+pub fn check_permutation(order: &mut [u32], len: usize) -> Result<(), Error> {
+    let n = order.len();
+    let mut bad = None;
+    if n != len || n > MARK as usize {
+        bad = Some(n.min(len));
+    } else {
+        for k in 0..n {
+            // Target t is marked as taken in the entry at t (whose low bits keep its value).
+            let t = (order[k] & !MARK) as usize;
+            if t >= n || order[t] & MARK != 0 {
+                bad = Some(k);
+                break;
+            }
+            order[t] |= MARK;
+        }
+    }
+    for o in order.iter_mut() {
+        *o &= !MARK;
+    }
+    match bad {
+        None => Ok(()),
+        Some(k) => Err(Error::InvalidParameter {
+            name: "order",
+            value: k as f64,
+            requirement: "a permutation of 0..len (the value is the first offending position)",
+        }),
+    }
 }
 
 /// Applies `new[k] = old[order[k]]` in place by following cycles, marking visited entries in
-/// the top bit of `order` (restored before returning). Allocation-free.
-pub fn permute_in_place<E: Copy>(data: &mut [E], order: &mut [u32]) {
-    const MARK: u32 = 1 << 31;
-    debug_assert_eq!(data.len(), order.len());
+/// the top bit of `order` (restored before returning). Allocation-free. `order` must be a
+/// permutation of `0..data.len()`; anything else is refused with `data` unchanged.
+pub fn permute_in_place<E: Copy>(data: &mut [E], order: &mut [u32]) -> Result<(), Error> {
+    check_permutation(order, data.len())?;
+    apply_permutation(data, order);
+    Ok(())
+}
+
+/// [`permute_in_place`] for an `order` already checked.
+fn apply_permutation<E: Copy>(data: &mut [E], order: &mut [u32]) {
     for s in 0..order.len() {
         if order[s] & MARK != 0 {
             continue;
@@ -383,17 +424,19 @@ impl<T: Real, const D: usize, S: Store, X: Copy + Default + Send + Sync> Particl
     fn positions_mut(&mut self) -> &mut [SVector<T, D>] {
         &mut self.x
     }
-    fn permute(&mut self, order: &mut [u32]) {
-        permute_in_place(&mut self.x, order);
-        permute_in_place(&mut self.u, order);
-        permute_in_place(&mut self.m, order);
-        permute_in_place(&mut self.vol, order);
-        permute_in_place(&mut self.rho, order);
-        permute_in_place(&mut self.p, order);
-        permute_in_place(&mut self.rho_f, order);
-        permute_in_place(&mut self.p_f, order);
-        permute_in_place(&mut self.u_f, order);
-        permute_in_place(&mut self.extra, order);
+    fn permute(&mut self, order: &mut [u32]) -> Result<(), Error> {
+        check_permutation(order, self.x.len())?;
+        apply_permutation(&mut self.x, order);
+        apply_permutation(&mut self.u, order);
+        apply_permutation(&mut self.m, order);
+        apply_permutation(&mut self.vol, order);
+        apply_permutation(&mut self.rho, order);
+        apply_permutation(&mut self.p, order);
+        apply_permutation(&mut self.rho_f, order);
+        apply_permutation(&mut self.p_f, order);
+        apply_permutation(&mut self.u_f, order);
+        apply_permutation(&mut self.extra, order);
+        Ok(())
     }
 }
 
@@ -405,8 +448,32 @@ mod tests {
     fn permutation_follows_cycles() {
         let mut data = [10, 11, 12, 13, 14];
         let mut order = [3u32, 0, 4, 1, 2];
-        permute_in_place(&mut data, &mut order);
+        permute_in_place(&mut data, &mut order).unwrap();
         assert_eq!(data, [13, 10, 14, 11, 12]);
         assert_eq!(order, [3, 0, 4, 1, 2]);
+    }
+
+    #[test]
+    fn a_non_permutation_is_refused_and_nothing_moves() {
+        // These looped forever before the check.
+        for (bad, at) in [
+            (vec![0u32, 0], 1.0),
+            (vec![1, 1, 0], 1.0),
+            (vec![0, 5], 1.0),
+        ] {
+            let mut data = [7, 8, 9][..bad.len()].to_vec();
+            let (old, mut order) = (data.clone(), bad.clone());
+            match permute_in_place(&mut data, &mut order) {
+                Err(Error::InvalidParameter {
+                    name: "order",
+                    value,
+                    ..
+                }) => assert_eq!(value, at),
+                r => panic!("{bad:?}: expected a refusal, got {r:?}"),
+            }
+            assert_eq!((data, order), (old, bad));
+        }
+        let mut data = [1, 2];
+        assert!(permute_in_place(&mut data, &mut [0u32, 1, 2]).is_err());
     }
 }

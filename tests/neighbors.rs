@@ -190,10 +190,75 @@ fn fixed_capacity_overflow_is_an_error_not_a_drop() {
         pairs.rebuild(Par::Seq, &cells, p.x()),
         Err(Error::CapacityExceeded { capacity: 8, .. })
     ));
-    assert_eq!(pairs.pairs(), 0);
+    assert_eq!(
+        pairs.pairs(),
+        0,
+        "a refused first build leaves the list empty"
+    );
     let mut pairs = PairList::<f64, 2, Fixed<17>, Fixed<256>>::default();
     pairs.rebuild(Par::Seq, &cells, p.x()).unwrap();
     assert!(pairs.pairs() >= 16);
+}
+
+/// A refused rebuild leaves the previous structure as it was, so that operators on the
+/// previous particle set still run (before, they indexed out of bounds).
+#[test]
+fn a_refused_rebuild_keeps_the_previous_structure() {
+    let dom = Domain::<f64, 2>::unit_periodic();
+    let lattice = |n: usize| {
+        let mut p = Particles::<f64, 2, Fixed<32>>::default();
+        for k in 0..n {
+            let x = nalgebra::Vector2::new((k % 4) as f64 * 0.25 + 0.1, (k / 4) as f64 * 0.125);
+            p.push(x, SVector::zeros(), 1.0, 1.0, 0.0).unwrap();
+        }
+        p
+    };
+    let neighbours = |nb: &dyn Fn(usize, &mut dyn FnMut(usize)), n: usize| {
+        (0..n)
+            .map(|i| {
+                let mut v = Vec::new();
+                nb(i, &mut |j| v.push(j));
+                v.sort_unstable();
+                v
+            })
+            .collect::<Vec<_>>()
+    };
+    // 16 particles on a 3 × 3 grid (radius 0.3); then 8 particles at radius 0.12 need more
+    // cells than the 16 the store holds. Before the fix the particle columns had already
+    // shrunk to 8 when the cell store refused, and the next query on the 16 panicked.
+    let mut first = lattice(16);
+    let mut cells = CellList::<f64, 2, Fixed<16>, Fixed<16>>::default();
+    cells.rebuild(&mut first, &dom, 0.3).unwrap();
+    let before = neighbours(&|i, f| cells.for_each(first.x(), i, |j, _, _| f(j)), 16);
+    let mut fewer = lattice(8);
+    assert!(matches!(
+        cells.rebuild(&mut fewer, &dom, 0.12),
+        Err(Error::CapacityExceeded { capacity: 16, .. })
+    ));
+    assert_eq!(cells.built_for(), 16);
+    let after = neighbours(&|i, f| cells.for_each(first.x(), i, |j, _, _| f(j)), 16);
+    assert_eq!(before, after);
+    let mut small = lattice(16);
+    let mut cells = CellList::<f64, 2, Fixed<16>, Fixed<64>>::default();
+    cells.rebuild(&mut small, &dom, 0.3).unwrap();
+    // The pair list: its pair columns (150) cannot hold the pairs at a larger radius.
+    let mut pairs = PairList::<f64, 2, Fixed<17>, Fixed<150>>::default();
+    pairs.rebuild(Par::Seq, &cells, small.x()).unwrap();
+    let (count, listed) = (
+        pairs.pairs(),
+        neighbours(&|i, f| pairs.for_each(small.x(), i, |j, _, _| f(j)), 16),
+    );
+    let mut wide = CellList::<f64, 2, Fixed<16>, Fixed<64>>::default();
+    wide.rebuild(&mut small, &dom, 0.49).unwrap();
+    assert!(matches!(
+        pairs.rebuild(Par::Seq, &wide, small.x()),
+        Err(Error::CapacityExceeded { capacity: 150, .. })
+    ));
+    assert_eq!(pairs.pairs(), count);
+    assert_eq!(
+        neighbours(&|i, f| pairs.for_each(small.x(), i, |j, _, _| f(j)), 16),
+        listed
+    );
 }
 
 #[test]

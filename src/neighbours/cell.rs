@@ -133,6 +133,16 @@ impl<T: Real, const D: usize, S: Store, C: Store> CellList<T, D, S, C> {
                 n
             },
         };
+        // Every capacity first, so that a refusal leaves the previous grid usable.
+        for (max, need, storage) in [
+            (self.cell_of.max_len(), n, Storage::Particles),
+            (self.order.max_len(), n, Storage::Particles),
+            (self.start.max_len(), total + 1, Storage::Cells),
+        ] {
+            if need > max {
+                return Err(cap(max, storage));
+            }
+        }
         self.cell_of
             .try_resize(n, 0)
             .map_err(|c| cap(c, Storage::Particles))?;

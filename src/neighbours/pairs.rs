@@ -81,8 +81,9 @@ impl<T: Real, const D: usize, S: Store, P: Store> PairList<T, D, S, P> {
         self.j.len()
     }
 
-    /// Finds and stores the pairs of every particle with `source` (two passes: count, fill).
-    /// On a capacity error the list is left empty.
+    /// Finds and stores the pairs of every particle with `source` (two passes: count, fill;
+    /// a third, first, counting pass with fixed-capacity columns). On a capacity error the list
+    /// is left as it was.
     pub fn rebuild<N: Neighbours<T, D>>(
         &mut self,
         par: Par,
@@ -95,6 +96,37 @@ impl<T: Real, const D: usize, S: Store, P: Store> PairList<T, D, S, P> {
                 built_for: source.built_for(),
                 given: n,
             });
+        }
+        // Every capacity before anything changes, so that a refusal leaves the previous list
+        // usable. Fixed-capacity pair columns cost one more counting pass for that.
+        if n + 1 > self.offsets.max_len() {
+            return Err(Error::CapacityExceeded {
+                storage: Storage::Particles,
+                capacity: self.offsets.max_len(),
+                required: n + 1,
+            });
+        }
+        let pair_cap = self
+            .j
+            .max_len()
+            .min(self.r_vec.max_len())
+            .min(self.r.max_len())
+            .min(u32::MAX as usize);
+        let fixed = [self.j.max_len(), self.r_vec.max_len(), self.r.max_len()]
+            .iter()
+            .any(|&m| m != usize::MAX);
+        if fixed {
+            let mut total = 0usize;
+            for i in 0..n {
+                source.for_each(x, i, |_, _, _| total += 1);
+            }
+            if total > pair_cap {
+                return Err(Error::CapacityExceeded {
+                    storage: Storage::Pairs,
+                    capacity: pair_cap,
+                    required: total,
+                });
+            }
         }
         self.j.clear();
         self.r_vec.clear();

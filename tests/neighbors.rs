@@ -286,3 +286,26 @@ fn stale_structures_are_detected() {
         })
     ));
 }
+
+#[test]
+fn cell_ranges_cover_the_particles_once_and_refuse_other_cells() {
+    let dom = Domain::<f64, 2>::unit_periodic();
+    let mut p = Particles::<f64, 2>::new();
+    for k in 0..50 {
+        let x = nalgebra::Vector2::new((k as f64 * 0.618).fract(), (k as f64 * 0.377).fract());
+        p.push(x, SVector::zeros(), 1.0, 1.0, 0.0).unwrap();
+    }
+    let mut cells = CellList::<f64, 2>::new();
+    assert_eq!(cells.cell_range(0), None, "nothing built yet");
+    cells.rebuild(&mut p, &dom, 0.2).unwrap();
+    let total: usize = cells.cells().iter().product();
+    let mut next = 0;
+    for c in 0..total {
+        let r = cells.cell_range(c).unwrap();
+        assert_eq!(r.start, next, "cell {c} does not follow the previous one");
+        next = r.end;
+    }
+    assert_eq!(next, p.len());
+    assert_eq!(cells.cell_range(total), None);
+    assert_eq!(cells.cell_range(usize::MAX), None);
+}

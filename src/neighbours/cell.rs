@@ -74,8 +74,10 @@ impl<T: Real, const D: usize, S: Store, C: Store> CellList<T, D, S, C> {
     }
 
     /// The particles of flat cell `c`, as an index range into the (sorted) particle set.
-    pub fn cell_range(&self, c: usize) -> core::ops::Range<usize> {
-        self.start[c] as usize..self.start[c + 1] as usize
+    /// `None` when `c` is not a cell of the current grid (or nothing was built yet).
+    pub fn cell_range(&self, c: usize) -> Option<core::ops::Range<usize>> {
+        let (&a, &b) = (self.start.get(c)?, self.start.get(c + 1)?);
+        Some(a as usize..b as usize)
     }
 
     /// Rebuilds the grid for `particles` in `domain` with search radius `radius`, and sorts

@@ -200,6 +200,9 @@ fn fixed_capacity_overflow_is_an_error_not_a_drop() {
     assert!(pairs.pairs() >= 16);
 }
 
+/// Calls its second argument with every neighbour of particle i (the first).
+type Query<'a> = &'a dyn Fn(usize, &mut dyn FnMut(usize));
+
 /// A refused rebuild leaves the previous structure as it was, so that operators on the
 /// previous particle set still run (before, they indexed out of bounds).
 #[test]
@@ -213,7 +216,7 @@ fn a_refused_rebuild_keeps_the_previous_structure() {
         }
         p
     };
-    let neighbours = |nb: &dyn Fn(usize, &mut dyn FnMut(usize)), n: usize| {
+    let neighbours = |nb: Query<'_>, n: usize| {
         (0..n)
             .map(|i| {
                 let mut v = Vec::new();

@@ -107,9 +107,10 @@ fn main() -> ExitCode {
          305q¹²) on q < 2, as a polynomial approximation of the rational filter G₇ (5.41), \
          `sphi::Polynomial7` against `sphi::Rational<7>`, both normalised in each ν. Moments are the \
          crate's double-double tables; c_dissip and c_instab come from `sphi::spectrum` (Hankel \
-         transforms by Gauss–Legendre quadrature, for both filters alike). Both filters offer \
-         n ≤ 3 (G₇: ⌊7/2⌋; (5.44): the algebra admits 4, its f64 closed form of φ₄ does not keep \
-         the crate's accuracy).\n\n",
+         transforms by Gauss–Legendre quadrature, for both filters alike). The tables compare \
+         n ≤ 3, G₇'s admissible orders (⌊7/2⌋); they need only the moments, not φ_n. \
+         `sphi::Polynomial7` itself offers n ≤ 1: the algebra admits 4, but its closed forms cancel \
+         digits (see its docs).\n\n",
     );
     section::<1>(&mut md);
     section::<2>(&mut md);

@@ -203,9 +203,9 @@ fn maximum_orders_match_the_smoothness_argument() {
     assert_eq!(sphi::CubicSpline::MAX_ORDER, 1);
     assert_eq!(sphi::QuinticSpline::MAX_ORDER, 2);
     // Even in q (smooth at the origin, unlike the Wendland functions) and (2 − q)⁸ at the edge:
-    // the algebra admits 4; the f64 closed form caps it at 3.
+    // the algebra admits 4; the conditioning of its closed forms caps it at 1.
     assert_eq!(sphi::Polynomial7::PROFILE.max_order(), 4);
-    assert_eq!(sphi::Polynomial7::MAX_ORDER, 3);
+    assert_eq!(sphi::Polynomial7::MAX_ORDER, 1);
     assert_eq!(sphi::Gaussian::<3>::MAX_ORDER, sphi::kernel::ORDER_LIMIT);
     macro_rules! rational {
         ($($p:literal)*) => { $( assert_eq!(sphi::Rational::<$p>::MAX_ORDER, $p / 2, "p = {}", $p); )* };

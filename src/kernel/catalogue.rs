@@ -68,7 +68,7 @@ macro_rules! __filter_entries {
     };
     ($cb:ident $args:tt [$($acc:tt)*] "polynomial-7" $($rest:tt)*) => {
         $crate::__filter_entries! {$cb $args [$($acc)*
-            "polynomial-7" => $crate::Polynomial7: [0 1 2 3];] $($rest)*}
+            "polynomial-7" => $crate::Polynomial7: [0 1];] $($rest)*}
     };
     ($cb:ident $args:tt [$($acc:tt)*] "rational-1" $($rest:tt)*) => {
         $crate::__filter_entries! {$cb $args [$($acc)* "rational-1" => $crate::Rational<1>: [0];] $($rest)*}

@@ -14,7 +14,7 @@
 //! | [`CubicSpline`] (M4) | 2h | C² | 1 |
 //! | [`QuinticSpline`] (M6) | 3h | C⁴ | 2 |
 //! | [`Rational<P>`] (5.41) | 2h | C^{P−1} | ⌊P/2⌋ |
-//! | [`Polynomial7`] (5.44) | 2h | C⁷ | 4 |
+//! | [`Polynomial7`] (5.44) | 2h | C⁷ | 4 (offered: 1, see its docs) |
 //!
 //! The maximum order is not typed in: [`Filter::MAX_ORDER`] is derived from the profile by the
 //! same algebra that builds φ_n (Δ^j w must be C¹ for j < n, so that Δⁿw is a function), and the
@@ -87,9 +87,9 @@ pub trait Filter: sealed::Sealed + Copy + Default + Debug + Send + Sync + 'stati
     const CONTINUITY: u32;
     /// Support radius in units of h (the run-time cut-off for the Gaussian).
     const SUPPORT: f64 = Self::PROFILE.support();
-    /// Largest order whose f64 closed form keeps the crate's accuracy (its moments within 1e-11
-    /// of the exact ones); [`ORDER_LIMIT`] unless a filter's coefficients outgrow f64 before its
-    /// admissible order (see [`Polynomial7`]).
+    /// Largest order whose closed forms keep the crate's accuracy (f64 moments within 1e-11 of
+    /// the exact ones, f32 within about 14 ε of the peak); [`ORDER_LIMIT`] unless a
+    /// filter's coefficients cancel before its admissible order (see [`Polynomial7`]).
     const PRECISION_LIMIT: usize = ORDER_LIMIT;
     /// Largest deconvolution order n offered: Δⁿw is a function in ν = 1, 2 and 3 (derived from
     /// the profile by [`Profile::max_order`]), at most [`Filter::PRECISION_LIMIT`].

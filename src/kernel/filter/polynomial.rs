@@ -7,8 +7,10 @@ fixed_filter!(
     /// 628q¹⁰ + 305q¹²) on q < 2, which the paper offers as an approximation of G₇ with a
     /// Fourier transform in closed form. Even in q, so smooth at the origin, and C⁷ at its edge:
     /// the algebra admits n ≤ 4 (one more than Wendland C6, whose |q|⁷ term at the origin stops
-    /// it at 3), but the f64 closed form of φ₄ needs about 70 bits for its coefficients and its
-    /// moments come out 3e-10 off (measured in the test suite), so the filter offers n ≤ 3.
+    /// it at 3), but the closed forms are ill-conditioned: the expanded coefficients (up to 7e7,
+    /// alternating) cancel, so φ₄'s f64 moments come out 3e-10 off, and in f32 φ₂ is off by
+    /// 59 ε and dφ₂/dq by 970 ε of their peaks (φ₃: 5 000 ε and 1.1e5 ε; every other filter
+    /// stays within 12 ε). The filter therefore offers n ≤ 1, where f32 stays within 14 ε.
     /// `docs/polynomial.md` measures how close it is to G₇.
     ///
     /// Stored in the Wendland family's form (1 − x)⁸ P(x), x = q/2, with
@@ -24,5 +26,5 @@ fixed_filter!(
             36372480.0, 69746688.0, 64815104.0, 34336768.0, 9994240.0, 1249280.0,
         ],
     },
-    precision = 3
+    precision = 1
 );

@@ -492,7 +492,7 @@ fn main() -> ExitCode {
     let (ordered_n, low_n, paper_n): (&[usize], &[usize], &[usize]) = if quick {
         (&[16, 20], &[16], &[16, 20])
     } else {
-        (&[20, 40, 80, 160], &[20, 40, 80, 160], &[20, 40, 80])
+        (&[20, 40, 80, 160], &[20, 40, 80], &[20, 40, 80])
     };
     let sym = Integrator::Symplectic;
     let ordered = |label, filter, order, hdx, textbook, ops, max_n| Case {
@@ -720,7 +720,7 @@ fn main() -> ExitCode {
         "\
          The weakly compressible model converges to the compressible solution, which differs from the \
          incompressible Taylor–Green vortex by O(Ma²): at Ma = 0.1 that is an error floor of about 1e-3. \
-         The same cases at Ma = 0.025 (four times the steps; SPH-i n = 1 to N = 160, n = 2 to N = 40):\n"
+         The same cases at Ma = 0.025 (four times the steps; SPH-i n = 2 to N = 40):\n"
     );
     let c_cases = [
         Case {

@@ -34,26 +34,25 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         f.check_lengths()?;
         let Fields { x, vol, rho, u, .. } = *f;
         let direct = form == FitForm::Direct;
+        // The density sum of the chosen FIT form: Σ m_j w_ij, or Σ (ρ_i − ρ_j) w_ij V_j.
         let op = self.sum(
             |_| {
                 (
-                    T::zero(),
                     T::zero(),
                     SVector::<T, D>::zeros(),
                     SMatrix::<T, D, D>::zeros(),
                 )
             },
-            move |(mass, diff, first, second), i, j, _, r| {
+            move |(density, first, second), i, j, _, r| {
                 let wv = self.w(r) * vol[j];
                 let mj = rho[j] * wv;
                 let d = u[j] - u[i];
-                *mass += mj;
-                *diff += (rho[i] - rho[j]) * wv;
+                *density += if direct { mj } else { (rho[i] - rho[j]) * wv };
                 *first += d * mj;
                 *second += d * d.transpose() * mj;
             },
-            move |i, (mass, diff, first, second)| {
-                let rho_f = if direct { mass } else { rho[i] - diff };
+            move |i, (density, first, second)| {
+                let rho_f = if direct { density } else { rho[i] - density };
                 // Σ m (d − d̄)(d − d̄)ᵀ = Σ m d dᵀ − ⟨ρ⟩ d̄ d̄ᵀ with d̄ = Σ m d/⟨ρ⟩ = ũ − u_i.
                 let mean = first / rho_f;
                 second - mean * mean.transpose() * rho_f

@@ -62,7 +62,7 @@ fn setup<F: Filter, const D: usize>(per_axis: usize) -> Setup<D> {
         .unwrap();
     let mut pairs = 0;
     for i in 0..p.len() {
-        cells.for_each(p.x(), i, |_, _, _| pairs += 1);
+        cells.for_each(p.x(), i, |_, _, _| pairs += 1).unwrap();
     }
     let n = p.len();
     Setup {

@@ -176,6 +176,14 @@ pub enum Error {
         /// The support radius the operator needs, as `f64`.
         support: f64,
     },
+    /// A particle index is not one of the set's particles (a direct call of
+    /// [`Neighbours::for_each`](crate::Neighbours::for_each) with `index >= len`).
+    IndexOutOfRange {
+        /// The index passed.
+        index: usize,
+        /// The number of particles.
+        len: usize,
+    },
     /// A neighbour structure was built for a different particle set.
     StaleNeighbours {
         /// Particles the structure was built for.
@@ -189,11 +197,12 @@ impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
             Error::InvalidSmoothingLength { h } => {
-                write!(f, "smoothing length h = {h} is not finite and positive")
+                write!(f, "smoothing length h = {} is not finite and positive", Num(h))
             }
             Error::SmoothingLengthOutOfRange { h, dim } => write!(
                 f,
-                "smoothing length h = {h} is out of range: h^-{} is not a normal number of the scalar type",
+                "smoothing length h = {} is out of range: h^-{} is not a normal number of the scalar type",
+                Num(h),
                 dim + 2
             ),
             Error::NonFinite { quantity, index } => {
@@ -203,14 +212,19 @@ impl fmt::Display for Error {
                 quantity,
                 index,
                 value,
-            } => write!(f, "particle {index}: {quantity} = {value} is not positive"),
+            } => write!(
+                f,
+                "particle {index}: {quantity} = {} is not positive",
+                Num(value)
+            ),
             Error::OutsideDomain {
                 index,
                 axis,
                 coordinate,
             } => write!(
                 f,
-                "particle {index}: coordinate {coordinate} on non-periodic axis {axis} is outside the domain"
+                "particle {index}: coordinate {} on non-periodic axis {axis} is outside the domain",
+                Num(coordinate)
             ),
             Error::InvalidDomain { axis } => {
                 write!(f, "domain axis {axis}: bounds must be finite with lo < hi")
@@ -221,7 +235,9 @@ impl fmt::Display for Error {
                 radius,
             } => write!(
                 f,
-                "periodic axis {axis} has length {length}, less than twice the support radius {radius}"
+                "periodic axis {axis} has length {}, less than twice the support radius {}",
+                Num(length),
+                Num(radius)
             ),
             Error::CapacityExceeded {
                 storage,
@@ -242,7 +258,8 @@ impl fmt::Display for Error {
                 requirement,
             } => write!(
                 f,
-                "parameter {name} = {value} is invalid: it must be {requirement}"
+                "parameter {name} = {} is invalid: it must be {requirement}",
+                Num(value)
             ),
             Error::Unstable {
                 step,
@@ -252,11 +269,19 @@ impl fmt::Display for Error {
                 value,
             } => write!(
                 f,
-                "unstable at step {step} (t = {time}): particle {index} has {quantity} = {value}"
+                "unstable at step {step} (t = {}): particle {index} has {quantity} = {}",
+                Num(time),
+                Num(value)
             ),
             Error::NeighbourRadiusTooSmall { radius, support } => write!(
                 f,
-                "neighbour search radius {radius} is smaller than the kernel support radius {support}: rebuild the neighbour structure with a larger radius"
+                "neighbour search radius {} is smaller than the kernel support radius {}: rebuild the neighbour structure with a larger radius",
+                Num(radius),
+                Num(support)
+            ),
+            Error::IndexOutOfRange { index, len } => write!(
+                f,
+                "particle index {index} is out of range for a set of {len} particles"
             ),
             Error::StaleNeighbours { built_for, given } => write!(
                 f,
@@ -266,4 +291,67 @@ impl fmt::Display for Error {
     }
 }
 
+/// A number in a message: plain where that is short, in scientific notation where the plain
+/// form would run to hundreds of digits (`1e300`, `5e-324`).
+struct Num(f64);
+
+impl fmt::Display for Num {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let a = self.0.abs();
+        if a == 0.0 || !a.is_finite() || (1e-4..1e7).contains(&a) {
+            write!(f, "{}", self.0)
+        } else {
+            write!(f, "{:e}", self.0)
+        }
+    }
+}
+
 impl core::error::Error for Error {}
+
+#[cfg(test)]
+mod tests {
+    extern crate std;
+    use super::*;
+    use std::string::ToString;
+
+    #[test]
+    fn messages_print_extreme_numbers_in_scientific_notation() {
+        let e = Error::InvalidSmoothingLength { h: 1e300 };
+        assert_eq!(
+            e.to_string(),
+            "smoothing length h = 1e300 is not finite and positive"
+        );
+        let e = Error::NonPositive {
+            quantity: Quantity::Mass,
+            index: 3,
+            value: -5e-324,
+        };
+        assert_eq!(
+            e.to_string(),
+            "particle 3: mass = -5e-324 is not positive"
+        );
+        // Ordinary numbers stay plain, non-finite ones readable.
+        let e = Error::InvalidParameter {
+            name: "cfl",
+            value: 1.5,
+            requirement: "in (0, 1]",
+        };
+        assert_eq!(
+            e.to_string(),
+            "parameter cfl = 1.5 is invalid: it must be in (0, 1]"
+        );
+        assert_eq!(Num(f64::NEG_INFINITY).to_string(), "-inf");
+        assert_eq!(Num(0.0).to_string(), "0");
+        // No message of any variant is longer than a line, whatever the numbers.
+        for v in [f64::MAX, f64::MIN_POSITIVE, 1e-310, -1e200, f64::NAN] {
+            let e = Error::Unstable {
+                step: usize::MAX,
+                time: v,
+                index: usize::MAX,
+                quantity: Quantity::Density,
+                value: v,
+            };
+            assert!(e.to_string().len() < 160, "{e}");
+        }
+    }
+}

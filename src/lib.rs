@@ -122,6 +122,12 @@
 #![cfg_attr(not(feature = "std"), no_std)]
 #![warn(missing_docs)]
 #![deny(unsafe_code)]
+// Nothing reachable from the API may panic on finite input: failures are `Error`s. The few
+// panics left are in const evaluation (compile errors) and are allowed where they stand.
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
+)]
 // Per-axis loops index several `[T; D]` arrays in lockstep; an index reads like the formulas.
 #![allow(clippy::needless_range_loop)]
 

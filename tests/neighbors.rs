@@ -4,7 +4,9 @@
 use nalgebra::SVector;
 use proptest::prelude::*;
 use sphi::particles::Fixed;
-use sphi::{CellList, Domain, Error, Neighbours, PairList, Par, Particles, Quantity};
+use sphi::{
+    CellList, Domain, Error, Neighbours, PairList, Par, Particles, PointNeighbours, Quantity,
+};
 
 /// Brute force with the minimum-image convention (unique for L ≥ 2R).
 fn brute<const D: usize>(
@@ -72,12 +74,16 @@ fn check<const D: usize>(
     for i in 0..p.len() {
         let want = brute(p.x(), &dom, i, radius);
         let mut got = Vec::new();
-        cells.for_each(p.x(), i, |j, r, d| {
-            assert!((d - r.norm()).abs() <= 1e-15 * radius);
-            got.push((j, r));
-        });
+        cells
+            .for_each(p.x(), i, |j, r, d| {
+                assert!((d - r.norm()).abs() <= 1e-15 * radius);
+                got.push((j, r));
+            })
+            .unwrap();
         let mut replay = Vec::new();
-        pairs.for_each(p.x(), i, |j, r, d| replay.push((j, r, d)));
+        pairs
+            .for_each(p.x(), i, |j, r, d| replay.push((j, r, d)))
+            .unwrap();
         assert_eq!(replay.len(), got.len());
         for (a, b) in replay.iter().zip(&got) {
             assert_eq!((a.0, a.1), *b, "pair list replays the cell list in order");
@@ -232,14 +238,14 @@ fn a_refused_rebuild_keeps_the_previous_structure() {
     let mut first = lattice(16);
     let mut cells = CellList::<f64, 2, Fixed<16>, Fixed<16>>::default();
     cells.rebuild(&mut first, &dom, 0.3).unwrap();
-    let before = neighbours(&|i, f| cells.for_each(first.x(), i, |j, _, _| f(j)), 16);
+    let before = neighbours(&|i, f| cells.for_each(first.x(), i, |j, _, _| f(j)).unwrap(), 16);
     let mut fewer = lattice(8);
     assert!(matches!(
         cells.rebuild(&mut fewer, &dom, 0.12),
         Err(Error::CapacityExceeded { capacity: 16, .. })
     ));
     assert_eq!(cells.built_for(), 16);
-    let after = neighbours(&|i, f| cells.for_each(first.x(), i, |j, _, _| f(j)), 16);
+    let after = neighbours(&|i, f| cells.for_each(first.x(), i, |j, _, _| f(j)).unwrap(), 16);
     assert_eq!(before, after);
     let mut small = lattice(16);
     let mut cells = CellList::<f64, 2, Fixed<16>, Fixed<64>>::default();
@@ -249,7 +255,7 @@ fn a_refused_rebuild_keeps_the_previous_structure() {
     pairs.rebuild(Par::Seq, &cells, small.x()).unwrap();
     let (count, listed) = (
         pairs.pairs(),
-        neighbours(&|i, f| pairs.for_each(small.x(), i, |j, _, _| f(j)), 16),
+        neighbours(&|i, f| pairs.for_each(small.x(), i, |j, _, _| f(j)).unwrap(), 16),
     );
     let mut wide = CellList::<f64, 2, Fixed<16>, Fixed<64>>::default();
     wide.rebuild(&mut small, &dom, 0.49).unwrap();
@@ -259,7 +265,7 @@ fn a_refused_rebuild_keeps_the_previous_structure() {
     ));
     assert_eq!(pairs.pairs(), count);
     assert_eq!(
-        neighbours(&|i, f| pairs.for_each(small.x(), i, |j, _, _| f(j)), 16),
+        neighbours(&|i, f| pairs.for_each(small.x(), i, |j, _, _| f(j)).unwrap(), 16),
         listed
     );
 }
@@ -288,6 +294,47 @@ fn stale_structures_are_detected() {
             given: 5
         })
     ));
+    // A direct query with a shorter x, or an index past the set, is refused and visits
+    // nothing (it indexed out of bounds before).
+    pairs.rebuild(Par::Seq, &cells, p.x()).unwrap();
+    let mut visited = 0;
+    let short = &p.x()[..3];
+    assert_eq!(
+        cells.for_each(short, 7, |_, _, _| visited += 1),
+        Err(Error::StaleNeighbours {
+            built_for: 10,
+            given: 3
+        })
+    );
+    assert_eq!(
+        cells.for_each_near(short, &SVector::from([0.5]), |_, _, _| visited += 1),
+        Err(Error::StaleNeighbours {
+            built_for: 10,
+            given: 3
+        })
+    );
+    assert_eq!(
+        pairs.for_each(short, 7, |_, _, _| visited += 1),
+        Err(Error::StaleNeighbours {
+            built_for: 10,
+            given: 3
+        })
+    );
+    for e in [
+        cells.for_each(p.x(), 10, |_, _, _| visited += 1),
+        pairs.for_each(p.x(), usize::MAX, |_, _, _| visited += 1),
+    ] {
+        assert!(matches!(e, Err(Error::IndexOutOfRange { len: 10, .. })));
+    }
+    assert_eq!(visited, 0);
+    // A list that was never built has no neighbours anywhere, and says so without panicking.
+    let empty = CellList::<f64, 1>::new();
+    assert_eq!(
+        empty.for_each_near(&[], &SVector::from([0.5]), |_, _, _| visited += 1),
+        Ok(())
+    );
+    assert!(empty.for_each(&[], 0, |_, _, _| visited += 1).is_err());
+    assert_eq!(visited, 0);
 }
 
 #[test]

@@ -29,13 +29,14 @@ impl<const D: usize> Dim<D> {
     };
 }
 
-/// |S^{ν−1}| = 2π^{ν/2}/Γ(ν/2) for ν = 1, 2, 3.
+/// |S^{ν−1}| = 2π^{ν/2}/Γ(ν/2) for ν = 1, 2, 3; NaN for any other `d` (the typed route,
+/// [`Dim::SPHERE_AREA`], refuses those at compile time).
 pub const fn sphere_area(d: usize) -> f64 {
     match d {
         1 => 2.0,
         2 => 2.0 * PI,
         3 => 4.0 * PI,
-        _ => panic!("sphi supports spatial dimensions 1, 2 and 3 only"),
+        _ => f64::NAN,
     }
 }
 
@@ -54,7 +55,7 @@ pub const fn angular_average(d: usize, k: usize) -> f64 {
 }
 
 /// Θ_k = |S^{ν−1}| Γ(k+½) Γ(ν/2) / (Γ(½) Γ(k+ν/2)): 2 for ν = 1, 2π(2k)!/(4^k k!²) for ν = 2,
-/// 4π/(2k+1) for ν = 3.
+/// 4π/(2k+1) for ν = 3; NaN for other `d`.
 pub const fn theta(d: usize, k: usize) -> f64 {
     sphere_area(d) * angular_average(d, k)
 }

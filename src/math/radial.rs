@@ -13,6 +13,16 @@
 //! edge, see `ARCHITECTURE.md`), and expanding each inner piece around its midpoint c keeps Horner's rule
 //! well conditioned. Polynomial filters are stored with integer (dyadic) coefficients so that
 //! the Laplacian is exact in `f64` and the q⁻¹ terms of a regular function cancel to an exact 0.
+//!
+//! # Panics
+//!
+//! The algebra is meant for `const` items (every filter's constants are built in them), where
+//! combining pieces that do not fit (different envelopes, a derivative of an evaluation-only
+//! form) is a compile error. Called at run time with such pieces, it panics.
+
+// The algebra runs in the const evaluation that builds every filter constant, where a
+// contradictory piece (a `panic!` below) is a compile error, not a run-time one.
+#![allow(clippy::panic)]
 
 use super::poly::Poly;
 use super::real::{Real, powu};

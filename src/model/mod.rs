@@ -97,6 +97,24 @@ pub struct Eos<T> {
 impl<T: Real> Eos<T> {
     /// Checked constructor.
     pub fn new(rho0: T, c0: T, p_background: T) -> Result<Self, Error> {
+        let eos = Eos {
+            rho0,
+            c0,
+            p_background,
+        };
+        eos.check()?;
+        Ok(eos)
+    }
+
+    /// The constructor's checks, for an equation of state written as a struct literal
+    /// ([`Model::new`](crate::model::Model::new) makes them too): ρ₀ and c₀ finite and positive,
+    /// p_b finite.
+    pub fn check(&self) -> Result<(), Error> {
+        let Eos {
+            rho0,
+            c0,
+            p_background,
+        } = *self;
         for (name, v) in [("rho0", rho0), ("c0", c0)] {
             if !(v.is_finite() && v > T::zero()) {
                 return Err(Error::InvalidParameter {
@@ -113,11 +131,7 @@ impl<T: Real> Eos<T> {
                 requirement: "finite",
             });
         }
-        Ok(Eos {
-            rho0,
-            c0,
-            p_background,
-        })
+        Ok(())
     }
 
     /// p(ρ).

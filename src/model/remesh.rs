@@ -242,7 +242,7 @@ pub fn remesh<K: RemeshKernel, T: Real, const D: usize>(
                 mom += fluid.u()[j] * mj;
                 pv += fluid.p()[j] * fluid.vol()[j] * w;
             }
-        });
+        })?;
         if !(m.is_finite() && m > T::zero()) {
             return Err(Error::NonPositive {
                 quantity: Quantity::Mass,

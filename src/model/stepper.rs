@@ -231,6 +231,7 @@ where
         par: Par,
     ) -> Result<Self, Error> {
         let sph = Sph::new(h)?;
+        eos.check()?;
         if !(params.cfl > T::zero() && params.cfl <= T::one()) {
             return Err(bad("cfl", params.cfl, "in (0, 1]"));
         }

@@ -1,6 +1,6 @@
 //! Cell-linked list with counting-sort reordering.
 
-use super::{Neighbours, PointNeighbours};
+use super::{Neighbours, PointNeighbours, check_call};
 use crate::error::{Error, Storage};
 use crate::math::real::Real;
 use crate::particles::{Column, DefaultStore, Domain, ParticleSet, Store};
@@ -234,7 +234,13 @@ impl<T: Real, const D: usize, S: Store, C: Store> Neighbours<T, D> for CellList<
     }
 
     #[inline(always)]
-    fn for_each<F: FnMut(usize, SVector<T, D>, T)>(&self, x: &[SVector<T, D>], i: usize, f: F) {
+    fn for_each<F: FnMut(usize, SVector<T, D>, T)>(
+        &self,
+        x: &[SVector<T, D>],
+        i: usize,
+        f: F,
+    ) -> Result<(), Error> {
+        check_call(self.built_for, x.len(), i)?;
         let mut rem = self.cell_of[i] as usize;
         let mut ci = [0usize; D];
         for a in 0..D {
@@ -242,6 +248,7 @@ impl<T: Real, const D: usize, S: Store, C: Store> Neighbours<T, D> for CellList<
             rem /= self.ncell[a];
         }
         self.visit(x, x[i], ci, f);
+        Ok(())
     }
 }
 
@@ -251,7 +258,16 @@ impl<T: Real, const D: usize, S: Store, C: Store> PointNeighbours<T, D> for Cell
         x: &[SVector<T, D>],
         point: &SVector<T, D>,
         f: F,
-    ) {
+    ) -> Result<(), Error> {
+        if x.len() != self.built_for {
+            return Err(Error::StaleNeighbours {
+                built_for: self.built_for,
+                given: x.len(),
+            });
+        }
+        if self.built_for == 0 {
+            return Ok(()); // no particles; the grid may never have been built
+        }
         let mut p = *point;
         let mut ci = [0usize; D];
         for a in 0..D {
@@ -263,6 +279,7 @@ impl<T: Real, const D: usize, S: Store, C: Store> PointNeighbours<T, D> for Cell
             ci[a] = (k.max(0.0) as usize).min(self.ncell[a] - 1);
         }
         self.visit(x, p, ci, f);
+        Ok(())
     }
 }
 

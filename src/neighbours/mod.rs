@@ -11,6 +11,7 @@ mod pairs;
 pub use cell::CellList;
 pub use pairs::PairList;
 
+use crate::error::Error;
 use crate::math::real::Real;
 use nalgebra::SVector;
 
@@ -22,18 +23,46 @@ pub trait Neighbours<T: Real, const D: usize>: Sync {
     fn built_for(&self) -> usize;
     /// Calls `f(j, r_ij, |r_ij|)` for every j with |r_ij| < radius, i itself included, where
     /// r_ij = x_i − x_j with the periodic image chosen by the structure.
-    fn for_each<F: FnMut(usize, SVector<T, D>, T)>(&self, x: &[SVector<T, D>], i: usize, f: F);
+    ///
+    /// `x` must be the positions the structure was built for (a cell list stores indices into
+    /// them, a pair list the pairs themselves). Refused, with nothing visited:
+    /// [`Error::StaleNeighbours`] when `x.len()` differs from [`built_for`](Self::built_for),
+    /// [`Error::IndexOutOfRange`] when `i` is not a particle of the set.
+    fn for_each<F: FnMut(usize, SVector<T, D>, T)>(
+        &self,
+        x: &[SVector<T, D>],
+        i: usize,
+        f: F,
+    ) -> Result<(), Error>;
 }
 
 /// A neighbour structure that also answers queries at arbitrary points (sampling, probes).
 pub trait PointNeighbours<T: Real, const D: usize>: Neighbours<T, D> {
     /// Calls `f(j, r, |r|)` for every particle j within the radius of `point`, with
     /// r = point − x_j (periodic image chosen as for particles). On non-periodic axes the point
-    /// must lie in the domain; periodic coordinates are wrapped.
+    /// may lie anywhere (a point farther than the radius from the domain has no neighbours);
+    /// periodic coordinates are wrapped. A point with a NaN coordinate has no neighbours.
+    /// Refused as in [`Neighbours::for_each`] when `x` is not the set the structure was built
+    /// for.
     fn for_each_near<F: FnMut(usize, SVector<T, D>, T)>(
         &self,
         x: &[SVector<T, D>],
         point: &SVector<T, D>,
         f: F,
-    );
+    ) -> Result<(), Error>;
+}
+
+/// The checks every [`Neighbours::for_each`] makes before it visits anything.
+#[inline(always)]
+pub(crate) fn check_call(built_for: usize, given: usize, i: usize) -> Result<(), Error> {
+    if given != built_for {
+        return Err(Error::StaleNeighbours { built_for, given });
+    }
+    if i >= built_for {
+        return Err(Error::IndexOutOfRange {
+            index: i,
+            len: built_for,
+        });
+    }
+    Ok(())
 }

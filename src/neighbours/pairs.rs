@@ -1,6 +1,6 @@
 //! Cached neighbour pairs in compressed-row form.
 
-use super::Neighbours;
+use super::{Neighbours, check_call};
 use crate::error::{Error, Storage};
 use crate::math::real::Real;
 use crate::par::{Par, Split, for_blocks};
@@ -118,7 +118,7 @@ impl<T: Real, const D: usize, S: Store, P: Store> PairList<T, D, S, P> {
         if fixed {
             let mut total = 0usize;
             for i in 0..n {
-                source.for_each(x, i, |_, _, _| total += 1);
+                source.for_each(x, i, |_, _, _| total += 1)?;
             }
             if total > pair_cap {
                 return Err(Error::CapacityExceeded {
@@ -142,7 +142,9 @@ impl<T: Real, const D: usize, S: Store, P: Store> PairList<T, D, S, P> {
         for_blocks(par, &mut self.offsets[1..], |start, block: &mut [u32]| {
             for (k, o) in block.iter_mut().enumerate() {
                 let mut c = 0u32;
-                source.for_each(x, start + k, |_, _, _| c += 1);
+                // Cannot be refused: `x` is the source's set and start + k < n (checked above).
+                let visited = source.for_each(x, start + k, |_, _, _| c += 1);
+                debug_assert!(visited.is_ok());
                 *o = c;
             }
         });
@@ -180,12 +182,13 @@ impl<T: Real, const D: usize, S: Store, P: Store> PairList<T, D, S, P> {
             let (jj, rv, rr) = (rows.j, rows.r_vec, rows.r);
             for k in 0..rows.offsets.len() - 1 {
                 let mut p = rows.offsets[k] as usize - base;
-                source.for_each(x, start + k, |j, v, r| {
+                let visited = source.for_each(x, start + k, |j, v, r| {
                     jj[p] = j as u32;
                     rv[p] = v;
                     rr[p] = r;
                     p += 1;
                 });
+                debug_assert!(visited.is_ok());
             }
         });
         self.radius = source.radius();
@@ -205,13 +208,15 @@ impl<T: Real, const D: usize, S: Store, P: Store> Neighbours<T, D> for PairList<
     #[inline(always)]
     fn for_each<F: FnMut(usize, SVector<T, D>, T)>(
         &self,
-        _x: &[SVector<T, D>],
+        x: &[SVector<T, D>],
         i: usize,
         mut f: F,
-    ) {
+    ) -> Result<(), Error> {
+        check_call(self.built_for(), x.len(), i)?;
         let (lo, hi) = (self.offsets[i] as usize, self.offsets[i + 1] as usize);
         for p in lo..hi {
             f(self.j[p] as usize, self.r_vec[p], self.r[p]);
         }
+        Ok(())
     }
 }

@@ -201,7 +201,7 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
                 let wv = self.w(r) * vol[j];
                 num += values[j] * wv;
                 den += wv;
-            });
+            })?;
             *o = if den > T::zero() { num / den } else { T::nan() };
         }
         Ok(())

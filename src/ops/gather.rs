@@ -230,7 +230,9 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
             return row;
         }
         let mut acc = op.init(i);
-        nb.for_each(x, i, |j, rij, r| op.pair(&mut acc, i, j, &rij, r));
+        // Cannot be refused: the gather checked `nb` against `x` and `i` is one of its particles.
+        let visited = nb.for_each(x, i, |j, rij, r| op.pair(&mut acc, i, j, &rij, r));
+        debug_assert!(visited.is_ok());
         op.finish(i, acc)
     }
 }

@@ -285,6 +285,8 @@ impl IPoly {
     }
 }
 
+// Only evaluated in the consts of the filter: an overflow is a compile error.
+#[allow(clippy::panic)]
 const fn checked(x: Option<i128>) -> i128 {
     match x {
         Some(v) => v,

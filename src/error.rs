@@ -26,7 +26,7 @@ pub enum Quantity {
     Volume,
     /// A coefficient field (κ, stress, ...).
     Coefficient,
-    /// An output buffer.
+    /// An operator's output buffer (or a value an operator wrote into it).
     Output,
     /// The smoothing length h.
     SmoothingLength,
@@ -45,7 +45,7 @@ impl fmt::Display for Quantity {
             Quantity::FilteredVelocity => "filtered velocity",
             Quantity::Volume => "volume",
             Quantity::Coefficient => "coefficient",
-            Quantity::Output => "output buffer",
+            Quantity::Output => "operator output",
             Quantity::SmoothingLength => "smoothing length",
         })
     }
@@ -197,7 +197,11 @@ impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
             Error::InvalidSmoothingLength { h } => {
-                write!(f, "smoothing length h = {} is not finite and positive", Num(h))
+                write!(
+                    f,
+                    "smoothing length h = {} is not finite and positive",
+                    Num(h)
+                )
             }
             Error::SmoothingLengthOutOfRange { h, dim } => write!(
                 f,
@@ -326,10 +330,7 @@ mod tests {
             index: 3,
             value: -5e-324,
         };
-        assert_eq!(
-            e.to_string(),
-            "particle 3: mass = -5e-324 is not positive"
-        );
+        assert_eq!(e.to_string(), "particle 3: mass = -5e-324 is not positive");
         // Ordinary numbers stay plain, non-finite ones readable.
         let e = Error::InvalidParameter {
             name: "cfl",

@@ -238,14 +238,20 @@ fn a_refused_rebuild_keeps_the_previous_structure() {
     let mut first = lattice(16);
     let mut cells = CellList::<f64, 2, Fixed<16>, Fixed<16>>::default();
     cells.rebuild(&mut first, &dom, 0.3).unwrap();
-    let before = neighbours(&|i, f| cells.for_each(first.x(), i, |j, _, _| f(j)).unwrap(), 16);
+    let before = neighbours(
+        &|i, f| cells.for_each(first.x(), i, |j, _, _| f(j)).unwrap(),
+        16,
+    );
     let mut fewer = lattice(8);
     assert!(matches!(
         cells.rebuild(&mut fewer, &dom, 0.12),
         Err(Error::CapacityExceeded { capacity: 16, .. })
     ));
     assert_eq!(cells.built_for(), 16);
-    let after = neighbours(&|i, f| cells.for_each(first.x(), i, |j, _, _| f(j)).unwrap(), 16);
+    let after = neighbours(
+        &|i, f| cells.for_each(first.x(), i, |j, _, _| f(j)).unwrap(),
+        16,
+    );
     assert_eq!(before, after);
     let mut small = lattice(16);
     let mut cells = CellList::<f64, 2, Fixed<16>, Fixed<64>>::default();
@@ -255,7 +261,10 @@ fn a_refused_rebuild_keeps_the_previous_structure() {
     pairs.rebuild(Par::Seq, &cells, small.x()).unwrap();
     let (count, listed) = (
         pairs.pairs(),
-        neighbours(&|i, f| pairs.for_each(small.x(), i, |j, _, _| f(j)).unwrap(), 16),
+        neighbours(
+            &|i, f| pairs.for_each(small.x(), i, |j, _, _| f(j)).unwrap(),
+            16,
+        ),
     );
     let mut wide = CellList::<f64, 2, Fixed<16>, Fixed<64>>::default();
     wide.rebuild(&mut small, &dom, 0.49).unwrap();
@@ -265,7 +274,10 @@ fn a_refused_rebuild_keeps_the_previous_structure() {
     ));
     assert_eq!(pairs.pairs(), count);
     assert_eq!(
-        neighbours(&|i, f| pairs.for_each(small.x(), i, |j, _, _| f(j)).unwrap(), 16),
+        neighbours(
+            &|i, f| pairs.for_each(small.x(), i, |j, _, _| f(j)).unwrap(),
+            16
+        ),
         listed
     );
 }

@@ -175,17 +175,7 @@ pub struct Config {
     pub par: Par,
 }
 
-/// Default h/Δx per order: order 0 at the usual 1.5; order n ≥ 1 where its operators leave the
-/// lattice-sum floor (`docs/accuracy.md`, `docs/diagnosis.md` section 3): 3 for n ≤ 2 (2 for
-/// the Gaussian), 4 above. Below these, the deconvolved kernels alias on the lattice and lose.
-pub fn default_hdx(filter: &str, order: usize) -> f64 {
-    match (filter, order) {
-        (_, 0) => 1.5,
-        ("gaussian", _) => 2.0,
-        (_, 1 | 2) => 3.0,
-        _ => 4.0,
-    }
-}
+pub use crate::defaults::default_hdx;
 
 /// Checks the command line; every refusal names the option and its allowed range.
 pub fn config(cli: Cli) -> Result<Config, String> {
@@ -328,10 +318,10 @@ pub fn one_line(e: &clap::Error) -> String {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
-    fn parse(args: &str) -> Result<Config, String> {
+    pub(crate) fn parse(args: &str) -> Result<Config, String> {
         let tmp = std::env::temp_dir().join("sph2d-config-test");
         let argv = format!("sph2d {args} --out {}", tmp.display());
         let cli = Cli::try_parse_from(argv.split_whitespace()).map_err(|e| one_line(&e))?;

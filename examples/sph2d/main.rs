@@ -14,6 +14,8 @@
 //! monomorphised model, [`report`] runs it and writes every output.
 
 mod cli;
+#[path = "../shared/defaults.rs"]
+mod defaults;
 mod dispatch;
 mod report;
 

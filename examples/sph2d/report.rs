@@ -27,6 +27,47 @@ fn io(e: impl std::fmt::Display) -> String {
     e.to_string()
 }
 
+/// Resident memory per particle, with a margin of about 2: Taylor–Green with rational-9
+/// n = 4 and rayon grew from 17.0 to 48.3 MiB between N = 100 and 200 (`/usr/bin/time -v`),
+/// 1.07 KiB per particle.
+const BYTES_PER_PARTICLE: u64 = 2048;
+
+/// Time steps a run may take; at the driver's typical 1e6 particle-steps/s this bounds a run of
+/// 10⁴ particles to about a day.
+const MAX_STEPS: f64 = 1e7;
+
+/// Refuses a configuration that passed every range check but cannot run: more particles than
+/// the machine's available memory holds, or so small a time step that the run would not end.
+fn budget(cfg: &Config, particles: usize, h: f64, c0: f64) -> Result<(), String> {
+    let dt = cfg.cfl * h / c0;
+    let steps = (cfg.t_end / dt).ceil();
+    if steps.is_nan() || steps > MAX_STEPS {
+        return Err(format!(
+            "the run would take {steps:.3e} time steps (t_end {} / dt {dt:.3e}), more than {MAX_STEPS:.0e}: raise --cfl or lower --t-end",
+            cfg.t_end
+        ));
+    }
+    let need = particles as u64 * BYTES_PER_PARTICLE;
+    if let Some(have) = available_memory() {
+        if need > have {
+            return Err(format!(
+                "{particles} particles need about {} MiB, more than the {} MiB available: lower --resolution",
+                need >> 20,
+                have >> 20
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// `MemAvailable` of `/proc/meminfo`, where there is one.
+fn available_memory() -> Option<u64> {
+    let info = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = info.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024)
+}
+
 /// Runs `scene` with filter `F`, order `N` and `physics`, writes every output and returns the
 /// summary line (an error, with the line, when the run stopped early).
 pub fn run<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64> + Default>(
@@ -49,6 +90,7 @@ pub fn run<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64> + Defau
     let model =
         Model::<F, 2, N, f64, P, S>::new(h, setup.eos, physics, params, setup.domain, cfg.par)
             .map_err(io)?;
+    budget(cfg, setup.particles.len(), h, setup.eos.c0)?;
     let o = simulate(cfg, scene, model, setup.particles, &setup.lattice)?;
     let n = cfg.resolution;
     for t in scene
@@ -322,4 +364,27 @@ fn figures(cfg: &Config, scene: &dyn Scene, o: &Outcome) -> Result<(), String> {
         series,
     };
     plot::lines(&cfg.out.join("diagnostics.png"), &fig).map_err(io)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cli::tests::parse;
+
+    #[test]
+    fn runs_that_cannot_finish_or_fit_are_refused_before_they_start() {
+        // Taylor–Green at the defaults: N = 32, h = 3/32, c₀ = 10 U: 1.1e3 steps, accepted.
+        let cfg = parse("taylor-green").unwrap();
+        assert_eq!(budget(&cfg, 1024, 3.0 / 32.0, 10.0), Ok(()));
+        // The same with a CFL of 1e-9 passes the range check but would take 1.1e12 steps.
+        let cfg = parse("taylor-green --cfl 1e-9").unwrap();
+        let e = budget(&cfg, 1024, 3.0 / 32.0, 10.0).unwrap_err();
+        assert!(e.contains("time steps") && e.contains("--cfl"), "{e}");
+        // More particles than any machine's memory holds.
+        let cfg = parse("taylor-green").unwrap();
+        if available_memory().is_some() {
+            let e = budget(&cfg, usize::MAX >> 12, 3.0 / 32.0, 10.0).unwrap_err();
+            assert!(e.contains("MiB") && e.contains("--resolution"), "{e}");
+        }
+    }
 }

@@ -425,6 +425,20 @@ where
             self.work.p0.copy_from_slice(c.p);
         }
         if let Err(e) = self.stages(particles, dt) {
+            // An operator that wrote a non-finite value is the run going unstable.
+            let e = match e {
+                Error::NonFinite {
+                    quantity: Quantity::Output,
+                    index,
+                } => Error::Unstable {
+                    step: self.steps,
+                    time: self.time.as_f64(),
+                    index,
+                    quantity: Quantity::Output,
+                    value: f64::NAN,
+                },
+                e => e,
+            };
             // Leave the caller the state the step started from (in cell order).
             let c = particles.columns_mut();
             c.x.copy_from_slice(&self.work.x0);

@@ -180,7 +180,11 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
     }
 
     /// Shepard interpolation with w at arbitrary points:
-    /// f(p) = Σ_j f_j w(p − x_j) V_j / Σ_j w(p − x_j) V_j (NaN where no particle is near).
+    /// f(p) = Σ_j f_j w(p − x_j) V_j / Σ_j w(p − x_j) V_j, NaN where no particle is near (the
+    /// one non-finite value an operator returns on purpose). A point where particles are near
+    /// but the quotient is not finite (non-finite or huge values) is reported as
+    /// [`Error::NonFinite`] with [`Quantity::Output`] and the point's index, after every point
+    /// is written.
     pub fn interpolate<Nb: PointNeighbours<T, D>>(
         &self,
         nb: &Nb,
@@ -195,7 +199,8 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         check_len(Quantity::Coefficient, n, values.len())?;
         check_len(Quantity::Output, points.len(), out.len())?;
         self.check_neighbours(nb, n)?;
-        for (o, p) in out.iter_mut().zip(points) {
+        let mut bad = None;
+        for (k, (o, p)) in out.iter_mut().zip(points).enumerate() {
             let (mut num, mut den) = (T::zero(), T::zero());
             nb.for_each_near(x, p, |j, _, r| {
                 let wv = self.w(r) * vol[j];
@@ -203,7 +208,16 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
                 den += wv;
             })?;
             *o = if den > T::zero() { num / den } else { T::nan() };
+            if den > T::zero() && !o.is_finite() && bad.is_none() {
+                bad = Some(k);
+            }
         }
-        Ok(())
+        match bad {
+            None => Ok(()),
+            Some(index) => Err(Error::NonFinite {
+                quantity: Quantity::Output,
+                index,
+            }),
+        }
     }
 }

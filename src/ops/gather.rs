@@ -14,6 +14,7 @@ use crate::math::real::Real;
 use crate::neighbours::Neighbours;
 use crate::par::{Par, Split, for_blocks};
 use crate::particles::check_len;
+use core::sync::atomic::{AtomicUsize, Ordering};
 use nalgebra::SVector;
 
 /// An operator written as a sum over the neighbours of each particle.
@@ -77,13 +78,40 @@ pub trait Rows: Split {
     fn set(&mut self, k: usize, row: Self::Row);
     /// Checks that every buffer has `n` entries.
     fn check(&self, n: usize) -> Result<(), Error>;
+    /// Whether every number of `row` is finite.
+    fn finite(row: &Self::Row) -> bool;
 }
 
-impl<A: Send> Rows for &mut [A] {
+/// A value whose numbers can be checked for finiteness: the scalars, vectors and matrices the
+/// operators write.
+pub trait Finite {
+    /// Whether every number in it is finite.
+    fn is_finite_row(&self) -> bool;
+}
+
+impl<T: Real> Finite for T {
+    #[inline(always)]
+    fn is_finite_row(&self) -> bool {
+        self.is_finite()
+    }
+}
+
+impl<T: Real, const R: usize, const C: usize> Finite for nalgebra::SMatrix<T, R, C> {
+    #[inline(always)]
+    fn is_finite_row(&self) -> bool {
+        self.iter().all(|v| v.is_finite())
+    }
+}
+
+impl<A: Send + Finite> Rows for &mut [A] {
     type Row = A;
     #[inline(always)]
     fn set(&mut self, k: usize, row: A) {
         self[k] = row;
+    }
+    #[inline(always)]
+    fn finite(row: &A) -> bool {
+        row.is_finite_row()
     }
     fn check(&self, n: usize) -> Result<(), Error> {
         check_len(Quantity::Output, n, <[A]>::len(self))
@@ -101,6 +129,10 @@ macro_rules! rows_tuple {
             fn check(&self, n: usize) -> Result<(), Error> {
                 $( self.$idx.check(n)?; )+
                 Ok(())
+            }
+            #[inline(always)]
+            fn finite(row: &Self::Row) -> bool {
+                true $( && $name::finite(&row.$idx) )+
             }
         }
     };
@@ -154,6 +186,11 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
     ///
     /// The caller checks the operator's own inputs before; `op` may index them with any
     /// neighbour index of `nb`.
+    ///
+    /// Every row is checked as it is written: if a number in it is not finite (a non-finite or
+    /// zero input where the operator divides, or finite inputs so large that a sum
+    /// overflows), the call returns [`Error::NonFinite`] naming [`Quantity::Output`] and the
+    /// first such particle. The buffers are then written but must not be used.
     pub fn gather<Nb, O, P>(
         &self,
         par: Par,
@@ -170,12 +207,24 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         let n = x.len();
         out.check(n)?;
         self.check_neighbours(nb, n)?;
+        // The first particle with a non-finite row, whatever the order the blocks ran in.
+        let bad = AtomicUsize::new(usize::MAX);
         for_blocks(par, out, |start, mut block: O| {
             for k in 0..block.len() {
-                block.set(k, Self::row(nb, x, op, start + k));
+                let row = Self::row(nb, x, op, start + k);
+                if !O::finite(&row) {
+                    bad.fetch_min(start + k, Ordering::Relaxed);
+                }
+                block.set(k, row);
             }
         });
-        Ok(())
+        match bad.into_inner() {
+            usize::MAX => Ok(()),
+            index => Err(Error::NonFinite {
+                quantity: Quantity::Output,
+                index,
+            }),
+        }
     }
 
     /// The operator with accumulator `init(i)`, pair term `pair(acc, i, j, r_ij, |r_ij|)` and

@@ -40,7 +40,7 @@ mod volume;
 
 pub use defiltered::{LaplacianInputs, OperatorOutputs};
 pub use filtering::{FitForm, FluidOutputs};
-pub use gather::{PairSum, Rows};
+pub use gather::{Finite, PairSum, Rows};
 pub use volume::VolumeElement;
 
 use crate::error::Error;

@@ -1,0 +1,2 @@
+//! Placeholder, filled below.
+pub fn check(_data: &[u8]) {}

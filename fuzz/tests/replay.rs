@@ -1,0 +1,44 @@
+//! Replays every kept input (`corpus/<target>/`, the fuzzers' working sets, and
+//! `regressions/<target>/`, the minimised inputs of bugs found and fixed) through its check.
+
+use std::path::Path;
+
+fn replay(target: &str, check: fn(&[u8])) {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut count = 0;
+    for dir in ["corpus", "regressions"] {
+        let Ok(entries) = std::fs::read_dir(root.join(dir).join(target)) else {
+            continue;
+        };
+        for e in entries {
+            let path = e.unwrap().path();
+            let data = std::fs::read(&path).unwrap();
+            let ok = std::panic::catch_unwind(|| check(&data));
+            assert!(ok.is_ok(), "{} fails its check", path.display());
+            count += 1;
+        }
+    }
+    // The empty input is a case too (every draw is zero).
+    check(&[]);
+    eprintln!("{target}: {count} kept inputs");
+}
+
+#[test]
+fn kernels() {
+    replay("kernels", sphi_fuzz::kernels::check);
+}
+
+#[test]
+fn neighbours() {
+    replay("neighbours", sphi_fuzz::neighbours::check);
+}
+
+#[test]
+fn operators() {
+    replay("operators", sphi_fuzz::operators::check);
+}
+
+#[test]
+fn stability() {
+    replay("stability", sphi_fuzz::stability::check);
+}

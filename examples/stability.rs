@@ -140,7 +140,7 @@ fn measure<F: Filter, const N: usize>(
 fn precision<F: Filter, const N: usize>() -> (f64, f64, f64) {
     type A<F, const N: usize> = Adf<F, 2, N>;
     let support = F::SUPPORT;
-    // Gauss–Legendre, 8 points on each of 400 panels of [0, support]: exact to far below the
+    // Gauss–Legendre, 8 points on each of 840 panels of [0, support]: exact to far below the
     // round-off it is meant to show for these piecewise-smooth integrands.
     const X: [f64; 4] = [
         0.183434642495650,
@@ -154,7 +154,7 @@ fn precision<F: Filter, const N: usize>() -> (f64, f64, f64) {
         0.222381034453374,
         0.101228536290376,
     ];
-    let panels = 400;
+    let panels = 840; // divisible by 1..8: every knot (a rational multiple of the support) is a panel edge
     let (mut i64s, mut i32s, mut peak, mut diff) = (0.0, 0.0, 0.0f64, 0.0f64);
     for k in 0..panels {
         let (a, b) = (
@@ -195,6 +195,7 @@ fn main() -> ExitCode {
     let mut out = PathBuf::from("docs/stability.md");
     let mut limits: Option<PathBuf> = None;
     let mut quick = false;
+    let mut only: Option<String> = None;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
@@ -207,9 +208,16 @@ fn main() -> ExitCode {
                 }
             },
             "--quick" => quick = true,
+            "--only" => match args.next() {
+                Some(f) => only = Some(f),
+                None => {
+                    eprintln!("stability: --only needs a filter name");
+                    return ExitCode::FAILURE;
+                }
+            },
             _ => {
                 eprintln!(
-                    "stability: unknown argument '{a}': use --out <file>, --limits <file>, --quick"
+                    "stability: unknown argument '{a}': use --out <file>, --limits <file>, --only <filter>, --quick"
                 );
                 return ExitCode::FAILURE;
             }
@@ -220,6 +228,7 @@ fn main() -> ExitCode {
     let mut floors: Vec<(&'static str, usize, (f64, f64, f64))> = Vec::new();
     macro_rules! sweep {
         ($($name:literal => $f:ty: [$($n:literal)*];)*) => {$(
+            if only.as_deref().is_none_or(|o| o == $name) {
             eprintln!("{} ...", $name);
             rows.push(measure::<$f, 0>(Variant::Textbook, iters, None));
             $(
@@ -228,6 +237,7 @@ fn main() -> ExitCode {
                 rows.push(remeshed);
                 rows.push(plain);
             )*
+            }
             $( floors.push(($name, $n, precision::<$f, $n>())); )*
         )*};
     }

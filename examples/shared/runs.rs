@@ -88,7 +88,7 @@ pub fn run<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64> + Defau
 ) -> Option<(f64, f64)> {
     let tg = TaylorGreen::default();
     let params = Params {
-        cfl,
+        cfl: cfl.min(1.0), // only `Model::dt` reads it; the step is given dt itself
         textbook: variant == Variant::Textbook,
         integrator: match variant {
             Variant::Textbook => Integrator::Midpoint,

@@ -109,8 +109,8 @@ fn run<const D: usize>(u: &mut Input) {
         }
     }
     let found = lists(&cells, p.x());
-    for i in 0..n {
-        compare(&domain, p.x(), p.x()[i], Some(i), radius, &found[i]);
+    for (i, list) in found.iter().enumerate() {
+        compare(&domain, p.x(), p.x()[i], Some(i), radius, list);
     }
     // A query at an arbitrary point finds what the brute force finds there.
     let point =

@@ -270,17 +270,19 @@ fn pair_bound<F: Filter, const N: usize>(
 /// |Σ_i V_i G_i| ≤ (4 + 2n) ε · bound + Σ_i V_i · 16 n η: each pair term and its mirror differ
 /// by a few roundings, and the sums over ≤ n neighbours and n particles add at most n roundings
 /// each; η = 2⁻¹⁰⁷⁴ is the absolute rounding of gradual underflow, which a tiny G_i suffers
-/// before a huge V_i multiplies it (found by the fuzzer: `regressions/operators/crash-9f34…`).
+/// before a huge V_i multiplies it (found by the fuzzer: `regressions/operators/crash-9f34…`;
+/// `crash-2863…` is a total whose norm overflows).
 fn conserved(name: &str, g: &[V], vol: &[f64], bound: f64, n: usize) {
     if !bound.is_finite() {
         return; // the scale itself overflows: no statement at this size
     }
     let total: V = g.iter().zip(vol).map(|(g, v)| g * *v).sum();
+    if !total.iter().all(|t| t.is_finite()) {
+        return; // finite rows whose V_i-weighted sum overflows
+    }
     let underflow: f64 = vol.iter().map(|v| v * 16.0 * n as f64 * 5e-324).sum();
     let tol = (4.0 + 2.0 * n as f64) * f64::EPSILON * bound + underflow;
-    assert!(
-        total.norm() <= tol,
-        "{name}: Σ V G = {:e} > {tol:e} (n = {n})",
-        total.norm()
-    );
+    // The largest component, not the norm: its square may overflow.
+    let size = total.amax();
+    assert!(size <= tol, "{name}: Σ V G = {size:e} > {tol:e} (n = {n})");
 }

@@ -31,6 +31,28 @@
 //! for smooth fields they equal ∇(φ_N ∗ p) = ∇p + M₁h²/2 ∇Δp + …: an O(h²) error with
 //! M₁ = −c₁, the size of textbook SPH's (+c₁) with the opposite sign, for every N. L is a
 //! Brookshaw-type difference formula, O(h²) for every N. See `docs/accuracy.md`.
+//!
+//! ## At the extremes
+//!
+//! What every operator promises, tested in `tests/extremes.rs` and searched by the fuzz targets
+//! of `fuzz/` (`docs/stability.md`):
+//!
+//! * **Any smoothing length** whose h^−(ν+2) is a normal number of `T` (1e-6 to 1e6 and beyond, in
+//!   f32 and f64): the results on a lattice measured in units of h are the same numbers
+//!   (gradients scale as 1/h) to round-off. Outside that range [`Sph::new`] refuses h.
+//! * **Any positions**: clustered, coincident (a pair at r = 0 has no gradient term), fully
+//!   random; G and D(σ) conserve momentum to round-off (including gradual underflow), the
+//!   difference-form FIT reproduces a constant exactly.
+//! * **Any finite values**: an output that is not finite (a zero or non-finite input where an
+//!   operator divides, or sums that overflow near the float limits) is
+//!   [`Error::NonFinite`](crate::Error::NonFinite) with
+//!   [`Quantity::Output`](crate::Quantity::Output) and the first such particle, never an
+//!   infinity returned as a result. The one deliberate NaN is [`Sph::interpolate`] at a point
+//!   with no particle near.
+//! * **Empty and single-particle sets** succeed; a lone particle sees only itself.
+//! * **The highest admissible order** of every filter is finite everywhere, but its accuracy
+//!   needs resolution: below h/Δx ≈ 5 the lattice sums of the top-order φ_n alias and the DIT can
+//!   be worse than no deconvolution (`tests/extremes.rs` has the numbers).
 
 pub mod defiltered;
 pub mod filtering;

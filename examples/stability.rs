@@ -12,7 +12,7 @@
 //!    Two cases: the Taylor–Green vortex to t = 0.5 and a resting periodic lattice whose
 //!    particles get a seeded random velocity of Mach number 0.01, to t = 0.2 (two acoustic
 //!    crossings), both 20 × 20 particles in the periodic unit square.
-//! 2. **Largest decaying amplitude**: on the resting lattice at CFL 0.25, the largest Mach number
+//! 2. **Largest decaying amplitude**: on the resting lattice at CFL min(0.25, half the limit of 1), the largest Mach number
 //!    of the random velocity field whose energy at t = 0.2 is below its initial value
 //!    (bisection in log amplitude on [1e-3, 1]).
 //! 3. **Linear prediction**: the von Neumann analysis of `examples/shared/linear.rs` (the symbol
@@ -60,7 +60,7 @@ struct Limits {
     linear: [f64; 2],
     /// Growth rate of the semi-discrete model and the wave numbers where it peaks.
     growth: (f64, (usize, usize)),
-    /// max |ρ − ρ(p)|/ρ₀ at the end of the resting lattice at C = 0.25.
+    /// max |ρ − ρ(p)|/ρ₀ at the end of the resting lattice at the amplitude's C.
     drift: f64,
 }
 
@@ -102,10 +102,17 @@ fn measure<F: Filter, const N: usize>(
     let cfl_rest = bisect(0.0, 2.0, iters, false, |c| {
         run(c, initial(false, REST_MACH, 1), T_REST).is_some()
     });
-    let amplitude = bisect(1e-3, 1.0, iters, true, |a| {
-        run(0.25, initial(false, a, 2), T_REST).is_some_and(|(ratio, _)| ratio < 1.0)
-    });
-    let drift = run(0.25, initial(false, REST_MACH, 1), T_REST).map_or(f64::NAN, |(_, d)| d);
+    // The amplitude at a CFL number well inside the limit (none where no C was stable).
+    let c = (0.5 * cfl_rest).min(0.25);
+    let (amplitude, drift) = if cfl_rest > 0.0 {
+        let amplitude = bisect(1e-3, 1.0, iters, true, |a| {
+            run(c, initial(false, a, 2), T_REST).is_some_and(|(ratio, _)| ratio < 1.0)
+        });
+        let drift = run(c, initial(false, REST_MACH, 1), T_REST).map_or(f64::NAN, |(_, d)| d);
+        (amplitude, drift)
+    } else {
+        (f64::NAN, f64::NAN)
+    };
     let (linear, growth) = match known {
         Some(k) => (k.linear, k.growth),
         None => {
@@ -179,6 +186,29 @@ fn precision<F: Filter, const N: usize>() -> (f64, f64, f64) {
         (i64s - 1.0).abs(),
         (i32s - 1.0).abs(),
     )
+}
+
+/// A number with `digits` decimals, or "–" for NaN (not measured).
+struct Opt(f64, usize);
+
+impl std::fmt::Display for Opt {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.0.is_nan() {
+            f.write_str("–")
+        } else {
+            write!(f, "{:.*}", self.1, self.0)
+        }
+    }
+}
+
+impl std::fmt::LowerExp for Opt {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.0.is_nan() {
+            f.write_str("–")
+        } else {
+            write!(f, "{:.*e}", self.1, self.0)
+        }
+    }
 }
 
 fn fmt_cfl(c: f64, iters: usize) -> String {
@@ -262,12 +292,17 @@ fn main() -> ExitCode {
         "## Largest stable CFL number and largest decaying amplitude\n\n\
          C = Δt c₀/h. *vortex*: Taylor–Green to t = {T_VORTEX}; *rest*: a resting lattice with a seeded \
          random velocity of Mach {REST_MACH} to t = {T_REST}; both {RES} × {RES} particles. Stable: the run \
-         ends without a sanity failure and its total energy stays below {ENERGY_BOUND} times its initial \
-         value. *amplitude*: the largest Mach number of that random velocity field whose energy decays by \
-         t = {T_REST} at C = 0.25. *linear*: the largest C at which no Fourier mode of the linearised step \
-         grows faster than 0.1 per unit time ({LATTICE} × {LATTICE} lattice; midpoint for textbook SPH, \
-         symplectic for SPH-i); *growth*: the largest growth rate of the semi-discrete model (no time step, per unit time; the vortex decays at 0.8) and the lattice wave numbers (m₁, m₂) where it peaks. *ρ − ρ(p)*: max |ρ − ρ(p)|/ρ₀ at the end of the resting lattice at C = 0.25, \
-         the mismatch between the density and the density the pressure implies. Bisection resolution {:.3} in C, a factor {:.2} in amplitude.\n",
+         ends without a sanity failure and its energy (kinetic + internal, the internal energy taken at \
+         the density the pressure implies) stays below {ENERGY_BOUND} times its initial value. \
+         *amplitude*: the largest Mach number of that random velocity field whose energy decays by \
+         t = {T_REST}, at C = min(0.25, C rest / 2) (– where no C was stable). *linear*: the largest C at \
+         which no Fourier mode of the linearised step grows faster than 0.1 per unit time ({LATTICE} × \
+         {LATTICE} lattice; midpoint for textbook SPH, symplectic for SPH-i). *growth*: the largest growth \
+         rate of the semi-discrete model (no time step, per unit time; the vortex decays at 0.8) and the \
+         lattice wave numbers (m₁, m₂) where it peaks. *ρ − ρ(p)*: max |ρ − ρ(p)|/ρ₀ at the end of the \
+         resting lattice at the amplitude's C (– where that run failed), the mismatch between the density \
+         and the density the pressure implies. Bisection resolution {:.3} in C, a factor {:.2} in \
+         amplitude.\n",
         2.0 / (1u64 << iters) as f64,
         (1000f64).powf(1.0 / (1u64 << iters) as f64),
         LATTICE = linear::LATTICE,
@@ -283,7 +318,7 @@ fn main() -> ExitCode {
         };
         let _ = writeln!(
             md,
-            "| {} | {} | {} | {} | {} | {} | {} | {:.3} at ({}, {}) | {:.3} | {:.1e} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {:.3} at ({}, {}) | {} | {:e} |",
             r.filter,
             r.order,
             r.variant.name(),
@@ -298,8 +333,8 @@ fn main() -> ExitCode {
             r.growth.0,
             r.growth.1.0,
             r.growth.1.1,
-            r.amplitude,
-            r.drift
+            Opt(r.amplitude, 3),
+            Opt(r.drift, 1)
         );
     }
     let _ = writeln!(

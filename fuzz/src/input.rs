@@ -66,3 +66,26 @@ impl<'a> Input<'a> {
         }
     }
 }
+
+/// Calls `run::<F, N>(args...)` for the fuzzer's choice of filter and order: entry
+/// `entry % entries` of the list `sphi::filters!` passes, at its order `order % orders`.
+///
+/// `sphi::filters!(choose(entry, order, run(args...);): "name", ...)`.
+#[macro_export]
+macro_rules! choose {
+    ($entry:expr, $order:expr, $run:ident $args:tt; $($name:literal => $f:ty: [$($n:literal)*];)*) => {{
+        let entries = [$($name),*];
+        let mut k = 0usize;
+        $(
+            if k == $entry % entries.len() {
+                let orders = [$($n),*];
+                match orders[$order % orders.len()] {
+                    $($n => $run::<$f, $n> $args,)*
+                    _ => unreachable!(),
+                }
+            }
+            k += 1;
+        )*
+        let _ = k;
+    }};
+}

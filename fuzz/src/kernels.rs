@@ -2,6 +2,7 @@
 //! h^{−(ν+2)} is not a normal number; otherwise finite values and gradients at finite r, and
 //! exactly zero from the support radius on.
 
+use crate::choose;
 use crate::input::Input;
 use nalgebra::SVector;
 use sphi::{Adf, Error, Filter, Real};
@@ -24,24 +25,7 @@ pub fn check(data: &[u8]) {
             _ => h * sphi_knot(&mut u),
         };
     }
-    macro_rules! pick {
-        ($($name:literal => $f:ty: [$($n:literal)*];)*) => {{
-            let entries = [$($name),*];
-            let mut k = 0usize;
-            $(
-                if k == entry % entries.len() {
-                    let orders = [$($n),*];
-                    match orders[order % orders.len()] {
-                        $($n => by_dim::<$f, $n>(dim, single, h, r),)*
-                        _ => unreachable!(),
-                    }
-                }
-                k += 1;
-            )*
-            let _ = k;
-        }};
-    }
-    sphi::filters!(pick);
+    sphi::filters!(choose(entry, order, by_dim(dim, single, h, r);));
 }
 
 /// A knot or the support edge (q = 0, 1, 2, 3, 4), or just beside one.

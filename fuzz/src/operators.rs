@@ -2,6 +2,7 @@
 //! scattered, values from 5e-324 to 1.8e308 of either sign): no panic; `Ok` means every output
 //! is finite; a refusal is a typed error; G(p|φ) and D(σ|φ) conserve momentum to round-off.
 
+use crate::choose;
 use crate::input::Input;
 use nalgebra::{SMatrix, SVector};
 use sphi::ops::{FluidOutputs, LaplacianInputs, OperatorOutputs};
@@ -18,24 +19,7 @@ pub fn check(data: &[u8]) {
     let mut u = Input::new(data);
     let entry = u.below(usize::MAX);
     let order = u.byte() as usize;
-    macro_rules! pick {
-        ($($name:literal => $f:ty: [$($n:literal)*];)*) => {{
-            let entries = [$($name),*];
-            let mut k = 0usize;
-            $(
-                if k == entry % entries.len() {
-                    let orders = [$($n),*];
-                    match orders[order % orders.len()] {
-                        $($n => run::<$f, $n>(&mut u),)*
-                        _ => unreachable!(),
-                    }
-                }
-                k += 1;
-            )*
-            let _ = k;
-        }};
-    }
-    sphi::filters!(pick: "wendland-c2", "wendland-c6", "cubic-spline", "quintic-spline", "gaussian", "rational-9");
+    sphi::filters!(choose(entry, order, run(&mut u);): "wendland-c2", "wendland-c6", "cubic-spline", "quintic-spline", "gaussian", "rational-9");
 }
 
 /// An operator's outcome: `Ok` with finite outputs, or one of the refusals the docs name.
@@ -243,45 +227,58 @@ fn run<F: Filter, const N: usize>(u: &mut Input) {
 
 /// Σ_i V_i Σ_j |r_ij| |g_ij| V_j (|a_i| ⟨ρ⟩_j + |a_j| ⟨ρ⟩_i) b_j: the sum of the magnitudes of the
 /// pair terms of an antisymmetric operator with per-particle factor a, the scale its total is
-/// conserved against.
+/// conserved against. `None` when a factor or product of a pair term is subnormal: gradual
+/// underflow loses relative precision that a large factor multiplied in afterwards turns into
+/// an absolute error no relative bound covers (`regressions/operators/crash-9f34…`: a subnormal
+/// G_i times V_i = 2.8e189; `crash-d83a…`: V = 7e-310 beside ⟨ρ⟩ = 1.8e308), so the promise is
+/// for normal numbers. (`crash-2863…` is a total whose norm overflows.)
 fn pair_bound<F: Filter, const N: usize>(
     sph: &Sph<F, D, N, f64>,
     cells: &CellList<f64, D>,
     f: &Fields<'_, f64, D>,
     a: impl Fn(usize) -> f64,
     b: impl Fn(usize) -> f64,
-) -> f64 {
+) -> Option<f64> {
     use sphi::Neighbours;
+    let normal = |v: f64| v == 0.0 || !v.is_finite() || v.abs() >= f64::MIN_POSITIVE;
     let mut total = 0.0;
+    let mut all_normal = true;
     for i in 0..f.len() {
         cells
             .for_each(f.x, i, |j, _, d| {
                 if d > 0.0 {
-                    let g = sph.grad_factor(d).abs() * d * f.vol[j] * f.vol[i];
-                    total +=
-                        g * (a(i).abs() * f.rho_f[j].abs() + a(j).abs() * f.rho_f[i].abs()) * b(j);
+                    let g = sph.grad_factor(d).abs() * d;
+                    let (s1, s2) = (a(i).abs() * f.rho_f[j].abs(), a(j).abs() * f.rho_f[i].abs());
+                    let pieces = [
+                        g,
+                        f.vol[i],
+                        f.vol[j],
+                        a(i),
+                        a(j),
+                        s1,
+                        s2,
+                        (s1 + s2) * g * f.vol[j],
+                    ];
+                    all_normal &= pieces.iter().all(|&v| normal(v));
+                    total += g * f.vol[j] * f.vol[i] * (s1 + s2) * b(j);
                 }
             })
             .unwrap();
     }
-    total
+    all_normal.then_some(total)
 }
 
-/// |Σ_i V_i G_i| ≤ (4 + 2n) ε · bound + Σ_i V_i · 16 n η: each pair term and its mirror differ
-/// by a few roundings, and the sums over ≤ n neighbours and n particles add at most n roundings
-/// each; η = 2⁻¹⁰⁷⁴ is the absolute rounding of gradual underflow, which a tiny G_i suffers
-/// before a huge V_i multiplies it (found by the fuzzer: `regressions/operators/crash-9f34…`;
-/// `crash-2863…` is a total whose norm overflows).
-fn conserved(name: &str, g: &[V], vol: &[f64], bound: f64, n: usize) {
-    if !bound.is_finite() {
-        return; // the scale itself overflows: no statement at this size
-    }
+/// |Σ_i V_i G_i| ≤ (4 + 2n) ε · bound: each pair term and its mirror differ by a few roundings,
+/// and the sums over ≤ n neighbours and n particles add at most n roundings each.
+fn conserved(name: &str, g: &[V], vol: &[f64], bound: Option<f64>, n: usize) {
+    let Some(bound) = bound.filter(|b| b.is_finite()) else {
+        return; // subnormal pieces, or a scale that overflows: no statement at this size
+    };
     let total: V = g.iter().zip(vol).map(|(g, v)| g * *v).sum();
     if !total.iter().all(|t| t.is_finite()) {
         return; // finite rows whose V_i-weighted sum overflows
     }
-    let underflow: f64 = vol.iter().map(|v| v * 16.0 * n as f64 * 5e-324).sum();
-    let tol = (4.0 + 2.0 * n as f64) * f64::EPSILON * bound + underflow;
+    let tol = (4.0 + 2.0 * n as f64) * f64::EPSILON * bound;
     // The largest component, not the norm: its square may overflow.
     let size = total.amax();
     assert!(size <= tol, "{name}: Σ V G = {size:e} > {tol:e} (n = {n})");

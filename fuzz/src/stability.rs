@@ -15,6 +15,7 @@ mod defaults;
 #[allow(dead_code)]
 mod runs;
 
+use crate::choose;
 use crate::input::Input;
 use nalgebra::Vector2;
 use runs::{RES, REST_MACH, T_REST, Variant, initial, run_variant};
@@ -45,25 +46,7 @@ pub fn check(data: &[u8]) {
         1 => Variant::SphI,
         _ => Variant::Unremeshed,
     };
-    macro_rules! pick {
-        ($($name:literal => $f:ty: [$($n:literal)*];)*) => {{
-            let entries = [$($name),*];
-            let mut k = 0usize;
-            $(
-                if k == entry % entries.len() {
-                    let orders = [$($n),*];
-                    let n = if variant == Variant::Textbook { 0 } else { orders[order % orders.len()] };
-                    match n {
-                        $($n => run::<$f, $n>(&mut u, variant),)*
-                        _ => unreachable!(),
-                    }
-                }
-                k += 1;
-            )*
-            let _ = k;
-        }};
-    }
-    sphi::filters!(pick: "wendland-c6", "quintic-spline", "rational-9");
+    sphi::filters!(choose(entry, if variant == Variant::Textbook { 0 } else { order }, run(&mut u, variant);): "wendland-c6", "quintic-spline", "rational-9");
 }
 
 fn run<F: Filter, const N: usize>(u: &mut Input, variant: Variant) {

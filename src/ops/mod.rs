@@ -41,8 +41,9 @@
 //!   f32 and f64): the results on a lattice measured in units of h are the same numbers
 //!   (gradients scale as 1/h) to round-off. Outside that range [`Sph::new`] refuses h.
 //! * **Any positions**: clustered, coincident (a pair at r = 0 has no gradient term), fully
-//!   random; G and D(σ) conserve momentum to round-off (including gradual underflow), the
-//!   difference-form FIT reproduces a constant exactly.
+//!   random; G and D(σ) conserve momentum to round-off while their numbers stay normal (gradual
+//!   underflow in a product that a large factor multiplies afterwards is an absolute error no
+//!   relative bound covers), and the difference-form FIT reproduces a constant exactly.
 //! * **Any finite values**: an output that is not finite (a zero or non-finite input where an
 //!   operator divides, or sums that overflow near the float limits) is
 //!   [`Error::NonFinite`](crate::Error::NonFinite) with

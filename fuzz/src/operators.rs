@@ -231,7 +231,8 @@ fn run<F: Filter, const N: usize>(u: &mut Input) {
 /// underflow loses relative precision that a large factor multiplied in afterwards turns into
 /// an absolute error no relative bound covers (`regressions/operators/crash-9f34…`: a subnormal
 /// G_i times V_i = 2.8e189; `crash-d83a…`: V = 7e-310 beside ⟨ρ⟩ = 1.8e308), so the promise is
-/// for normal numbers. (`crash-2863…` is a total whose norm overflows.)
+/// for normal numbers (`crash-8a35…`: g V_j subnormal with V_j = 2.8e-308, just normal).
+/// (`crash-2863…` is a total whose norm overflows.)
 fn pair_bound<F: Filter, const N: usize>(
     sph: &Sph<F, D, N, f64>,
     cells: &CellList<f64, D>,
@@ -245,11 +246,16 @@ fn pair_bound<F: Filter, const N: usize>(
     let mut all_normal = true;
     for i in 0..f.len() {
         cells
-            .for_each(f.x, i, |j, _, d| {
+            .for_each(f.x, i, |j, r, d| {
                 if d > 0.0 {
-                    let g = sph.grad_factor(d).abs() * d;
+                    // The operator's own intermediates in both directions of the pair:
+                    // g V_j, s g V_j, and the same with V_i…
+                    let gf = sph.grad_factor(d).abs();
+                    let g = gf * d;
                     let (s1, s2) = (a(i).abs() * f.rho_f[j].abs(), a(j).abs() * f.rho_f[i].abs());
+                    let (gi, gj) = (gf * f.vol[i], gf * f.vol[j]);
                     let pieces = [
+                        gf,
                         g,
                         f.vol[i],
                         f.vol[j],
@@ -257,9 +263,18 @@ fn pair_bound<F: Filter, const N: usize>(
                         a(j),
                         s1,
                         s2,
-                        (s1 + s2) * g * f.vol[j],
+                        gi,
+                        gj,
+                        (s1 + s2) * gi,
+                        (s1 + s2) * gj,
+                        (s1 + s2) * gj * d * f.vol[i],
                     ];
                     all_normal &= pieces.iter().all(|&v| normal(v));
+                    // and each component of the pair term, r_a s g V_j (times V_i in the total).
+                    all_normal &= r.iter().all(|ra| {
+                        let c = ra.abs() * (s1 + s2) * gj;
+                        normal(c) && normal(c * f.vol[i])
+                    });
                     total += g * f.vol[j] * f.vol[i] * (s1 + s2) * b(j);
                 }
             })

@@ -13,6 +13,9 @@ use std::ops::Range;
 use std::path::Path;
 use std::sync::Once;
 
+/// The colour type of [`Style`], re-exported so that users need not depend on plotters.
+pub use plotters::style::RGBColor;
+
 /// Any error of a plot (I/O, drawing, font).
 pub type PlotResult = Result<(), Box<dyn Error>>;
 

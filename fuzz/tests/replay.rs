@@ -1,12 +1,13 @@
-//! Replays every kept input (`corpus/<target>/`, the fuzzers' working sets, and
-//! `regressions/<target>/`, the minimised inputs of bugs found and fixed) through its check.
+//! Replays every kept input through its check: `seeds/<target>/` (a sample of the fuzzers'
+//! corpora across input sizes, committed), `regressions/<target>/` (every input that once failed, committed) and
+//! `corpus/<target>/` (a local working set, if there is one).
 
 use std::path::Path;
 
 fn replay(target: &str, check: fn(&[u8])) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut count = 0;
-    for dir in ["corpus", "regressions"] {
+    for dir in ["corpus", "seeds", "regressions"] {
         let Ok(entries) = std::fs::read_dir(root.join(dir).join(target)) else {
             continue;
         };

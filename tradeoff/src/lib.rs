@@ -61,13 +61,13 @@ pub enum Outcome {
 /// One point of the sweep.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Point {
-    /// `"static"` or `"vortex"`.
+    /// `"lattice"`, `"perturbed"` (the static case) or `"vortex"`.
     pub case: &'static str,
     /// Filter name ([`Filter::NAME`]).
     pub filter: &'static str,
     /// Order n.
     pub order: usize,
-    /// Model variant ([`Variant::name`]) or, for the static case, `"lattice"` / `"perturbed"`.
+    /// Model variant ([`Variant::name`]) or, for the static case, `"textbook"` / `"sph-i"`.
     pub model: &'static str,
     /// h/Δx.
     pub hdx: f64,
@@ -102,9 +102,9 @@ pub fn mark_pareto(points: &mut [Point]) {
         p.pareto = false;
     }
     for &(k, case, t, e) in &snapshot {
-        let dominated = snapshot.iter().any(|&(j, c, t2, e2)| {
-            j != k && c == case && t2 <= t && e2 <= e && (t2 < t || e2 < e)
-        });
+        let dominated = snapshot
+            .iter()
+            .any(|&(j, c, t2, e2)| j != k && c == case && t2 <= t && e2 <= e && (t2 < t || e2 < e));
         points[k].pareto = !dominated;
     }
 }
@@ -150,7 +150,11 @@ pub fn static_case<F: Filter, const D: usize, const N: usize, T: Real>(
             let x = SVector::<f64, D>::from_fn(|_, _| {
                 let i = rem % n;
                 rem /= n;
-                let j = if perturbed { 0.5 * (xorshift(&mut seed) - 0.5) } else { 0.0 };
+                let j = if perturbed {
+                    0.5 * (xorshift(&mut seed) - 0.5)
+                } else {
+                    0.0
+                };
                 ((i as f64 + 0.5 + j) * dx).rem_euclid(1.0)
             });
             let s: Vec<f64> = (0..D).map(|a| (tau * x[a]).sin()).collect();
@@ -162,7 +166,13 @@ pub fn static_case<F: Filter, const D: usize, const N: usize, T: Real>(
                 })
                 .sum();
             let xt = x.map(T::of);
-            p.push(xt, SVector::from_element(T::of(f)), T::of(dx.powi(D as i32)), T::one(), T::of(f))?;
+            p.push(
+                xt,
+                SVector::from_element(T::of(f)),
+                T::of(dx.powi(D as i32)),
+                T::one(),
+                T::of(f),
+            )?;
             exact.push(div);
         }
         let sph = Sph::<F, D, N, T>::new(T::of(hdx * dx))?;
@@ -180,16 +190,35 @@ pub fn static_case<F: Filter, const D: usize, const N: usize, T: Real>(
         for i in 0..len {
             cells.for_each(tagged.x(), i, |_, _, _| pairs += 1)?;
         }
-        let base = Fields::textbook(tagged.x(), tagged.vol(), tagged.rho(), tagged.p(), tagged.u());
-        let (mut rf, mut pf, mut uf) = (vec![T::zero(); len], vec![T::zero(); len], vec![SVector::zeros(); len]);
+        let base = Fields::textbook(
+            tagged.x(),
+            tagged.vol(),
+            tagged.rho(),
+            tagged.p(),
+            tagged.u(),
+        );
+        let (mut rf, mut pf, mut uf) = (
+            vec![T::zero(); len],
+            vec![T::zero(); len],
+            vec![SVector::zeros(); len],
+        );
         let mut div = vec![T::zero(); len];
         let mut once = |par: Par, div: &mut [T]| -> Result<(), sphi::Error> {
             if textbook {
                 sph.divergence(par, &cells, &base, div)
             } else {
-                let out = FluidOutputs { rho: &mut rf, p: &mut pf, u: &mut uf };
+                let out = FluidOutputs {
+                    rho: &mut rf,
+                    p: &mut pf,
+                    u: &mut uf,
+                };
                 sph.fit(par, &cells, FitForm::Direct, &base, out)?;
-                let f = Fields { rho_f: &rf, p_f: &pf, u_f: &uf, ..base };
+                let f = Fields {
+                    rho_f: &rf,
+                    p_f: &pf,
+                    u_f: &uf,
+                    ..base
+                };
                 sph.divergence(par, &cells, &f, div)
             }
         };
@@ -226,6 +255,9 @@ pub enum Variant {
     /// Textbook weakly compressible SPH: order 0, the FIT skipped, the paper's operators,
     /// midpoint integrator, Fickian shifting 0.3 (the driver's `--baseline`).
     Textbook,
+    /// Textbook SPH remeshed with Λ₄,₂ after every step, symplectic, no shifting: its best
+    /// variant in `docs/validation.md`.
+    TextbookRemeshed,
     /// The paper's SPH-i: its operators (3.24)–(3.27), midpoint integrator, shifting 0.3.
     Paper,
     /// SPH-i with the adjoint momentum operators, the symplectic integrator and remeshing with
@@ -238,6 +270,7 @@ impl Variant {
     pub fn name(self) -> &'static str {
         match self {
             Variant::Textbook => "textbook",
+            Variant::TextbookRemeshed => "textbook remeshed",
             Variant::Paper => "sph-i paper",
             Variant::Ordered => "sph-i ordered",
         }
@@ -258,12 +291,29 @@ pub fn vortex<F: Filter, const N: usize>(
 ) -> Outcome {
     let tg = TaylorGreen::default();
     let mu = tg.nu() * tg.rho0;
-    let shifted = Terms::new(LaplacianViscosity { mu }, NoDiffusion, NoBodyForce, FickianShifting { coefficient: 0.3 });
-    let plain = Terms::new(LaplacianViscosity { mu }, NoDiffusion, NoBodyForce, NoShifting);
+    let shifted = Terms::new(
+        LaplacianViscosity { mu },
+        NoDiffusion,
+        NoBodyForce,
+        FickianShifting { coefficient: 0.3 },
+    );
+    let plain = Terms::new(
+        LaplacianViscosity { mu },
+        NoDiffusion,
+        NoBodyForce,
+        NoShifting,
+    );
     let result = match variant {
-        Variant::Textbook => run::<F, N, _, Paper>(variant, shifted, n, hdx, t_end, seq_steps, linear),
+        Variant::Textbook => {
+            run::<F, N, _, Paper>(variant, shifted, n, hdx, t_end, seq_steps, linear)
+        }
+        Variant::TextbookRemeshed => {
+            run::<F, N, _, Paper>(variant, plain, n, hdx, t_end, seq_steps, linear)
+        }
         Variant::Paper => run::<F, N, _, Paper>(variant, shifted, n, hdx, t_end, seq_steps, linear),
-        Variant::Ordered => run::<F, N, _, Adjoint>(variant, plain, n, hdx, t_end, seq_steps, linear),
+        Variant::Ordered => {
+            run::<F, N, _, Adjoint>(variant, plain, n, hdx, t_end, seq_steps, linear)
+        }
     };
     match result {
         Ok(c) => Outcome::Done(c),
@@ -282,12 +332,18 @@ fn run<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64> + Default>(
 ) -> Result<Cost, String> {
     let tg = TaylorGreen::default();
     let h = hdx / n as f64;
-    let textbook = variant == Variant::Textbook;
-    let integrator = match variant {
-        Variant::Ordered => Integrator::Symplectic,
-        _ => Integrator::Midpoint,
+    let textbook = matches!(variant, Variant::Textbook | Variant::TextbookRemeshed);
+    let remeshed = matches!(variant, Variant::Ordered | Variant::TextbookRemeshed);
+    let integrator = if remeshed {
+        Integrator::Symplectic
+    } else {
+        Integrator::Midpoint
     };
-    let params = Params { textbook, integrator, ..Params::default() };
+    let params = Params {
+        textbook,
+        integrator,
+        ..Params::default()
+    };
     let lattice = Lattice::new(tg.domain(), 1.0 / n as f64).map_err(|e| e.to_string())?;
     let model = |par: Par| {
         Model::<F, 2, N, f64, P, S>::new(h, tg.eos(), physics, params, tg.domain(), par)
@@ -295,7 +351,7 @@ fn run<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64> + Default>(
     };
     let step = |m: &mut Model<F, 2, N, f64, P, S>, p: &mut ModelParticles<f64, 2>, dt: f64| {
         m.step(p, dt).map_err(|e| e.to_string())?;
-        if variant == Variant::Ordered {
+        if remeshed {
             remesh::<Lambda42, f64, 2>(p, &lattice).map_err(|e| format!("remeshing: {e}"))?;
         }
         Ok::<(), String>(())
@@ -323,14 +379,24 @@ fn run<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64> + Default>(
     let step_seq = start.elapsed().as_secs_f64() / seq_steps.max(1) as f64;
     let mut cells = CellList::new();
     let mut r = tg.particles(n).map_err(|e| e.to_string())?;
-    cells.rebuild(&mut r, &tg.domain(), h * F::SUPPORT).map_err(|e| e.to_string())?;
+    cells
+        .rebuild(&mut r, &tg.domain(), h * F::SUPPORT)
+        .map_err(|e| e.to_string())?;
     let mut pairs = 0usize;
     for i in 0..r.len() {
-        cells.for_each(r.x(), i, |_, _, _| pairs += 1).map_err(|e| e.to_string())?;
+        cells
+            .for_each(r.x(), i, |_, _, _| pairs += 1)
+            .map_err(|e| e.to_string())?;
     }
     let cfl_max = if linear {
         linear::linear::<F, N, P, S>(hdx, textbook, physics, 0.0)
-            .map(|l| l.cfl[if integrator == Integrator::Midpoint { 0 } else { 1 }])
+            .map(|l| {
+                l.cfl[if integrator == Integrator::Midpoint {
+                    0
+                } else {
+                    1
+                }]
+            })
             .unwrap_or(f64::NAN)
     } else {
         f64::NAN

@@ -265,9 +265,11 @@ pub fn config(cli: Cli) -> Result<Config, String> {
     let out = cli
         .out
         .unwrap_or_else(|| PathBuf::from("out").join(scene.info().name));
+    // A probe file of this process's own, so that concurrent runs (and tests) do not race.
+    let probe = out.join(format!(".write-test-{}", std::process::id()));
     std::fs::create_dir_all(&out)
-        .and_then(|()| std::fs::write(out.join(".write-test"), b""))
-        .and_then(|()| std::fs::remove_file(out.join(".write-test")))
+        .and_then(|()| std::fs::write(&probe, b""))
+        .and_then(|()| std::fs::remove_file(&probe))
         .map_err(|e| format!("cannot write to output directory {}: {e}", out.display()))?;
     #[allow(unused_mut)]
     let mut par = Par::Seq;
@@ -322,7 +324,11 @@ pub(crate) mod tests {
     use super::*;
 
     pub(crate) fn parse(args: &str) -> Result<Config, String> {
-        let tmp = std::env::temp_dir().join("sph2d-config-test");
+        // One directory per call: the tests run in parallel threads of one process.
+        static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+        let k = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let tmp =
+            std::env::temp_dir().join(format!("sph2d-config-test-{}-{k}", std::process::id()));
         let argv = format!("sph2d {args} --out {}", tmp.display());
         let cli = Cli::try_parse_from(argv.split_whitespace()).map_err(|e| one_line(&e))?;
         config(cli)

@@ -232,7 +232,8 @@ fn run<F: Filter, const N: usize>(u: &mut Input) {
 /// an absolute error no relative bound covers (`regressions/operators/crash-9f34…`: a subnormal
 /// G_i times V_i = 2.8e189; `crash-d83a…`: V = 7e-310 beside ⟨ρ⟩ = 1.8e308), so the promise is
 /// for normal numbers (`crash-8a35…`: g V_j subnormal with V_j = 2.8e-308, just normal).
-/// (`crash-2863…` is a total whose norm overflows.)
+/// (`crash-2863…` is a total whose norm overflows; `crash-866a…` a pair term that underflows
+/// to zero in the scale, found by CI.)
 fn pair_bound<F: Filter, const N: usize>(
     sph: &Sph<F, D, N, f64>,
     cells: &CellList<f64, D>,
@@ -242,6 +243,8 @@ fn pair_bound<F: Filter, const N: usize>(
 ) -> Option<f64> {
     use sphi::Neighbours;
     let normal = |v: f64| v == 0.0 || !v.is_finite() || v.abs() >= f64::MIN_POSITIVE;
+    // A product of non-zero factors that underflows (to a subnormal or to 0) is not normal.
+    let product = |x: f64, y: f64| x == 0.0 || y == 0.0 || (normal(x * y) && x * y != 0.0);
     let mut total = 0.0;
     let mut all_normal = true;
     for i in 0..f.len() {
@@ -270,10 +273,12 @@ fn pair_bound<F: Filter, const N: usize>(
                         (s1 + s2) * gj * d * f.vol[i],
                     ];
                     all_normal &= pieces.iter().all(|&v| normal(v));
+                    all_normal &= product(gf, f.vol[i]) && product(gf, f.vol[j]);
+                    all_normal &= product(s1 + s2, gi) && product(s1 + s2, gj);
                     // and each component of the pair term, r_a s g V_j (times V_i in the total).
                     all_normal &= r.iter().all(|ra| {
                         let c = ra.abs() * (s1 + s2) * gj;
-                        normal(c) && normal(c * f.vol[i])
+                        product(ra.abs(), (s1 + s2) * gj) && product(c, f.vol[i])
                     });
                     total += g * f.vol[j] * f.vol[i] * (s1 + s2) * b(j);
                 }
@@ -286,7 +291,7 @@ fn pair_bound<F: Filter, const N: usize>(
 /// |Σ_i V_i G_i| ≤ (4 + 2n) ε · bound: each pair term and its mirror differ by a few roundings,
 /// and the sums over ≤ n neighbours and n particles add at most n roundings each.
 fn conserved(name: &str, g: &[V], vol: &[f64], bound: Option<f64>, n: usize) {
-    let Some(bound) = bound.filter(|b| b.is_finite()) else {
+    let Some(bound) = bound.filter(|b| b.is_finite() && *b >= f64::MIN_POSITIVE) else {
         return; // subnormal pieces, or a scale that overflows: no statement at this size
     };
     let total: V = g.iter().zip(vol).map(|(g, v)| g * *v).sum();

@@ -46,7 +46,7 @@
 //!   relative bound covers), and the difference-form FIT reproduces a constant exactly.
 //! * **Any finite values**: an output that is not finite (a zero or non-finite input where an
 //!   operator divides, or sums that overflow near the float limits) is
-//!   [`Error::NonFinite`](crate::Error::NonFinite) with
+//!   [`Error::NonFinite`] with
 //!   [`Quantity::Output`](crate::Quantity::Output) and the first such particle, never an
 //!   infinity returned as a result. The one deliberate NaN is [`Sph::interpolate`] at a point
 //!   with no particle near.

@@ -21,7 +21,7 @@ use nalgebra::Vector2;
 use sphi::model::Diffusion as _;
 use sphi::model::{
     FickianShifting, Inviscid, LaplacianViscosity, Model, Newtonian, NoBodyForce, NoDiffusion,
-    NoShifting, Params, Physics, Terms, ThermalDiffusion, UniformBody,
+    NoShifting, NoTensileTreatment, Params, Physics, Terms, ThermalDiffusion, UniformBody,
 };
 use sphi::scene::{Cavity, Poiseuille, Scene, Setup, TaylorGreen, wall_layers};
 use sphi::{Filter, Par, WendlandC6};
@@ -101,6 +101,7 @@ fn with<V, B, S>(viscosity: V, body: B, shifting: S) -> Terms<V, NoDiffusion, B,
         diffusion: NoDiffusion,
         body,
         shifting,
+        tensile: NoTensileTreatment,
     }
 }
 
@@ -150,6 +151,7 @@ fn terms(c: &mut Criterion, scene: &Setup, size: &str) {
         diffusion: thermal,
         body: NoBodyForce,
         shifting: NoShifting,
+        tensile: NoTensileTreatment,
     };
     step::<1, _>(c, &g, "laplacian+diffusion", scene, terms);
 }

@@ -8,8 +8,8 @@
 use nalgebra::Vector2;
 use sphi::model::{
     Eos, FickianShifting, Inviscid, LaplacianViscosity, Model, ModelParticles, Newtonian,
-    NoBodyForce, NoDiffusion, NoShifting, Params, Physics, ShiftedViscous, Terms, ThermalDiffusion,
-    UniformBody, Viscosity, Viscous,
+    NoBodyForce, NoDiffusion, NoShifting, NoTensileTreatment, Params, Physics, ShiftedViscous,
+    Terms, ThermalDiffusion, UniformBody, Viscosity, Viscous,
 };
 use sphi::scene::{Cavity, Poiseuille, TaylorGreen};
 use sphi::{Error, Filter, Par, Quantity, WendlandC6};
@@ -36,6 +36,7 @@ fn driver_terms(mu: f64) -> ShiftedViscous<f64> {
         diffusion: NoDiffusion,
         body: NoBodyForce,
         shifting: FickianShifting { coefficient: 0.3 },
+        tensile: NoTensileTreatment,
     }
 }
 
@@ -113,6 +114,7 @@ fn conserves<const N: usize, V: Viscosity<f64>, H: sphi::model::Diffusion<f64>>(
         diffusion,
         body: NoBodyForce,
         shifting: FickianShifting { coefficient: 0.3 },
+        tensile: NoTensileTreatment,
     };
     let mut model = M::<N, _>::new(
         3.0 / n as f64,
@@ -175,6 +177,7 @@ fn poiseuille<const N: usize>(n: usize, hdx: f64, textbook: bool, t: f64) -> f64
             b: Vector2::new(pf.force, 0.0),
         },
         shifting: NoShifting,
+        tensile: NoTensileTreatment,
     };
     let dx = pf.width / n as f64;
     let mut model = M::<N, _>::new(
@@ -283,6 +286,7 @@ fn configurations_that_cannot_run_are_refused() {
         diffusion: NoDiffusion,
         body: NoBodyForce,
         shifting: NoShifting,
+        tensile: NoTensileTreatment,
     };
     let new = |h: f64, params: Params<f64>| {
         M::<1, _>::new(h, eos, terms, params, tg.domain(), Par::Seq).map(|_| ())
@@ -331,6 +335,7 @@ fn configurations_that_cannot_run_are_refused() {
             b: Vector2::new(f64::NAN, 0.0),
         },
         shifting: NoShifting,
+        tensile: NoTensileTreatment,
     };
     let r = M::<1, _>::new(0.1, eos, bad_body, Params::default(), tg.domain(), Par::Seq);
     assert!(matches!(
@@ -370,6 +375,7 @@ fn plain_taylor_green(n: usize) -> M<1, Viscous<f64>> {
         diffusion: NoDiffusion,
         body: NoBodyForce,
         shifting: NoShifting,
+        tensile: NoTensileTreatment,
     };
     M::new(
         3.0 / n as f64,
@@ -509,6 +515,7 @@ fn strong_thermal_diffusion_is_stable_at_the_reported_time_step() {
         },
         body: NoBodyForce,
         shifting: FickianShifting { coefficient: 0.3 },
+        tensile: NoTensileTreatment,
     };
     let mut model =
         M::<1, _>::new(h, tg.eos(), terms, Params::default(), tg.domain(), Par::Seq).unwrap();

@@ -4,7 +4,7 @@
 use crate::dispatch::{FILTER_NAMES, max_order};
 use clap::{Parser, ValueEnum};
 use sphi::Par;
-use sphi::scene::{Cavity, Poiseuille, Scene, TaylorGreen};
+use sphi::scene::{Cavity, DamBreak, Poiseuille, Scene, TaylorGreen};
 use std::path::PathBuf;
 
 /// The viscous term's form.
@@ -23,6 +23,16 @@ pub enum SchemeName {
     Paper,
     /// The negative adjoint of D(u|φ): energy-conserving, order 2n + 2.
     Adjoint,
+}
+
+/// The form of the FIT (see `sphi::FitForm`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum FitName {
+    /// ⟨f⟩_i = Σ_j f_j w_ij V_j, as the paper writes it.
+    Direct,
+    /// ⟨f⟩_i = f_i − Σ_j (f_i − f_j) w_ij V_j: exact for constants where the support is
+    /// truncated (free surfaces).
+    Difference,
 }
 
 /// The time integrator.
@@ -52,11 +62,23 @@ pub enum SceneName {
     Poiseuille,
     /// The lid-driven cavity at Re = 100 (Ghia et al. 1982).
     Cavity,
+    /// The 2D dam break (Martin & Moyce 1952, Koshizuka & Oka 1996): free surface, gravity.
+    DamBreak,
+}
+
+/// The treatment of the tensile instability (scenes with a free surface).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum TensileName {
+    /// None: the momentum equation sees the pressure as it is.
+    None,
+    /// The pressure floor: the momentum equation sees max(p, 0).
+    Floor,
 }
 
 impl SceneName {
-    /// The scene, with its default parameters and the Mach number `mach` where given.
-    pub fn scene(self, mach: Option<f64>) -> Box<dyn Scene> {
+    /// The scene, with its default parameters and the Mach number `mach` where given (and the
+    /// tensile treatment, which the dam break's energy accounting follows).
+    pub fn scene(self, mach: Option<f64>, tensile: TensileName) -> Box<dyn Scene> {
         match self {
             SceneName::TaylorGreen => {
                 let d = TaylorGreen::default();
@@ -79,11 +101,19 @@ impl SceneName {
                     ..d
                 })
             }
+            SceneName::DamBreak => {
+                let d = DamBreak::default();
+                Box::new(DamBreak {
+                    mach: mach.unwrap_or(d.mach),
+                    pressure_floor: tensile == TensileName::Floor,
+                    ..d
+                })
+            }
         }
     }
 }
 
-/// The 2D SPH-i driver: Taylor–Green vortex, Poiseuille flow, lid-driven cavity.
+/// The 2D SPH-i driver: Taylor–Green vortex, Poiseuille flow, lid-driven cavity, dam break.
 #[derive(Parser, Debug)]
 #[command(name = "sph2d", allow_negative_numbers = true)]
 pub struct Cli {
@@ -91,13 +121,16 @@ pub struct Cli {
     #[arg(value_enum)]
     scene: SceneName,
     /// Filter: gaussian (cut at 4h), wendland-c2, wendland-c4, wendland-c6, cubic-spline,
-    /// quintic-spline, polynomial-7, rational-9 (default rational-9 for SPH-i, wendland-c6 for --baseline).
+    /// quintic-spline, polynomial-7, rational-9 (default rational-9 for SPH-i, wendland-c6 for
+    /// --baseline and the dam break).
     #[arg(long)]
     filter: Option<String>,
-    /// Deconvolution order n (0 up to the filter's maximum).
+    /// Deconvolution order n (0 up to the filter's maximum; default 1; on the dam break, giving
+    /// it selects SPH-i).
     #[arg(long)]
     order: Option<usize>,
-    /// Textbook weakly compressible SPH (order 0, FIT skipped): the baseline for comparisons.
+    /// Textbook weakly compressible SPH (order 0, FIT skipped): the baseline for comparisons
+    /// (the dam break's default unless --order is given).
     #[arg(long)]
     baseline: bool,
     /// Particles per unit length (across the channel for Poiseuille).
@@ -116,10 +149,13 @@ pub struct Cli {
     #[arg(long)]
     shifting: Option<f64>,
     /// Thermal diffusion of (4.7) as δ-SPH's δ: α = δ h c₀/(γ − 1) with γ = 1.4, so that the net
-    /// density diffusion is δ h c₀ ∇²ρ (0, the default, turns the terms off; 0.1–1 damps
-    /// pressure noise, at a smaller time step).
-    #[arg(long, default_value_t = 0.0)]
-    diffusion: f64,
+    /// density diffusion is δ h c₀ ∇²ρ (0 turns the terms off; 0.1–1 damps pressure noise, at a
+    /// smaller time step). Default 0.1 for the dam break, 0 elsewhere.
+    #[arg(long)]
+    diffusion: Option<f64>,
+    /// Tensile-instability treatment of a free-surface scene (default none).
+    #[arg(long, value_enum)]
+    tensile: Option<TensileName>,
     /// Viscous term: laplacian (Morris form, damps particle noise) or stress (D(σ|φ) of the
     /// de-filtered velocity gradient, as (4.8) writes it).
     #[arg(long, value_enum, default_value_t = ViscousForm::Laplacian)]
@@ -127,6 +163,9 @@ pub struct Cli {
     /// Momentum operators of SPH-i (default adjoint; textbook SPH is the same either way).
     #[arg(long, value_enum)]
     scheme: Option<SchemeName>,
+    /// Form of the FIT (default difference for SPH-i on the dam break, else direct).
+    #[arg(long, value_enum)]
+    fit: Option<FitName>,
     /// Time integrator (default symplectic for SPH-i, midpoint for --baseline).
     #[arg(long, value_enum)]
     integrator: Option<IntegratorName>,
@@ -140,9 +179,9 @@ pub struct Cli {
     /// Mach number U/c₀ of the scene (default 0.1).
     #[arg(long)]
     mach: Option<f64>,
-    /// Number of output times.
-    #[arg(long, default_value_t = 20)]
-    outputs: usize,
+    /// Number of output times (default 20; 64 for the dam break, whose front is a time series).
+    #[arg(long)]
+    outputs: Option<usize>,
     /// Output directory (default out/<scene>).
     #[arg(long)]
     out: Option<PathBuf>,
@@ -164,8 +203,10 @@ pub struct Config {
     pub hdx: f64,
     pub shifting: f64,
     pub diffusion: f64,
+    pub tensile: TensileName,
     pub viscosity: ViscousForm,
     pub scheme: SchemeName,
+    pub fit: FitName,
     pub integrator: IntegratorName,
     pub remesh: usize,
     pub remesh_kernel: RemeshKernelName,
@@ -186,9 +227,14 @@ pub fn config(cli: Cli) -> Result<Config, String> {
             "--mach {m} must be in (0, 0.3] (weakly compressible)"
         ));
     }
-    let scene = cli.scene.scene(cli.mach);
+    let scene = cli.scene.scene(cli.mach, TensileName::None);
+    let free_surface = scene.info().free_surface;
+    // SPH-i goes unstable in the dam break (docs/dam_break.md): there the default is textbook
+    // SPH, and an explicit --order asks for SPH-i.
+    let baseline = cli.baseline || (free_surface && cli.order.is_none());
+    let cli = Cli { baseline, ..cli };
     let filter = cli.filter.unwrap_or_else(|| {
-        if cli.baseline {
+        if cli.baseline || free_surface {
             "wendland-c6".into()
         } else {
             "rational-9".into()
@@ -256,11 +302,40 @@ pub fn config(cli: Cli) -> Result<Config, String> {
             "--shifting {shifting} must be finite and non-negative"
         ));
     }
-    if !(cli.diffusion.is_finite() && (0.0..=10.0).contains(&cli.diffusion)) {
-        return Err(format!("--diffusion {} must be in [0, 10]", cli.diffusion));
+    let diffusion = cli.diffusion.unwrap_or(scene.info().diffusion);
+    if !(diffusion.is_finite() && (0.0..=10.0).contains(&diffusion)) {
+        return Err(format!("--diffusion {diffusion} must be in [0, 10]"));
     }
-    if cli.outputs == 0 || cli.outputs > 10_000 {
-        return Err(format!("--outputs {} must be in 1..=10000", cli.outputs));
+    let tensile = match cli.tensile {
+        Some(TensileName::Floor) if !free_surface => {
+            return Err(format!(
+                "--tensile floor is for scenes with a free surface (dam-break), not {}",
+                scene.info().name
+            ));
+        }
+        Some(t) => t,
+        None => TensileName::None,
+    };
+    if free_surface && cli.viscosity != ViscousForm::Laplacian {
+        return Err(
+            "--viscosity stress is not offered for the dam break (its viscosity is the artificial one, in Laplacian form)"
+                .into(),
+        );
+    }
+    let scheme = cli.scheme.unwrap_or(if cli.baseline {
+        SchemeName::Paper
+    } else {
+        SchemeName::Adjoint
+    });
+    // The truncated support of a free surface wants the FIT exact for constants.
+    let fit = cli.fit.unwrap_or(if free_surface && !cli.baseline {
+        FitName::Difference
+    } else {
+        FitName::Direct
+    });
+    let outputs = cli.outputs.unwrap_or(scene.info().outputs);
+    if outputs == 0 || outputs > 10_000 {
+        return Err(format!("--outputs {outputs} must be in 1..=10000"));
     }
     let out = cli
         .out
@@ -288,13 +363,11 @@ pub fn config(cli: Cli) -> Result<Config, String> {
         cfl,
         hdx,
         shifting,
-        diffusion: cli.diffusion,
+        diffusion,
+        tensile,
         viscosity: cli.viscosity,
-        scheme: cli.scheme.unwrap_or(if cli.baseline {
-            SchemeName::Paper
-        } else {
-            SchemeName::Adjoint
-        }),
+        scheme,
+        fit,
         integrator: cli.integrator.unwrap_or(if cli.baseline {
             IntegratorName::Midpoint
         } else {
@@ -303,7 +376,7 @@ pub fn config(cli: Cli) -> Result<Config, String> {
         remesh,
         remesh_kernel: cli.remesh_kernel,
         mach: cli.mach,
-        outputs: cli.outputs,
+        outputs,
         out,
         par,
     })
@@ -363,6 +436,24 @@ pub(crate) mod tests {
         assert_eq!(c.shifting, 0.3);
         let c = parse("poiseuille").unwrap();
         assert_eq!((c.resolution, c.t_end, c.shifting), (20, 1.0, 0.0));
+        // The dam break: textbook SPH unless an order is given, then SPH-i with the difference
+        // FIT; δ = 0.1, 64 outputs, no tensile treatment, no shifting.
+        let c = parse("dam-break").unwrap();
+        assert!(c.baseline);
+        assert_eq!(
+            (c.filter.as_str(), c.order, c.resolution),
+            ("wendland-c6", 0, 40)
+        );
+        assert_eq!((c.diffusion, c.outputs, c.shifting), (0.1, 64, 0.0));
+        assert_eq!((c.tensile, c.fit), (TensileName::None, FitName::Direct));
+        let c = parse("dam-break --order 1").unwrap();
+        assert!(!c.baseline);
+        assert_eq!(
+            (c.scheme, c.fit),
+            (SchemeName::Adjoint, FitName::Difference)
+        );
+        let c = parse("dam-break --tensile floor --diffusion 0").unwrap();
+        assert_eq!((c.tensile, c.diffusion), (TensileName::Floor, 0.0));
     }
 
     #[test]
@@ -391,6 +482,10 @@ pub(crate) mod tests {
         refused("taylor-green --mach 0.5", "mach");
         refused("taylor-green --scheme nope", "adjoint");
         refused("vortex", "taylor-green");
+        refused("taylor-green --tensile floor", "free surface");
+        refused("dam-break --viscosity stress", "dam break");
+        refused("dam-break --tensile nope", "floor");
+        refused("dam-break --fit nope", "difference");
     }
 
     #[test]

@@ -2,12 +2,13 @@
 //! filters come from the library's catalogue, every (viscosity, diffusion, shifting) is its own
 //! model type, so a term that is off is absent from the compiled step.
 
-use crate::cli::{Config, SchemeName, ViscousForm};
+use crate::cli::{Config, SchemeName, TensileName, ViscousForm};
 use crate::report;
 use sphi::Filter;
 use sphi::model::{
     Adjoint, BodyForce, Diffusion, FickianShifting, LaplacianViscosity, Newtonian, NoDiffusion,
-    NoShifting, Paper, Scheme, Shifting, Terms, ThermalDiffusion, UniformBody, Viscosity,
+    NoShifting, NoTensileTreatment, Paper, PressureFloor, Scheme, Shifting, SurfaceShifting,
+    Tensile, Terms, ThermalDiffusion, UniformBody, Viscosity,
 };
 use sphi::scene::wall_layers;
 
@@ -57,13 +58,39 @@ fn terms<F: Filter, const N: usize, S: Scheme<f64> + Default>(
     macro_rules! with_terms {
         ($v:ty) => {
             match (cfg.diffusion > 0.0, cfg.shifting > 0.0) {
-                (true, true) => {
-                    run::<F, N, S, $v, ThermalDiffusion<f64>, FickianShifting<f64>>(cfg)
+                (true, true) => run::<
+                    F,
+                    N,
+                    S,
+                    $v,
+                    ThermalDiffusion<f64>,
+                    FickianShifting<f64>,
+                    NoTensileTreatment,
+                >(cfg),
+                (true, false) => {
+                    run::<F, N, S, $v, ThermalDiffusion<f64>, NoShifting, NoTensileTreatment>(cfg)
                 }
-                (true, false) => run::<F, N, S, $v, ThermalDiffusion<f64>, NoShifting>(cfg),
-                (false, true) => run::<F, N, S, $v, NoDiffusion, FickianShifting<f64>>(cfg),
-                (false, false) => run::<F, N, S, $v, NoDiffusion, NoShifting>(cfg),
+                (false, true) => {
+                    run::<F, N, S, $v, NoDiffusion, FickianShifting<f64>, NoTensileTreatment>(cfg)
+                }
+                (false, false) => {
+                    run::<F, N, S, $v, NoDiffusion, NoShifting, NoTensileTreatment>(cfg)
+                }
             }
+        };
+    }
+    if cfg.scene.scene(cfg.mach, cfg.tensile).info().free_surface {
+        // A free surface: Laplacian (artificial) viscosity, the diffusion type always (δ = 0 is
+        // α = 0), shifting projected at the surface, the chosen tensile treatment: four models
+        // per (filter, order, scheme) instead of sixteen.
+        type L = LaplacianViscosity<f64>;
+        type H = ThermalDiffusion<f64>;
+        type Sh = SurfaceShifting<f64>;
+        return match (cfg.shifting > 0.0, cfg.tensile) {
+            (true, TensileName::Floor) => run::<F, N, S, L, H, Sh, PressureFloor>(cfg),
+            (true, TensileName::None) => run::<F, N, S, L, H, Sh, NoTensileTreatment>(cfg),
+            (false, TensileName::Floor) => run::<F, N, S, L, H, NoShifting, PressureFloor>(cfg),
+            (false, TensileName::None) => run::<F, N, S, L, H, NoShifting, NoTensileTreatment>(cfg),
         };
     }
     match cfg.viscosity {
@@ -75,15 +102,16 @@ fn terms<F: Filter, const N: usize, S: Scheme<f64> + Default>(
 /// Builds the scene and its physics. Every scene gets the same body-force type (zero where a
 /// scene has none) to halve the number of monomorphisations; the library's `NoBodyForce`
 /// removes the term entirely (see `benches/steps.rs`).
-fn run<F, const N: usize, Sc, V, H, S>(cfg: &Config) -> Result<String, String>
+fn run<F, const N: usize, Sc, V, H, S, W>(cfg: &Config) -> Result<String, String>
 where
     F: Filter,
     Sc: Scheme<f64> + Default,
     V: Viscosity<f64>,
     H: Diffusion<f64>,
     S: Shifting<f64>,
+    W: Tensile + Default,
 {
-    let scene = cfg.scene.scene(cfg.mach);
+    let scene = cfg.scene.scene(cfg.mach, cfg.tensile);
     let layers = wall_layers(cfg.hdx * F::SUPPORT);
     let setup = scene
         .setup(cfg.resolution, layers)
@@ -94,6 +122,7 @@ where
         H::from_delta(cfg.diffusion, h, setup.eos.c0, GAMMA),
         UniformBody::with_acceleration(setup.body),
         S::with_coefficient(cfg.shifting),
-    );
+    )
+    .with_tensile(W::default());
     report::run::<F, N, _, Sc>(cfg, &*scene, setup, layers, physics)
 }

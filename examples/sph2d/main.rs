@@ -36,7 +36,7 @@ fn main() -> ExitCode {
         }
         Err(e) => {
             eprintln!(
-                "sph2d: {} (scenes: taylor-green, poiseuille, cavity; --help for options)",
+                "sph2d: {} (scenes: taylor-green, poiseuille, cavity, dam-break; --help for options)",
                 cli::one_line(&e)
             );
             return ExitCode::FAILURE;

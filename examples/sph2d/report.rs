@@ -1,7 +1,7 @@
 //! One run of a scene and everything it writes: the diagnostics CSV and VTK series while it
 //! runs, then the scene's tables, a snapshot and a diagnostics plot, and the summary line.
 
-use crate::cli::{Config, IntegratorName, RemeshKernelName};
+use crate::cli::{Config, FitName, IntegratorName, RemeshKernelName};
 use indicatif::{ProgressBar, ProgressStyle};
 use sphi::model::{
     Integrator, Lambda42, Lattice, M4Prime, Model, ModelParticles, Params, Physics, Scheme, remesh,
@@ -81,6 +81,10 @@ pub fn run<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64> + Defau
     let params = Params {
         cfl: cfg.cfl,
         textbook: cfg.baseline,
+        fit_form: match cfg.fit {
+            FitName::Direct => FitForm::Direct,
+            FitName::Difference => FitForm::Difference,
+        },
         integrator: match cfg.integrator {
             IntegratorName::Midpoint => Integrator::Midpoint,
             IntegratorName::Symplectic => Integrator::Symplectic,
@@ -100,6 +104,11 @@ pub fn run<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64> + Defau
         Csv::write(&cfg.out.join(t.file), t.header, &t.rows).map_err(io)?;
         table_figure(cfg, scene, &t)?;
     }
+    let rows: Vec<(Sample, Vec<f64>)> = o.rows.clone();
+    for t in scene.series(n, &rows) {
+        Csv::write(&cfg.out.join(t.file), t.header, &t.rows).map_err(io)?;
+        table_figure(cfg, scene, &t)?;
+    }
     figures(cfg, scene, &o)?;
     let (sample, last) = o.rows.last().cloned().ok_or("no output was recorded")?;
     let summary = scene
@@ -110,7 +119,7 @@ pub fn run<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64> + Defau
     let variant = if cfg.baseline {
         " (textbook SPH)".to_string()
     } else {
-        format!(" {:?}", cfg.scheme).to_lowercase()
+        format!(" {:?} fit={:?}", cfg.scheme, cfg.fit).to_lowercase()
     };
     let remeshing = if cfg.remesh > 0 {
         format!(" remesh={}/{:?}", cfg.remesh, cfg.remesh_kernel).to_lowercase()
@@ -118,7 +127,7 @@ pub fn run<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64> + Defau
         String::new()
     };
     let line = format!(
-        "{} | {} n={}{} h/dx={} shifting={} diffusion={}{} {:?} | {} particles ({} fluid) | {} steps to t={:.4} | {} | {:.1} s, {:.3e} particle-steps/s",
+        "{} | {} n={}{} h/dx={} shifting={} diffusion={}{}{} {:?} | {} particles ({} fluid) | {} steps to t={:.4} | {} | {:.1} s, {:.3e} particle-steps/s",
         scene.info().name,
         F::NAME,
         N,
@@ -126,6 +135,11 @@ pub fn run<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64> + Defau
         cfg.hdx,
         cfg.shifting,
         cfg.diffusion,
+        if scene.info().free_surface {
+            format!(" tensile={:?}", cfg.tensile).to_lowercase()
+        } else {
+            String::new()
+        },
         remeshing,
         cfg.integrator,
         o.particles.len(),
@@ -270,32 +284,36 @@ fn xy<T: Real>(v: &[nalgebra::Vector2<T>]) -> Vec<[f64; 2]> {
     v.iter().map(|a| [a.x.as_f64(), a.y.as_f64()]).collect()
 }
 
-/// The table as a PNG beside its CSV: every column against the first, with the reference
-/// points drawn over them.
+/// The table as a PNG beside its CSV: the columns of its `plot` against its x column, with the
+/// reference points drawn over them.
 fn table_figure(cfg: &Config, scene: &dyn Scene, t: &sphi::scene::Table) -> Result<(), String> {
-    let cols: Vec<Vec<(f64, f64)>> = (1..t.header.len())
-        .map(|c| t.rows.iter().map(|r| (r[0], r[c])).collect())
+    let (xc, ycs) = t.plot;
+    let cols: Vec<Vec<(f64, f64)>> = ycs
+        .iter()
+        .map(|&c| t.rows.iter().map(|r| (r[xc], r[c])).collect())
         .collect();
     let mut series: Vec<Series<'_>> = cols
         .iter()
+        .zip(ycs)
         .enumerate()
-        .map(|(k, pts)| Series {
-            label: t.header[k + 1].to_string(),
+        .map(|(k, (pts, &c))| Series {
+            label: t.header[c].to_string(),
             points: pts,
             style: Style::nth(k).plain(),
         })
         .collect();
-    if !t.reference.1.is_empty() {
+    for (k, (label, points)) in t.references.iter().enumerate() {
         series.push(Series {
-            label: t.reference.0.to_string(),
-            points: &t.reference.1,
-            style: Style::nth(cols.len()).points(),
+            label: label.to_string(),
+            points,
+            style: Style::nth(cols.len() + k).points(),
         });
     }
+    let names: Vec<&str> = ycs.iter().map(|&c| t.header[c]).collect();
     let fig = Figure {
         title: format!("{}: {}", scene.info().name, t.file.trim_end_matches(".csv")),
-        x: Axis::linear(t.header[0]),
-        y: Axis::linear(&t.header[1..].join(", ")),
+        x: Axis::linear(t.header[xc]),
+        y: Axis::linear(&names.join(", ")),
         series,
     };
     let png = cfg.out.join(t.file).with_extension("png");

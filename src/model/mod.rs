@@ -18,7 +18,14 @@
 //! evaluation each wall particle takes the Shepard-interpolated pressure of the fluid around it
 //! plus the hydrostatic correction (b − a_w)·Σ ρ_f r_wf w_wf / Σ w_wf, the density of that
 //! pressure, and the velocity 2u_wall − ũ (no-slip; u_wall is the wall's own tangential
-//! velocity, so a moving lid is a wall with u_wall ≠ 0).
+//! velocity, so a moving lid is a wall with u_wall ≠ 0). A free-slip wall ([`Tag::slip`])
+//! exerts no viscous force, and the FIT sees its velocity with only the normal part mirrored.
+//!
+//! **Free surfaces** need no boundary condition: the fluid ends where its particles do, with
+//! zero background pressure. What the operators do there, where the support is truncated, and
+//! which optional terms help ([`SurfaceShifting`], [`PressureFloor`], the difference FIT, the
+//! [`AdjointSurfaceOnW`] scheme) is measured in `docs/dam_break.md`; the bundle
+//! [`FreeSurface`] names the terms of a dam break.
 //!
 //! **Time integration** is second-order position Verlet with a midpoint evaluation:
 //! y* = yⁿ + Δt/2 f(yⁿ); uⁿ⁺¹ = uⁿ + Δt a(y*), ρ and p likewise, xⁿ⁺¹ = xⁿ + Δt(uⁿ + uⁿ⁺¹)/2
@@ -67,13 +74,14 @@ pub mod terms;
 
 pub use remesh::{Lambda42, Lattice, M4Prime, RemeshKernel, remesh};
 pub use scheme::{
-    Adjoint, AdjointOnW, AdmRelaxation, DissipationOnW, NoRelaxation, Operators, Paper, Relaxation,
-    Scheme,
+    Adjoint, AdjointOnW, AdjointSurfaceOnW, AdmRelaxation, DissipationOnW, NoRelaxation, Operators,
+    Paper, Relaxation, Scheme,
 };
 pub use stepper::{Diagnostics, MAX_CFL, Model, Rates, SphI, Wcsph};
 pub use terms::{
-    BodyForce, Diffusion, Driven, Euler, FickianShifting, Inviscid, LaplacianViscosity, Newtonian,
-    NoBodyForce, NoDiffusion, NoShifting, Physics, ShiftedViscous, Shifting, Terms,
+    BodyForce, Diffusion, Driven, Euler, FickianShifting, FreeSurface, Inviscid,
+    LaplacianViscosity, Newtonian, NoBodyForce, NoDiffusion, NoShifting, NoTensileTreatment,
+    Physics, PressureFloor, ShiftedViscous, Shifting, SurfaceShifting, Tensile, Terms,
     ThermalDiffusion, UniformBody, Viscosity, Viscous,
 };
 
@@ -172,6 +180,11 @@ pub struct Tag<T: Real, const D: usize> {
     pub wall: bool,
     /// The wall's own velocity (tangential for a moving lid; zero for a resting wall).
     pub wall_velocity: SVector<T, D>,
+    /// A free-slip wall: it exerts no viscous force on the fluid (Adami, Hu & Adams 2012: the
+    /// viscous interaction is left out), and in the FIT its velocity mirrors only the normal
+    /// component of the fluid's, so that the filtered velocity next to it keeps the tangential
+    /// flow (the continuity equation sees the full mirror, as for a no-slip wall).
+    pub slip: bool,
 }
 
 impl<T: Real, const D: usize> Default for Tag<T, D> {
@@ -179,6 +192,7 @@ impl<T: Real, const D: usize> Default for Tag<T, D> {
         Tag {
             wall: false,
             wall_velocity: SVector::zeros(),
+            slip: false,
         }
     }
 }

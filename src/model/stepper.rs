@@ -1,7 +1,7 @@
 //! The position-Verlet stepper for the SPH-i model.
 
 use super::scheme::{Paper, Relaxation, Scheme};
-use super::terms::{BodyForce, Diffusion, Physics, ShiftedViscous, Shifting, Viscosity};
+use super::terms::{BodyForce, Diffusion, Physics, ShiftedViscous, Shifting, Tensile, Viscosity};
 use super::{Eos, Integrator, ModelParticles, Params};
 use crate::error::{Error, Quantity};
 use crate::kernel::Filter;
@@ -118,6 +118,8 @@ struct Work<T, const D: usize> {
     inv_rho_f: Vec<T>,
     wall_p: Vec<T>,
     wall_u: Vec<SVector<T, D>>,
+    /// The free-slip mirror of the walls' velocity, for the FIT (see [`Model::walls`]).
+    wall_slip: Vec<SVector<T, D>>,
     shift: Vec<SVector<T, D>>,
     /// Q of the adjoint momentum, and its FIT.
     q: Vec<SVector<T, D>>,
@@ -125,6 +127,9 @@ struct Work<T, const D: usize> {
     /// The relaxation's iterates (I − S)^k u.
     relax: Vec<SVector<T, D>>,
     relax_next: Vec<SVector<T, D>>,
+    /// ∇·r with w of each particle, to find supports truncated by a free surface
+    /// (`SURFACE_ON_W`; ν for a wall particle).
+    near: Vec<T>,
 }
 
 impl<T: Real, const D: usize> Default for Work<T, D> {
@@ -146,11 +151,13 @@ impl<T: Real, const D: usize> Default for Work<T, D> {
             inv_rho_f: Vec::new(),
             wall_p: Vec::new(),
             wall_u: Vec::new(),
+            wall_slip: Vec::new(),
             shift: Vec::new(),
             q: Vec::new(),
             q_f: Vec::new(),
             relax: Vec::new(),
             relax_next: Vec::new(),
+            near: Vec::new(),
         }
     }
 }
@@ -266,13 +273,6 @@ where
         let chi = scheme.relaxation().chi();
         if !(chi.is_finite() && chi >= T::zero()) {
             return Err(bad("chi", chi, "finite and non-negative"));
-        }
-        if S::ADJOINT && params.fit_form != FitForm::Direct && !params.textbook {
-            return Err(bad(
-                "fit_form",
-                T::one(),
-                "the direct FIT for the adjoint scheme (its adjointness rests on it)",
-            ));
         }
         Ok(Model {
             sph,
@@ -493,6 +493,7 @@ where
         w.du.resize(n, z);
         w.wall_p.resize(n, zt);
         w.wall_u.resize(n, z);
+        w.wall_slip.resize(n, z);
         if P::Viscosity::ON && !P::Viscosity::LAPLACIAN {
             w.grad_u.resize(n, SMatrix::zeros());
             w.sigma.resize(n, SMatrix::zeros());
@@ -515,9 +516,18 @@ where
             w.relax.resize(n, z);
             w.relax_next.resize(n, z);
         }
+        if S::SURFACE_ON_W {
+            w.near.resize(n, zt);
+        }
     }
 
-    /// Wall particles: Adami's extrapolated pressure and density, and the no-slip velocity.
+    /// Wall particles: Adami's extrapolated pressure and density, and the mirrored velocity
+    /// 2u_wall − ū (ū the Shepard average of the fluid's) that the continuity and momentum
+    /// equations see. For a free-slip wall the FIT sees instead ū with only its normal part
+    /// mirrored (the normal along −Σ_f ρ_f r_wf w_wf, towards the fluid): the full mirror would
+    /// drag the filtered velocity ũ of the fluid beside the wall towards zero. (The full mirror
+    /// stays in the continuity equation: textbook SPH, which has no FIT, goes unstable in the dam
+    /// break at N = 40 with the normal mirror there.)
     fn walls(&mut self, particles: &mut ModelParticles<T, D>) -> Result<(), Error> {
         let b = self.physics.body().acceleration();
         let sph = &self.sph;
@@ -531,8 +541,9 @@ where
             particles.extra(),
         );
         let zero = SVector::<T, D>::zeros();
+        let two = T::of(2.0);
         let op = sph.sum_skipping(
-            |i| (!tag[i].wall).then_some((T::zero(), zero)),
+            |i| (!tag[i].wall).then_some((T::zero(), zero, zero)),
             |_| (T::zero(), T::zero(), zero, zero),
             move |(sw, sp, su, sr), _, j, rij, r| {
                 if !tag[j].wall {
@@ -543,25 +554,33 @@ where
                     *sr += rij * (rho[j] * wv);
                 }
             },
-            |i, (sw, sp, su, sr)| {
+            move |i, (sw, sp, su, sr)| {
+                let own = tag[i].wall_velocity;
                 if sw > T::zero() {
-                    (
-                        (sp + b.dot(&sr)) / sw,
-                        tag[i].wall_velocity * T::of(2.0) - su / sw,
-                    )
+                    let fluid = su / sw;
+                    let full = own * two - fluid;
+                    let len = norm(&sr);
+                    let slip = if tag[i].slip && len > T::zero() {
+                        let n = sr / len;
+                        fluid - n * (two * (fluid - own).dot(&n))
+                    } else {
+                        full
+                    };
+                    ((sp + b.dot(&sr)) / sw, full, slip)
                 } else {
-                    (eos.p_background, tag[i].wall_velocity)
+                    (eos.p_background, own, own)
                 }
             },
         );
-        let outs = (&mut self.work.wall_p[..], &mut self.work.wall_u[..]);
+        let w = &mut self.work;
+        let outs = (&mut w.wall_p[..], &mut w.wall_u[..], &mut w.wall_slip[..]);
         sph.gather(self.par, cells, x, &op, outs)?;
         let c = particles.columns_mut();
         for i in 0..c.x.len() {
             if c.extra[i].wall {
-                c.p[i] = self.work.wall_p[i];
-                c.rho[i] = eos.density(self.work.wall_p[i]).max(eos.rho0 * T::of(0.1));
-                c.u[i] = self.work.wall_u[i];
+                c.p[i] = w.wall_p[i];
+                c.rho[i] = eos.density(w.wall_p[i]).max(eos.rho0 * T::of(0.1));
+                c.u[i] = w.wall_u[i];
             }
         }
         Ok(())
@@ -586,6 +605,14 @@ where
                 c.p_f.copy_from_slice(c.p);
                 c.u_f.copy_from_slice(c.u);
             } else {
+                let slip = c.extra.iter().any(|t| t.wall && t.slip);
+                if slip {
+                    for i in 0..c.x.len() {
+                        if c.extra[i].wall {
+                            c.u[i] = self.work.wall_slip[i];
+                        }
+                    }
+                }
                 let f = Fields::textbook(c.x, c.vol, c.rho, c.p, c.u);
                 let out = FluidOutputs {
                     rho: c.rho_f,
@@ -593,7 +620,30 @@ where
                     u: c.u_f,
                 };
                 sph.fit(par, cells, self.params.fit_form, &f, out)?;
+                if slip {
+                    for i in 0..c.x.len() {
+                        if c.extra[i].wall {
+                            c.u[i] = self.work.wall_u[i];
+                            c.u_f[i] = self.work.wall_u[i];
+                        }
+                    }
+                }
             }
+        }
+        if S::SURFACE_ON_W {
+            // ∇·r with w: below 0.95 ν the support is truncated by a free surface.
+            let (x, vol, tag) = (particles.x(), particles.vol(), particles.extra());
+            let op = sph.sum_skipping(
+                |i| tag[i].wall.then_some(T::of(D as f64)),
+                |_| T::zero(),
+                move |d, _, j, _, r| {
+                    if r > T::zero() {
+                        *d -= sph.grad_factor_w(r) * vol[j] * r * r;
+                    }
+                },
+                |_, d| d,
+            );
+            sph.gather(par, cells, x, &op, &mut self.work.near[..])?;
         }
         let w = &mut self.work;
         let fields = particles.fields();
@@ -638,6 +688,8 @@ where
             u_f,
         } = fields;
         let sigma = &w.sigma;
+        let near = &w.near;
+        let bound = T::of(0.95 * D as f64);
         // L(κ_s, p|φ) and L(1/ρ, ρ|φ) of (4.7).
         let l_p = LaplacianInputs {
             kappa: &w.kappa,
@@ -654,9 +706,17 @@ where
         let zero = SVector::<T, D>::zeros();
         let adjoint = S::ADJOINT;
         let on_w = S::DISSIPATION_ON_W;
+        // The pressure the momentum equation sees: max(p, 0) under the pressure floor.
+        let pm = move |i: usize| {
+            if <P::Tensile as Tensile>::ON {
+                p[i].max(T::zero())
+            } else {
+                p[i]
+            }
+        };
         // t = T/ρ with T = −pI + σ: the adjoint momentum of both terms in one tensor.
         let t_of = move |i: usize| {
-            let pt = SMatrix::<T, D, D>::identity() * (-p[i] / rho[i]);
+            let pt = SMatrix::<T, D, D>::identity() * (-pm(i) / rho[i]);
             if P::Viscosity::ON && !P::Viscosity::LAPLACIAN {
                 pt + sigma[i] / rho[i]
             } else {
@@ -667,7 +727,7 @@ where
             // The adjoint needs Q of the walls too.
             move |i| (tag[i].wall && !adjoint).then(|| (T::zero(), T::zero(), zero, zero)),
             |i| Pair {
-                ai: p[i] / rho[i],
+                ai: pm(i) / rho[i],
                 bi: rho_f[i],
                 ui: u[i],
                 ufi: u_f[i],
@@ -675,9 +735,14 @@ where
             },
             move |s, i, j, rij, r| {
                 if r > T::zero() {
-                    let gv = sph.grad_factor(r) * vol[j];
+                    let truncated = S::SURFACE_ON_W && (near[i] < bound || near[j] < bound);
+                    let gv = if truncated {
+                        sph.grad_factor_w(r) * vol[j]
+                    } else {
+                        sph.grad_factor(r) * vol[j]
+                    };
                     // The dissipative pair sums' kernel.
-                    let gd = if on_w {
+                    let gd = if on_w && !truncated {
                         sph.grad_factor_w(r) * vol[j]
                     } else {
                         gv
@@ -688,10 +753,10 @@ where
                         if P::Viscosity::ON && !P::Viscosity::LAPLACIAN {
                             s.q -= t_of(j) * (rij * gv);
                         } else {
-                            s.q += rij * (gv * (p[j] / rho[j]));
+                            s.q += rij * (gv * (pm(j) / rho[j]));
                         }
                     } else {
-                        s.grad += gradient_term(s.ai, s.bi, p[j] / rho[j], rho_f[j], rij, gv);
+                        s.grad += gradient_term(s.ai, s.bi, pm(j) / rho[j], rho_f[j], rij, gv);
                         if P::Viscosity::ON && !P::Viscosity::LAPLACIAN {
                             s.stress += stress_term(
                                 &(sigma[i] / rho[i]),
@@ -704,7 +769,8 @@ where
                             );
                         }
                     }
-                    if P::Viscosity::ON && P::Viscosity::LAPLACIAN {
+                    // A free-slip wall exerts no viscous force (Adami et al. 2012).
+                    if P::Viscosity::ON && P::Viscosity::LAPLACIAN && !tag[j].slip {
                         // constant μ: ⟨μ⟩ = μ, so the pair term is 2μ[(u_i−u_j) + (ũ_i−ũ_j)]/2
                         s.lap_u += ((s.ui - u[j]) + (s.ufi - u_f[j])) * gd;
                     }
@@ -764,13 +830,26 @@ where
                     }
                 }
             } else {
-                let op = sph.sum_skipping(
-                    move |i| tag[i].wall.then_some(zero),
-                    |_| zero,
-                    move |s, _, j, _, r| *s += q[j] * (sph.w(r) * vol[j]),
-                    |_, s| s,
-                );
-                sph.gather(par, cells, x, &op, &mut w.q_f[..])?;
+                if self.params.fit_form == FitForm::Difference {
+                    // With the difference FIT, ⟨ρ⟩ũ = Σ_j w_ij m_j u_j + (1 − s_i)ρ_i u_i
+                    // (s_i = Σ_j w_ij V_j), so the adjoint takes Q in the same form:
+                    // ⟨Q⟩_i = Q_i − Σ_j (Q_i − Q_j) w_ij V_j.
+                    let op = sph.sum_skipping(
+                        move |i| tag[i].wall.then_some(zero),
+                        |_| zero,
+                        move |s, i, j, _, r| *s += (q[j] - q[i]) * (sph.w(r) * vol[j]),
+                        move |i, s| q[i] + s,
+                    );
+                    sph.gather(par, cells, x, &op, &mut w.q_f[..])?;
+                } else {
+                    let op = sph.sum_skipping(
+                        move |i| tag[i].wall.then_some(zero),
+                        |_| zero,
+                        move |s, _, j, _, r| *s += q[j] * (sph.w(r) * vol[j]),
+                        |_, s| s,
+                    );
+                    sph.gather(par, cells, x, &op, &mut w.q_f[..])?;
+                }
                 for ((d, qf), t) in du.iter_mut().zip(&w.q_f).zip(tag) {
                     if !t.wall {
                         *d -= qf;
@@ -850,23 +929,37 @@ where
         }
     }
 
-    /// Fickian shifting δr = −A h² ∇C, ∇C_i = Σ_j V_j ∇w_ij, capped at 0.1 h.
+    /// Fickian shifting δr = −A h² ∇C, ∇C_i = Σ_j V_j ∇w_ij, capped at 0.1 h; with
+    /// [`Shifting::SURFACE`], projected onto the tangent where ∇·r_i = −Σ_j V_j r_ij·∇w_ij is
+    /// below the threshold (the same pass computes both sums).
     fn shift(&mut self, particles: &mut ModelParticles<T, D>) -> Result<(), Error> {
         let h = self.sph.h();
         let a = self.physics.shifting().coefficient() * h * h;
+        let threshold = self.physics.shifting().surface_threshold();
         let cap = T::of(0.1) * h;
         let (x, vol, tag) = (particles.x(), particles.vol(), particles.extra());
         let sph = &self.sph;
         let op = sph.sum_skipping(
             |i| tag[i].wall.then(SVector::<T, D>::zeros),
-            |_| SVector::<T, D>::zeros(),
-            move |g, _, j, rij, r| {
+            |_| (SVector::<T, D>::zeros(), T::zero()),
+            move |(g, div), _, j, rij, r| {
                 if r > T::zero() {
-                    *g += rij * (sph.grad_factor_w(r) * vol[j]);
+                    let gv = sph.grad_factor_w(r) * vol[j];
+                    *g += rij * gv;
+                    if P::Shifting::SURFACE {
+                        *div -= gv * r * r;
+                    }
                 }
             },
-            |_, g| {
+            move |_, (g, div)| {
                 let mut d = g * (-a);
+                if P::Shifting::SURFACE && div < threshold {
+                    let len = norm(&g);
+                    if len > T::zero() {
+                        let n = g / len;
+                        d -= n * n.dot(&d);
+                    }
+                }
                 let len = norm(&d);
                 if len > cap {
                     d *= cap / len;

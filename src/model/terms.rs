@@ -4,7 +4,7 @@
 //! a zero-sized "off" type and a parameterised "on" type. The stepper branches on `ON`, which
 //! is a constant, so a component that is off costs nothing: its storage is never allocated,
 //! its neighbour passes and its pair terms are removed by the compiler. [`Physics`] bundles the
-//! four components a model takes; [`Terms`] is the bundle of four chosen types, and the aliases
+//! five components a model takes; [`Terms`] is the bundle of five chosen types, and the aliases
 //! below name the common ones.
 
 use crate::math::real::Real;
@@ -193,8 +193,16 @@ impl<T: Real, const D: usize> BodyForce<T, D> for UniformBody<T, D> {
 pub trait Shifting<T: Real>: Copy + Send + Sync {
     /// Whether particles are shifted.
     const ON: bool;
+    /// Whether the shift is projected onto the free surface's tangent where the particle is at
+    /// a free surface (see [`SurfaceShifting`]).
+    const SURFACE: bool = false;
     /// The dimensionless coefficient A.
     fn coefficient(&self) -> T;
+    /// The divergence of position ∇·r below which a particle counts as at the free surface
+    /// (only read when [`Shifting::SURFACE`]).
+    fn surface_threshold(&self) -> T {
+        T::zero()
+    }
     /// The term of this kind with coefficient `a` ([`NoShifting`] ignores it).
     fn with_coefficient(a: T) -> Self;
 }
@@ -232,10 +240,77 @@ impl<T: Real> Shifting<T> for FickianShifting<T> {
     }
 }
 
-/// The physics a model evolves: its four compile-time components, bundled (the way rstar
+/// Fickian shifting that respects a free surface: δr = −A h² ∇C as [`FickianShifting`] in
+/// the bulk, and (I − n nᵀ) δr, its part along the surface, at a particle whose divergence of
+/// position ∇·r_i = −Σ_j V_j r_ij·∇w_ij (ν in a full support) is below `threshold`, n =
+/// −∇C/|∇C| the outward normal. Without the projection the shift pushes surface particles
+/// outwards, where ∇C points, and the surface expands. The detection and the projection are
+/// those of Lind, Xu, Stansby & Rogers (J. Comput. Phys. 231 (2012) 1499–1523, section 3.3:
+/// ∇·r < 1.5 in 2D marks the surface).
+#[derive(Clone, Copy, Debug)]
+pub struct SurfaceShifting<T> {
+    /// The dimensionless coefficient A (as [`FickianShifting::coefficient`]).
+    pub coefficient: T,
+    /// The free-surface threshold of ∇·r (1.5 in 2D in Lind et al.; [`SurfaceShifting::LIND_2D`]).
+    pub threshold: T,
+}
+
+impl<T: Real> SurfaceShifting<T> {
+    /// Lind et al.'s 2D threshold ∇·r < 1.5 (of ν = 2 in a full support).
+    pub const LIND_2D: f64 = 1.5;
+}
+
+impl<T: Real> Shifting<T> for SurfaceShifting<T> {
+    const ON: bool = true;
+    const SURFACE: bool = true;
+    fn coefficient(&self) -> T {
+        self.coefficient
+    }
+    fn surface_threshold(&self) -> T {
+        self.threshold
+    }
+    fn with_coefficient(coefficient: T) -> Self {
+        SurfaceShifting {
+            coefficient,
+            threshold: T::of(Self::LIND_2D),
+        }
+    }
+}
+
+/// A treatment of the tensile instability: SPH with a kernel whose gradient peaks inside the
+/// support is unstable under tension (negative pressure), where particles pair and clump
+/// (Swegle, Hicks & Attaway, J. Comput. Phys. 116 (1995) 123–134). A free surface with zero
+/// background pressure puts every particle near it under small tensions.
+pub trait Tensile: Copy + Send + Sync {
+    /// Whether the momentum equation sees max(p, 0) instead of p.
+    const ON: bool;
+}
+
+/// No treatment: the momentum equation sees the pressure as it is.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct NoTensileTreatment;
+
+impl Tensile for NoTensileTreatment {
+    const ON: bool = false;
+}
+
+/// The pressure floor: the momentum equation (both sides of every pair) sees max(p, 0), so no
+/// pair attracts, which removes the negative-stiffness mode. The pair terms stay antisymmetric
+/// (momentum is conserved); energy is not exactly (the internal energy still counts tension),
+/// and the fluid cannot hold tension, which a free-surface flow of water at atmospheric
+/// pressure hardly does anyway. A blunter and cheaper relative of Monaghan's artificial stress
+/// (J. Comput. Phys. 159 (2000) 290–311); `docs/dam_break.md` measures what it changes.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct PressureFloor;
+
+impl Tensile for PressureFloor {
+    const ON: bool = true;
+}
+
+/// The physics a model evolves: its five compile-time components, bundled (the way rstar
 /// bundles its tree parameters), so that a model is `Model<F, D, N, T, P>`.
 ///
-/// [`Terms`] implements it for any four components; a downstream crate may implement it for its
+/// [`Terms`] implements it for any five components; a downstream crate may implement it for its
 /// own bundle.
 pub trait Physics<T: Real, const D: usize>: Copy + Send + Sync {
     /// The viscous term.
@@ -246,6 +321,8 @@ pub trait Physics<T: Real, const D: usize>: Copy + Send + Sync {
     type Body: BodyForce<T, D>;
     /// Particle regularisation.
     type Shifting: Shifting<T>;
+    /// The treatment of the tensile instability.
+    type Tensile: Tensile;
     /// The viscous term's parameters.
     fn viscosity(&self) -> &Self::Viscosity;
     /// The thermal diffusion's parameters.
@@ -256,9 +333,10 @@ pub trait Physics<T: Real, const D: usize>: Copy + Send + Sync {
     fn shifting(&self) -> &Self::Shifting;
 }
 
-/// Four physics components chosen by type: the usual [`Physics`] bundle.
+/// Physics components chosen by type: the usual [`Physics`] bundle. The fifth, the tensile
+/// treatment, defaults to none; [`Terms::with_tensile`] sets it.
 #[derive(Clone, Copy, Debug, Default)]
-pub struct Terms<V, H, B, S> {
+pub struct Terms<V, H, B, S, W = NoTensileTreatment> {
     /// Viscous stress.
     pub viscosity: V,
     /// Thermal diffusion.
@@ -267,20 +345,24 @@ pub struct Terms<V, H, B, S> {
     pub body: B,
     /// Particle shifting.
     pub shifting: S,
+    /// Tensile-instability treatment.
+    pub tensile: W,
 }
 
-impl<T, const D: usize, V, H, B, S> Physics<T, D> for Terms<V, H, B, S>
+impl<T, const D: usize, V, H, B, S, W> Physics<T, D> for Terms<V, H, B, S, W>
 where
     T: Real,
     V: Viscosity<T>,
     H: Diffusion<T>,
     B: BodyForce<T, D>,
     S: Shifting<T>,
+    W: Tensile,
 {
     type Viscosity = V;
     type Diffusion = H;
     type Body = B;
     type Shifting = S;
+    type Tensile = W;
     fn viscosity(&self) -> &V {
         &self.viscosity
     }
@@ -296,13 +378,27 @@ where
 }
 
 impl<V, H, B, S> Terms<V, H, B, S> {
-    /// The bundle of the four components.
+    /// The bundle of four components, without a tensile treatment.
     pub const fn new(viscosity: V, diffusion: H, body: B, shifting: S) -> Self {
         Terms {
             viscosity,
             diffusion,
             body,
             shifting,
+            tensile: NoTensileTreatment,
+        }
+    }
+}
+
+impl<V, H, B, S, W> Terms<V, H, B, S, W> {
+    /// The same bundle with the tensile treatment `tensile`.
+    pub fn with_tensile<W2: Tensile>(self, tensile: W2) -> Terms<V, H, B, S, W2> {
+        Terms {
+            viscosity: self.viscosity,
+            diffusion: self.diffusion,
+            body: self.body,
+            shifting: self.shifting,
+            tensile,
         }
     }
 }
@@ -319,6 +415,17 @@ pub type Viscous<T> = Terms<LaplacianViscosity<T>, NoDiffusion, NoBodyForce, NoS
 /// under gravity.
 pub type Driven<T, const D: usize> =
     Terms<LaplacianViscosity<T>, NoDiffusion, UniformBody<T, D>, NoShifting>;
+
+/// A free-surface flow under gravity (the dam break): Laplacian viscosity as the artificial
+/// viscosity, thermal diffusion in the role of δ-SPH's density diffusion, gravity, shifting
+/// projected at the surface and the pressure floor.
+pub type FreeSurface<T, const D: usize> = Terms<
+    LaplacianViscosity<T>,
+    ThermalDiffusion<T>,
+    UniformBody<T, D>,
+    SurfaceShifting<T>,
+    PressureFloor,
+>;
 
 /// No physics beyond the Euler equations: inviscid, adiabatic, unforced, unshifted (for
 /// energy and stability studies).

@@ -166,6 +166,7 @@ impl Cavity {
                 Tag {
                     wall,
                     wall_velocity,
+                    slip: false,
                 },
             )?;
         }
@@ -229,6 +230,9 @@ impl Scene for Cavity {
             t_end: 40.0,
             remeshed: false,
             shifted: true,
+            outputs: 20,
+            diffusion: 0.0,
+            free_surface: false,
         }
     }
 
@@ -320,13 +324,15 @@ impl Scene for Cavity {
                 file: "centerline_u.csv",
                 header: &["y", "u"],
                 rows: line(&c.u),
-                reference: ("Ghia et al. (1982)", GHIA_U_RE100.to_vec()),
+                plot: (0, &[1]),
+                references: vec![("Ghia et al. (1982)", GHIA_U_RE100.to_vec())],
             },
             Table {
                 file: "centerline_v.csv",
                 header: &["x", "v"],
                 rows: line(&c.v),
-                reference: ("Ghia et al. (1982)", GHIA_V_RE100.to_vec()),
+                plot: (0, &[1]),
+                references: vec![("Ghia et al. (1982)", GHIA_V_RE100.to_vec())],
             },
         ])
     }

@@ -1,4 +1,4 @@
-//! Validation scenes in 2D: particle layouts, parameters and analytic solutions.
+//! Validation scenes in 2D: particle layouts, parameters, analytic solutions and experiments.
 //!
 //! Each scene builds its particles (fluid, and wall particles tagged as walls, enough layers to
 //! cover the support radius), its domain and its equation of state; where an analytic solution
@@ -7,10 +7,12 @@
 //! writes. `examples/sph2d` drives every scene through it; the tests run them short.
 
 mod cavity;
+mod dam_break;
 mod poiseuille;
 mod taylor_green;
 
 pub use cavity::{CENTRELINE_POINTS, Cavity, Centrelines, GHIA_U_RE100, GHIA_V_RE100};
+pub use dam_break::{DamBreak, KOSHIZUKA_OKA, MARTIN_MOYCE_225, MARTIN_MOYCE_1125};
 pub use poiseuille::{Poiseuille, ProfileErrors};
 pub use taylor_green::{TaylorGreen, TaylorGreenErrors};
 
@@ -48,9 +50,11 @@ pub struct Table {
     pub header: &'static [&'static str],
     /// Rows.
     pub rows: Vec<Vec<f64>>,
-    /// Reference points (x, y) to draw over the second column against the first, with their
-    /// source (empty where the table is its own reference).
-    pub reference: (&'static str, Vec<(f64, f64)>),
+    /// Its figure: the column on the x axis and the columns drawn against it.
+    pub plot: (usize, &'static [usize]),
+    /// Reference points (x, y) drawn over them, each series with its source (none where the
+    /// table is its own reference).
+    pub references: Vec<(&'static str, Vec<(f64, f64)>)>,
 }
 
 /// The time and kinetic energy of an earlier sample, for diagnostics that compare.
@@ -77,6 +81,12 @@ pub struct SceneInfo {
     /// periodic box. Next to walls the renormalised kernel of `sphi::model::remesh` conserves
     /// mass and momentum but the cavity goes unstable within a hundred steps with it.
     pub remeshed: bool,
+    /// Default number of output times.
+    pub outputs: usize,
+    /// Default thermal diffusion as δ-SPH's δ (see `Diffusion::from_delta`; 0: off).
+    pub diffusion: f64,
+    /// Whether the scene has a free surface (a driver then projects shifting at it).
+    pub free_surface: bool,
 }
 
 /// A 2D scene as a driver runs it. Object safe: a driver holds `&dyn Scene` and monomorphises
@@ -115,6 +125,11 @@ pub trait Scene {
         h: f64,
         particles: &ModelParticles<f64, 2>,
     ) -> Result<String, Error>;
+    /// The tables the scene writes from its diagnostics over the run: `rows` holds every
+    /// output time's sample and diagnostics (this scene's columns), at resolution `n`.
+    fn series(&self, _n: usize, _rows: &[(Sample, Vec<f64>)]) -> Vec<Table> {
+        Vec::new()
+    }
     /// The tables the scene writes from the final state at time `t`.
     fn tables(
         &self,

@@ -142,6 +142,7 @@ impl Poiseuille {
                     Tag {
                         wall,
                         wall_velocity: Vector2::zeros(),
+                        slip: false,
                     },
                 )?;
             }
@@ -158,6 +159,9 @@ impl Scene for Poiseuille {
             t_end: 1.0,
             remeshed: false,
             shifted: false,
+            outputs: 20,
+            diffusion: 0.0,
+            free_surface: false,
         }
     }
 
@@ -228,7 +232,8 @@ impl Scene for Poiseuille {
         Ok(vec![Table {
             file: "profile.csv",
             header: &["y", "u_sph", "u_exact"],
-            reference: ("", Vec::new()),
+            plot: (0, &[1, 2]),
+            references: Vec::new(),
             rows: pts
                 .into_iter()
                 .map(|(y, u)| vec![y, u, self.velocity(y, t)])

@@ -132,6 +132,9 @@ impl Scene for TaylorGreen {
             t_end: 1.0,
             remeshed: true,
             shifted: true,
+            outputs: 20,
+            diffusion: 0.0,
+            free_surface: false,
         }
     }
 

@@ -1,0 +1,433 @@
+//! Writes `docs/dam_break.md` and `docs/dam_break.png`: the operators at the free surface's
+//! truncated support (the hydrostatic balance of the resting column, per depth), and the dam
+//! break's surge front against Martin & Moyce (1952) and Koshizuka & Oka (1996) at three
+//! resolutions, for textbook SPH and the SPH-i variants, with the cost.
+//!
+//! ```text
+//! cargo run --release --features rayon --example dam_break -- --out docs/dam_break.md
+//! ```
+//!
+//! `--quick` runs N = 10 to T = 1 only (a check that the study still runs).
+
+#[path = "shared/dam.rs"]
+mod dam;
+
+use dam::{Run, Variant};
+use nalgebra::Vector2;
+use sphi::model::{
+    Adjoint, AdjointSurfaceOnW, Model, NoShifting, NoTensileTreatment, Paper, Params,
+    PressureFloor, Scheme, Shifting, SurfaceShifting, Tensile, Terms, ThermalDiffusion,
+    UniformBody,
+};
+use sphi::model::{Diffusion, LaplacianViscosity};
+use sphi::scene::wall_layers;
+use sphi::scene::{DamBreak, KOSHIZUKA_OKA, MARTIN_MOYCE_225, MARTIN_MOYCE_1125, Scene};
+use sphi::{Filter, FitForm, Par, WendlandC6};
+use sphi_support::plot::{self, Axis, Figure, Series, Style};
+use std::fmt::Write as _;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+type W6 = WendlandC6;
+
+fn par() -> Par {
+    #[cfg(feature = "rayon")]
+    return Par::rayon();
+    #[cfg(not(feature = "rayon"))]
+    Par::Seq
+}
+
+/// The mean |du/dt|/g of the resting hydrostatic column (N = 20, closed tank) per depth band
+/// d/(2h) ∈ [0, ¼), [¼, ½), [½, 1), ≥ 1: how far each variant's operators are from balancing
+/// gravity where the support is truncated.
+fn balance<F: Filter, const N: usize, S: Scheme<f64> + Default>(
+    textbook: bool,
+    fit: FitForm,
+    hdx: f64,
+) -> Result<[f64; 4], sphi::Error> {
+    let scene = DamBreak::hydrostatic();
+    let n = 20;
+    let setup = scene.setup(n, wall_layers(hdx * F::SUPPORT))?;
+    let h = hdx * setup.dx;
+    let physics = Terms::new(
+        LaplacianViscosity { mu: setup.mu },
+        ThermalDiffusion::from_delta(0.1, h, setup.eos.c0, dam::GAMMA),
+        UniformBody { b: setup.body },
+        NoShifting,
+    );
+    let params = Params {
+        textbook,
+        fit_form: fit,
+        ..Params::default()
+    };
+    let mut model =
+        Model::<F, 2, N, f64, _, S>::new(h, setup.eos, physics, params, setup.domain, Par::Seq)?;
+    let mut p = setup.particles;
+    let rates = model.rates(&mut p)?;
+    let mut sum = [0.0; 4];
+    let mut count = [0usize; 4];
+    for i in 0..p.len() {
+        if p.extra()[i].wall {
+            continue;
+        }
+        let d = (scene.height() - p.x()[i].y) / (2.0 * h);
+        let band = if d < 0.25 {
+            0
+        } else if d < 0.5 {
+            1
+        } else if d < 1.0 {
+            2
+        } else {
+            3
+        };
+        let a: Vector2<f64> = rates.velocity[i];
+        sum[band] += a.norm() / scene.g;
+        count[band] += 1;
+    }
+    Ok(core::array::from_fn(|k| sum[k] / count[k].max(1) as f64))
+}
+
+/// One configuration of the study.
+#[derive(Clone, Copy)]
+struct Case {
+    label: &'static str,
+    /// Which monomorphised run.
+    kind: Kind,
+    variant: Variant,
+}
+
+#[derive(Clone, Copy)]
+enum Kind {
+    Textbook,
+    TextbookFloor,
+    TextbookShifted,
+    /// SPH-i order, scheme.
+    Adjoint0,
+    Adjoint1,
+    Adjoint2,
+    Surface1,
+}
+
+fn run_case(c: &Case, n: usize, t_end: f64) -> Result<Run, sphi::Error> {
+    let s = DamBreak::default();
+    let (v, out) = (c.variant, (t_end / 0.05).round() as usize);
+    fn go<const N: usize, S: Scheme<f64> + Default, Sh: Shifting<f64>, W: Tensile + Default>(
+        s: &DamBreak,
+        n: usize,
+        v: Variant,
+        t: f64,
+        out: usize,
+    ) -> Result<Run, sphi::Error> {
+        dam::run::<W6, N, S, Sh, W>(s, n, v, t, out, par())
+    }
+    match c.kind {
+        Kind::Textbook => go::<0, Paper, NoShifting, NoTensileTreatment>(&s, n, v, t_end, out),
+        Kind::TextbookFloor => {
+            let s = DamBreak {
+                pressure_floor: true,
+                ..s
+            };
+            go::<0, Paper, NoShifting, PressureFloor>(&s, n, v, t_end, out)
+        }
+        Kind::TextbookShifted => {
+            go::<0, Paper, SurfaceShifting<f64>, NoTensileTreatment>(&s, n, v, t_end, out)
+        }
+        Kind::Adjoint0 => go::<0, Adjoint, NoShifting, NoTensileTreatment>(&s, n, v, t_end, out),
+        Kind::Adjoint1 => go::<1, Adjoint, NoShifting, NoTensileTreatment>(&s, n, v, t_end, out),
+        Kind::Adjoint2 => go::<2, Adjoint, NoShifting, NoTensileTreatment>(&s, n, v, t_end, out),
+        Kind::Surface1 => {
+            go::<1, AdjointSurfaceOnW, NoShifting, NoTensileTreatment>(&s, n, v, t_end, out)
+        }
+    }
+}
+
+const TIMES: [f64; 4] = [1.0, 1.5, 2.0, 2.5];
+
+fn main() -> ExitCode {
+    let mut out = PathBuf::from("docs/dam_break.md");
+    let mut quick = false;
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--out" => match args.next() {
+                Some(p) => out = PathBuf::from(p),
+                None => {
+                    eprintln!("dam_break: --out needs a path");
+                    return ExitCode::FAILURE;
+                }
+            },
+            "--quick" => quick = true,
+            other => {
+                eprintln!("dam_break: unknown argument '{other}' (--out PATH, --quick)");
+                return ExitCode::FAILURE;
+            }
+        }
+    }
+    match study(&out, quick) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("dam_break: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn study(out: &std::path::Path, quick: bool) -> Result<(), String> {
+    let io = |e: std::io::Error| e.to_string();
+    let mut md = String::new();
+    let cmd = if quick {
+        "cargo run --release --features rayon --example dam_break -- --quick"
+    } else {
+        "cargo run --release --features rayon --example dam_break -- --out docs/dam_break.md"
+    };
+    let _ = writeln!(
+        md,
+        "# The dam break: a free surface\n\nGenerated by `{cmd}` ({} logical cores). The scene is \
+         `sphi::scene::DamBreak` (README, \"The dam break: a free surface\"): a water column L × 2L against the left wall \
+         of a 4L tank, gravity, free-slip Adami walls, ρ₀ = 1000, c₀ = 10√(2gH), zero background \
+         pressure, artificial viscosity ν = α c₀ Δx/4 with α = 0.02, thermal diffusion as δ-SPH's \
+         δ = 0.1; Wendland C6 for every variant. N is the number of particles across the column \
+         (Δx = L/N). The notes at the end say what the numbers mean.\n",
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    );
+
+    // 1. The operators at the truncated support.
+    let _ = writeln!(
+        md,
+        "## 1. The operators where the support is truncated\n\nThe resting hydrostatic column \
+         (p = ρ₀ g d, the column filling a closed tank, N = 20) must give du/dt = 0. The table is \
+         the mean |du/dt|/g of the model's own rates (`Model::rates`) by depth d below the free \
+         surface in units of the support radius 2h: the first band is the surface layer, the last \
+         has full supports. The FIT of a constant, Σ_j w_ij V_j, is 1 in a full support and about \
+         ½ at the surface; the difference form ⟨f⟩_i = f_i − Σ_j (f_i − f_j) w_ij V_j reproduces \
+         constants exactly there.\n\n| variant | h/Δx | d < ¼·2h | ¼–½·2h | ½–1·2h | ≥ 2h |\n|---|---|---|---|---|---|"
+    );
+    type B = fn() -> Result<[f64; 4], sphi::Error>;
+    let rows: [(&str, f64, B); 8] = [
+        ("textbook", 1.5, || {
+            balance::<W6, 0, Paper>(true, FitForm::Direct, 1.5)
+        }),
+        ("SPH-i n = 0, adjoint, direct FIT", 1.5, || {
+            balance::<W6, 0, Adjoint>(false, FitForm::Direct, 1.5)
+        }),
+        ("SPH-i n = 0, adjoint, difference FIT", 1.5, || {
+            balance::<W6, 0, Adjoint>(false, FitForm::Difference, 1.5)
+        }),
+        ("SPH-i n = 1, adjoint, direct FIT", 3.0, || {
+            balance::<W6, 1, Adjoint>(false, FitForm::Direct, 3.0)
+        }),
+        ("SPH-i n = 1, adjoint, difference FIT", 3.0, || {
+            balance::<W6, 1, Adjoint>(false, FitForm::Difference, 3.0)
+        }),
+        ("SPH-i n = 2, adjoint, difference FIT", 3.0, || {
+            balance::<W6, 2, Adjoint>(false, FitForm::Difference, 3.0)
+        }),
+        ("SPH-i n = 3, adjoint, difference FIT", 4.0, || {
+            balance::<W6, 3, Adjoint>(false, FitForm::Difference, 4.0)
+        }),
+        ("SPH-i n = 1, surface on w, difference FIT", 3.0, || {
+            balance::<W6, 1, AdjointSurfaceOnW>(false, FitForm::Difference, 3.0)
+        }),
+    ];
+    for (label, hdx, f) in rows {
+        let b = f().map_err(|e| e.to_string())?;
+        let _ = writeln!(
+            md,
+            "| {label} | {hdx} | {:.3e} | {:.3e} | {:.3e} | {:.3e} |",
+            b[0], b[1], b[2], b[3]
+        );
+        eprintln!("balance {label}: {b:?}");
+    }
+
+    // 2. The dam break.
+    let t_end = if quick { 1.0 } else { 3.2 };
+    let sizes: &[usize] = if quick { &[10] } else { &[10, 20, 40] };
+    let tb = Variant::textbook(1.5);
+    let i0 = Variant::sph_i(1.5, FitForm::Difference);
+    let i1 = Variant::sph_i(3.0, FitForm::Difference);
+    let shifted = Variant {
+        shifting: 0.3,
+        ..tb
+    };
+    let mut cases = vec![
+        Case {
+            label: "textbook, h/Δx 1.5",
+            kind: Kind::Textbook,
+            variant: tb,
+        },
+        Case {
+            label: "textbook, h/Δx 2",
+            kind: Kind::Textbook,
+            variant: Variant::textbook(2.0),
+        },
+        Case {
+            label: "SPH-i n = 0, adjoint, difference FIT",
+            kind: Kind::Adjoint0,
+            variant: i0,
+        },
+        Case {
+            label: "SPH-i n = 1, adjoint, difference FIT",
+            kind: Kind::Adjoint1,
+            variant: i1,
+        },
+        Case {
+            label: "SPH-i n = 1, surface on w",
+            kind: Kind::Surface1,
+            variant: i1,
+        },
+        Case {
+            label: "SPH-i n = 2, adjoint, difference FIT",
+            kind: Kind::Adjoint2,
+            variant: i1,
+        },
+    ];
+    if quick {
+        cases.truncate(3);
+    }
+    let _ = writeln!(
+        md,
+        "\n## 2. The surge front\n\nz/L at T = t√(2g/L) = 1, 1.5, 2, 2.5 (the front: the largest \
+         x + Δx/2 of a fluid particle within 1.5Δx of the floor), the experiments' range at the \
+         same T (the three series, linearly interpolated), the largest total-energy change \
+         (kinetic + potential + internal, in M g L) over the run, and the cost: textbook SPH with \
+         the midpoint rule, SPH-i with the symplectic integrator, CFL 0.25 throughout; \
+         particle-steps/s with every particle (walls too) counted. A run that stopped names the \
+         step's failure.\n\n| variant | N | particles | T reached | z/L at 1 | 1.5 | 2 | 2.5 | max ΔE | s | particle-steps/s |\n|---|---|---|---|---|---|---|---|---|---|---|"
+    );
+    let refs: Vec<String> = TIMES
+        .iter()
+        .map(|&t| {
+            DamBreak::reference_front(t).map_or("–".into(), |(lo, hi)| format!("{lo:.2}–{hi:.2}"))
+        })
+        .collect();
+    let _ = writeln!(
+        md,
+        "| experiments | | | | {} | {} | {} | {} | | | |",
+        refs[0], refs[1], refs[2], refs[3]
+    );
+    let mut curves: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
+    for c in &cases {
+        for &n in sizes {
+            let r = run_case(c, n, t_end).map_err(|e| e.to_string())?;
+            let reached = r.rows.last().map_or(0.0, |r| r.t);
+            let why = match &r.stopped {
+                Some(e) => format!("{reached:.2} (stopped: {e})"),
+                None => format!("{reached:.2}"),
+            };
+            let z: Vec<String> = TIMES
+                .iter()
+                .map(|&t| r.front_at(t).map_or("–".into(), |z| format!("{z:.3}")))
+                .collect();
+            let de = r
+                .rows
+                .iter()
+                .map(|r| r.energy_change)
+                .fold(f64::MIN, f64::max);
+            let line = format!(
+                "| {} | {n} | {} | {why} | {} | {} | {} | {} | {de:+.2e} | {:.1} | {:.2e} |",
+                c.label,
+                r.count,
+                z[0],
+                z[1],
+                z[2],
+                z[3],
+                r.seconds,
+                r.rate()
+            );
+            eprintln!("{line}");
+            let _ = writeln!(md, "{line}");
+            if n == *sizes.last().unwrap_or(&n) || c.label.starts_with("textbook, h/Δx 1.5") {
+                curves.push((
+                    format!("{} N={n}", c.label),
+                    r.rows.iter().map(|r| (r.t, r.front)).collect(),
+                ));
+            }
+        }
+    }
+    if !quick {
+        // The optional free-surface terms, on textbook SPH at N = 20.
+        let _ = writeln!(
+            md,
+            "\n## 3. The optional free-surface terms (textbook SPH, N = 20)\n\n| terms | T reached | z/L at 1 | 1.5 | 2 | 2.5 | max ΔE | s |\n|---|---|---|---|---|---|---|---|"
+        );
+        let terms = [
+            ("δ = 0.1 (the default)", Kind::Textbook, tb),
+            (
+                "no diffusion (δ = 0)",
+                Kind::Textbook,
+                Variant { delta: 0.0, ..tb },
+            ),
+            ("pressure floor", Kind::TextbookFloor, tb),
+            (
+                "shifting 0.3, projected at ∇·r < 1.5",
+                Kind::TextbookShifted,
+                shifted,
+            ),
+        ];
+        for (label, kind, variant) in terms {
+            let c = Case {
+                label,
+                kind,
+                variant,
+            };
+            let r = run_case(&c, 20, t_end).map_err(|e| e.to_string())?;
+            let reached = r.rows.last().map_or(0.0, |r| r.t);
+            let why = match &r.stopped {
+                Some(e) => format!("{reached:.2} (stopped: {e})"),
+                None => format!("{reached:.2}"),
+            };
+            let z: Vec<String> = TIMES
+                .iter()
+                .map(|&t| r.front_at(t).map_or("–".into(), |z| format!("{z:.3}")))
+                .collect();
+            let de = r
+                .rows
+                .iter()
+                .map(|r| r.energy_change)
+                .fold(f64::MIN, f64::max);
+            let line = format!(
+                "| {label} | {why} | {} | {} | {} | {} | {de:+.2e} | {:.1} |",
+                z[0], z[1], z[2], z[3], r.seconds
+            );
+            eprintln!("{line}");
+            let _ = writeln!(md, "{line}");
+        }
+    }
+    let notes = include_str!("dam_break_notes.md");
+    let _ = write!(md, "\n{notes}");
+    if let Some(dir) = out.parent() {
+        std::fs::create_dir_all(dir).map_err(io)?;
+    }
+    std::fs::write(out, md).map_err(io)?;
+
+    let mut series: Vec<Series<'_>> = curves
+        .iter()
+        .enumerate()
+        .map(|(k, (label, pts))| Series {
+            label: label.clone(),
+            points: pts,
+            style: Style::nth(k).plain(),
+        })
+        .collect();
+    let refs = [
+        ("Martin & Moyce, a = 2.25 in", MARTIN_MOYCE_225.to_vec()),
+        ("Martin & Moyce, a = 1.125 in", MARTIN_MOYCE_1125.to_vec()),
+        ("Koshizuka & Oka", KOSHIZUKA_OKA.to_vec()),
+    ];
+    let k0 = series.len();
+    for (k, (label, pts)) in refs.iter().enumerate() {
+        series.push(Series {
+            label: label.to_string(),
+            points: pts,
+            style: Style::nth(k0 + k).points(),
+        });
+    }
+    let fig = Figure {
+        title: "dam break: surge front".into(),
+        x: Axis::linear("T = t sqrt(2g/L)"),
+        y: Axis::linear("z/L"),
+        series,
+    };
+    plot::lines(&out.with_extension("png"), &fig).map_err(|e| e.to_string())?;
+    Ok(())
+}

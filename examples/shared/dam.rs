@@ -1,0 +1,216 @@
+//! Runs of the dam break (`sphi::scene::DamBreak`) for `docs/dam_break.md` and
+//! `tests/dam_break.rs`: one model, one scene, the front and the energy sampled as it goes.
+
+#![allow(dead_code)]
+
+use sphi::model::{
+    Diffusion, Integrator, LaplacianViscosity, Model, ModelParticles, Params, Scheme, Shifting,
+    Tensile, Terms, ThermalDiffusion, UniformBody,
+};
+use sphi::scene::{DamBreak, Scene, wall_layers};
+use sphi::{Error, Filter, FitForm, Par};
+use std::time::Instant;
+
+/// Adiabatic index of the thermal diffusion (the driver's).
+pub const GAMMA: f64 = 1.4;
+
+/// How a run is discretised (the physics is the scene's).
+#[derive(Clone, Copy, Debug)]
+pub struct Variant {
+    /// Textbook SPH (order 0, FIT skipped).
+    pub textbook: bool,
+    /// h/Δx.
+    pub hdx: f64,
+    /// Form of the FIT (SPH-i).
+    pub fit: FitForm,
+    /// Time integrator.
+    pub integrator: Integrator,
+    /// Thermal diffusion as δ-SPH's δ (0: the term computes zero).
+    pub delta: f64,
+    /// Shifting coefficient (read only by a shifting type that is on).
+    pub shifting: f64,
+    /// CFL number.
+    pub cfl: f64,
+}
+
+impl Variant {
+    /// Textbook weakly compressible SPH at h/Δx = `hdx`: midpoint rule, δ = 0.1.
+    pub fn textbook(hdx: f64) -> Self {
+        Variant {
+            textbook: true,
+            hdx,
+            fit: FitForm::Direct,
+            integrator: Integrator::Midpoint,
+            delta: 0.1,
+            shifting: 0.0,
+            cfl: 0.25,
+        }
+    }
+
+    /// SPH-i at h/Δx = `hdx` with the FIT `fit`: symplectic, δ = 0.1.
+    pub fn sph_i(hdx: f64, fit: FitForm) -> Self {
+        Variant {
+            textbook: false,
+            hdx,
+            fit,
+            integrator: Integrator::Symplectic,
+            delta: 0.1,
+            shifting: 0.0,
+            cfl: 0.25,
+        }
+    }
+}
+
+/// One output time.
+#[derive(Clone, Copy, Debug)]
+pub struct Row {
+    /// t√(2g/L).
+    pub t: f64,
+    /// Front z/L.
+    pub front: f64,
+    /// Column height / L.
+    pub height: f64,
+    /// Kinetic energy over M g L.
+    pub kinetic: f64,
+    /// Total energy change since the start over M g L.
+    pub energy_change: f64,
+}
+
+/// What a run leaves.
+pub struct Run {
+    /// One row per output time reached.
+    pub rows: Vec<Row>,
+    /// The final particles.
+    pub particles: ModelParticles<f64, 2>,
+    /// Steps taken.
+    pub steps: usize,
+    /// Particles (fluid and wall).
+    pub count: usize,
+    /// Wall-clock seconds of the stepping (outputs excluded).
+    pub seconds: f64,
+    /// Why the run stopped early, if it did.
+    pub stopped: Option<Error>,
+}
+
+impl Run {
+    /// The front at T = `t`, linearly interpolated between output times.
+    pub fn front_at(&self, t: f64) -> Option<f64> {
+        self.rows
+            .windows(2)
+            .find(|w| w[0].t <= t && t <= w[1].t)
+            .map(|w| w[0].front + (w[1].front - w[0].front) * (t - w[0].t) / (w[1].t - w[0].t))
+    }
+
+    /// Particle-steps per second.
+    pub fn rate(&self) -> f64 {
+        self.count as f64 * self.steps as f64 / self.seconds.max(1e-9)
+    }
+}
+
+/// Runs `scene` at resolution `n` to T = `t_end` (in units of √(L/2g)) with `outputs` output
+/// times: filter `F`, order `N`, scheme `S`, shifting `Sh`, tensile treatment `W`.
+pub fn run<F, const N: usize, S, Sh, W>(
+    scene: &DamBreak,
+    n: usize,
+    v: Variant,
+    t_end: f64,
+    outputs: usize,
+    par: Par,
+) -> Result<Run, Error>
+where
+    F: Filter,
+    S: Scheme<f64> + Default,
+    Sh: Shifting<f64>,
+    W: Tensile + Default,
+{
+    let layers = wall_layers(v.hdx * F::SUPPORT);
+    let setup = scene.setup(n, layers)?;
+    let h = v.hdx * setup.dx;
+    let physics = Terms::new(
+        LaplacianViscosity { mu: setup.mu },
+        ThermalDiffusion::from_delta(v.delta, h, setup.eos.c0, GAMMA),
+        UniformBody { b: setup.body },
+        Sh::with_coefficient(v.shifting),
+    )
+    .with_tensile(W::default());
+    let params = Params {
+        cfl: v.cfl,
+        textbook: v.textbook,
+        fit_form: v.fit,
+        integrator: v.integrator,
+        ..Params::default()
+    };
+    let mut model =
+        Model::<F, 2, N, f64, _, S>::new(h, setup.eos, physics, params, setup.domain, par)?;
+    let mut p = setup.particles;
+    let scale = scene.time_scale();
+    let mass: f64 = (0..p.len())
+        .filter(|&i| !p.extra()[i].wall)
+        .map(|i| p.m()[i])
+        .sum();
+    let unit = mass * scene.g * scene.column;
+    let sample = |model: &Model<F, 2, N, f64, _, S>, p: &ModelParticles<f64, 2>| {
+        let ke = model.diagnostics(p).kinetic_energy;
+        let now = sphi::scene::Sample {
+            time: model.time(),
+            kinetic_energy: ke,
+        };
+        let d = scene.diagnostics(n, now, p, now, None);
+        Row {
+            t: d[0],
+            front: d[1],
+            height: d[2],
+            kinetic: ke / unit,
+            energy_change: d[5],
+        }
+    };
+    let mut rows = vec![sample(&model, &p)];
+    let t_end = t_end / scale;
+    let mut seconds = 0.0;
+    let mut stopped = None;
+    'outer: for k in 1..=outputs {
+        let target = t_end * k as f64 / outputs as f64;
+        let start = Instant::now();
+        while model.time() < target * (1.0 - 1e-12) {
+            let dt = model.dt(&p).min(target - model.time());
+            if let Err(e) = model.step(&mut p, dt) {
+                seconds += start.elapsed().as_secs_f64();
+                stopped = Some(e);
+                break 'outer;
+            }
+        }
+        seconds += start.elapsed().as_secs_f64();
+        rows.push(sample(&model, &p));
+    }
+    Ok(Run {
+        rows,
+        count: p.len(),
+        particles: p,
+        steps: model.steps(),
+        seconds,
+        stopped,
+    })
+}
+
+/// The hydrostatic probe: the fluid particles' pressure against ρ₀ g d at their depth d below
+/// the column's top (2L), as the mean and the largest |p − ρ₀ g d| over ρ₀ g H of the particles
+/// deeper than `skip`·H (the top layer's pressure is of the order of the mismatch there).
+pub fn hydrostatic_error(scene: &DamBreak, p: &ModelParticles<f64, 2>, skip: f64) -> (f64, f64) {
+    let h = scene.height();
+    let unit = scene.rho0 * scene.g * h;
+    let (mut sum, mut max, mut count) = (0.0, 0.0_f64, 0);
+    for i in 0..p.len() {
+        if p.extra()[i].wall {
+            continue;
+        }
+        let d = h - p.x()[i].y;
+        if d < skip * h {
+            continue;
+        }
+        let e = (p.p()[i] - scene.rho0 * scene.g * d).abs() / unit;
+        sum += e;
+        max = max.max(e);
+        count += 1;
+    }
+    (sum / count.max(1) as f64, max)
+}

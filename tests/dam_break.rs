@@ -1,0 +1,294 @@
+//! The dam break (`sphi::scene::DamBreak`): the hydrostatic tank, energy, the surge front
+//! against the experiments, a particle leaving the tank, bad input, and the energy conservation
+//! of the adjoint scheme at a free surface with either form of the FIT. Short runs at small
+//! resolutions; `docs/dam_break.md` has the measurements at larger ones.
+
+#[path = "../examples/shared/dam.rs"]
+mod dam;
+
+use dam::{Variant, hydrostatic_error, run};
+use nalgebra::Vector2;
+use sphi::model::{
+    Adjoint, Eos, Euler, Integrator, Model, ModelParticles, NoShifting, NoTensileTreatment, Paper,
+    Params, Tag,
+};
+use sphi::scene::{DamBreak, Scene};
+use sphi::{Domain, Error, FitForm, Par, Quantity, WendlandC6};
+
+type W6 = WendlandC6;
+
+#[test]
+fn the_hydrostatic_tank_stays_at_rest() {
+    let scene = DamBreak::hydrostatic();
+    let cases = [
+        ("textbook", Variant::textbook(1.5)),
+        ("SPH-i n = 0", Variant::sph_i(1.5, FitForm::Difference)),
+    ];
+    for (name, v) in cases {
+        let r =
+            run::<W6, 0, Adjoint, NoShifting, NoTensileTreatment>(&scene, 10, v, 3.0, 3, Par::Seq)
+                .unwrap();
+        assert!(r.stopped.is_none(), "{name}: {:?}", r.stopped);
+        // Measured (T = 3, N = 10): textbook mean 1.7e-3, max 1.1e-2 of ρ₀gH; SPH-i n = 0 with
+        // the difference FIT 6.7e-3, 2.5e-2; kinetic energy 5e-7 and 1.5e-6 M g L.
+        let (mean, max) = hydrostatic_error(&scene, &r.particles, 0.1);
+        eprintln!("{name}: p − ρ₀gd mean {mean:.2e}, max {max:.2e} of ρ₀gH");
+        assert!(
+            mean < 1e-2 && max < 4e-2,
+            "{name}: p − ρ₀gd mean {mean:.2e}, max {max:.2e}"
+        );
+        let last = r.rows.last().unwrap();
+        eprintln!("{name}: kinetic energy {:.2e} M g L", last.kinetic);
+        assert!(
+            last.kinetic < 1e-5,
+            "{name}: kinetic energy {:.2e} M g L",
+            last.kinetic
+        );
+        for (x, t) in r.particles.x().iter().zip(r.particles.extra()) {
+            if !t.wall {
+                assert!(
+                    x.x > 0.0 && x.x < scene.column && x.y > 0.0,
+                    "{name}: {x:?} left the tank"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn the_dam_break_never_gains_energy() {
+    // Textbook SPH, whose operators with the walls' mirrored fields lose energy only to the
+    // artificial viscosity and the diffusion: measured (N = 10, to T = 2.5, before the front
+    // meets the right wall) the change falls to −3.4e-2 M g L and is at most −5.5e-5 after the
+    // start; the bound allows 1e-6 (far above the sums' round-off).
+    let scene = DamBreak::default();
+    let r = run::<W6, 0, Paper, NoShifting, NoTensileTreatment>(
+        &scene,
+        10,
+        Variant::textbook(1.5),
+        2.5,
+        25,
+        Par::Seq,
+    )
+    .unwrap();
+    assert!(r.stopped.is_none(), "{:?}", r.stopped);
+    let worst = r.rows[1..]
+        .iter()
+        .map(|r| r.energy_change)
+        .fold(f64::MIN, f64::max);
+    eprintln!(
+        "energy change: largest {worst:.2e}, last {:.2e} M g L",
+        r.rows.last().unwrap().energy_change
+    );
+    assert!(worst <= 1e-6, "energy grew by {worst:.2e} M g L");
+    let last = r.rows.last().unwrap().energy_change;
+    assert!(last < -1e-3, "no dissipation at all? {last:.2e}");
+}
+
+#[test]
+fn the_surge_front_follows_the_experiments() {
+    let scene = DamBreak::default();
+    let r = run::<W6, 0, Paper, NoShifting, NoTensileTreatment>(
+        &scene,
+        16,
+        Variant::textbook(1.5),
+        2.6,
+        26,
+        Par::Seq,
+    )
+    .unwrap();
+    assert!(r.stopped.is_none(), "{:?}", r.stopped);
+    // The three experimental series spread by 0.09, 0.06 and 0.24 L at T = 1.5, 2, 2.5. Weakly
+    // compressible SPH runs ahead of them (the experiments' gate takes time to lift), by a
+    // measured 0.13, 0.24, 0.26 L beyond the experiments' range at N = 16: the margin is
+    // 0.35 L beyond it.
+    for t in [1.5, 2.0, 2.5] {
+        let z = r.front_at(t).unwrap();
+        let (lo, hi) = DamBreak::reference_front(t).unwrap();
+        eprintln!("T = {t}: front {z:.3} L, experiments {lo:.3}..{hi:.3}");
+        assert!(
+            z > lo - 0.35 && z < hi + 0.35,
+            "T = {t}: front {z:.3} L, experiments {lo:.3}..{hi:.3}"
+        );
+    }
+}
+
+#[test]
+fn a_particle_that_leaves_the_tank_is_reported() {
+    let scene = DamBreak::default();
+    let layers = sphi::scene::wall_layers(1.5 * 2.0);
+    let setup = scene.setup(8, layers).unwrap();
+    let mut p = setup.particles;
+    // The top fluid particle of the first column, shot upwards at 0.4 c₀.
+    let top = (0..p.len())
+        .filter(|&i| !p.extra()[i].wall)
+        .max_by(|&a, &b| (p.x()[a].y - p.x()[a].x).total_cmp(&(p.x()[b].y - p.x()[b].x)))
+        .unwrap();
+    p.columns_mut().u[top] = Vector2::new(0.0, 0.4 * setup.eos.c0);
+    let h = 1.5 * setup.dx;
+    let physics = sphi::model::Terms::new(
+        sphi::model::LaplacianViscosity { mu: setup.mu },
+        sphi::model::NoDiffusion,
+        sphi::model::UniformBody { b: setup.body },
+        NoShifting,
+    );
+    let mut model = Model::<W6, 2, 0, f64, _, Paper>::new(
+        h,
+        setup.eos,
+        physics,
+        Params::textbook(),
+        setup.domain,
+        Par::Seq,
+    )
+    .unwrap();
+    let err = loop {
+        let dt = model.dt(&p);
+        if let Err(e) = model.step(&mut p, dt) {
+            break e;
+        }
+        assert!(model.steps() < 10_000, "the particle never left");
+    };
+    match err {
+        Error::Unstable {
+            index,
+            quantity: Quantity::Position,
+            step,
+            time,
+            value,
+        } => {
+            // The state of the step's start is kept: the named particle is the fast one, just
+            // below the walls' top, and the coordinate it reached is above it.
+            assert_eq!(step, model.steps());
+            assert!(time > 0.0 && time == model.time());
+            assert!(p.u()[index].y > 0.3 * setup.eos.c0, "{:?}", p.u()[index]);
+            assert!(value > scene.walls * scene.column, "{value}");
+            assert!(p.x()[index].y <= scene.walls * scene.column);
+        }
+        e => panic!("expected an Unstable position, got {e}"),
+    }
+}
+
+#[test]
+fn bad_parameters_are_refused_by_name() {
+    let d = DamBreak::default();
+    let cases = [
+        (DamBreak { column: -1.0, ..d }, "column"),
+        (DamBreak { g: f64::NAN, ..d }, "g"),
+        (DamBreak { rho0: 0.0, ..d }, "rho0"),
+        (DamBreak { tank: 0.5, ..d }, "tank"),
+        (DamBreak { walls: 1.0, ..d }, "walls"),
+        (DamBreak { mach: 0.2, ..d }, "mach"),
+        (DamBreak { alpha: -0.1, ..d }, "alpha"),
+    ];
+    for (scene, name) in cases {
+        match scene.setup(10, 4) {
+            Err(Error::InvalidParameter { name: n, .. }) => assert_eq!(n, name),
+            Err(e) => panic!("{name}: {e}"),
+            Ok(_) => panic!("{name} was accepted"),
+        }
+    }
+    assert!(matches!(
+        d.setup(3, 4),
+        Err(Error::InvalidParameter {
+            name: "resolution",
+            ..
+        })
+    ));
+}
+
+/// A 20 × 20 blob in rigid rotation, free on every side (no walls, no gravity).
+fn blob() -> ModelParticles<f64, 2> {
+    let n = 20;
+    let dx = 1.0 / n as f64;
+    let mut p = ModelParticles::<f64, 2>::default();
+    for k in 0..n * n {
+        let x = Vector2::new((k % n) as f64 + 0.5, (k / n) as f64 + 0.5) * dx;
+        let c = x - Vector2::new(0.5, 0.5);
+        let u = Vector2::new(-c.y, c.x) * 0.5;
+        p.push_with(x, u, dx * dx, 1.0, 0.0, Tag::default())
+            .unwrap();
+    }
+    p
+}
+
+/// The relative change of kinetic + internal energy of the inviscid blob over t = 0.2 (about
+/// three rotations of a particle across the support), symplectic, at the CFL number `cfl`.
+fn blob_energy<const N: usize, S: sphi::model::Scheme<f64> + Default>(
+    fit: FitForm,
+    cfl: f64,
+) -> f64 {
+    let eos = Eos {
+        rho0: 1.0,
+        c0: 5.0,
+        p_background: 0.0,
+    };
+    let domain = Domain::new([-2.0, -2.0], [3.0, 3.0], [false, false]).unwrap();
+    let params = Params {
+        fit_form: fit,
+        integrator: Integrator::Symplectic,
+        cfl,
+        ..Params::default()
+    };
+    let hdx = if N == 0 { 1.5 } else { 3.0 };
+    let mut m = Model::<W6, 2, N, f64, Euler, S>::new(
+        hdx / 20.0,
+        eos,
+        Euler::default(),
+        params,
+        domain,
+        Par::Seq,
+    )
+    .unwrap();
+    let mut p = blob();
+    let energy = |m: &Model<W6, 2, N, f64, Euler, S>, p: &ModelParticles<f64, 2>| {
+        let d = m.diagnostics(p);
+        d.kinetic_energy + d.internal_energy
+    };
+    let e0 = energy(&m, &p);
+    let t_end = 0.2;
+    while m.time() < t_end * (1.0 - 1e-12) {
+        let dt = m.dt(&p).min(t_end - m.time());
+        m.step(&mut p, dt).unwrap();
+    }
+    (energy(&m, &p) - e0) / e0
+}
+
+#[test]
+fn the_adjoint_scheme_conserves_energy_at_a_free_surface_with_either_fit() {
+    // Semi-discrete conservation: what is left is the symplectic integrator's O(Δt²) error,
+    // so halving the step must divide the drift by about 4 (at least 2.5 here). The paper's
+    // scheme creates energy in the semi-discrete equations: its drift does not fall with Δt.
+    for fit in [FitForm::Direct, FitForm::Difference] {
+        for (n, (coarse, fine)) in [
+            (
+                0,
+                (
+                    blob_energy::<0, Adjoint>(fit, 0.2),
+                    blob_energy::<0, Adjoint>(fit, 0.1),
+                ),
+            ),
+            (
+                1,
+                (
+                    blob_energy::<1, Adjoint>(fit, 0.2),
+                    blob_energy::<1, Adjoint>(fit, 0.1),
+                ),
+            ),
+        ] {
+            eprintln!("adjoint {fit:?} n = {n}: drift {coarse:.2e} (CFL 0.2), {fine:.2e} (0.1)");
+            assert!(
+                fine.abs() < coarse.abs() / 2.5 && coarse.abs() < 1e-4,
+                "{fit:?} n = {n}: drift {coarse:.2e} at CFL 0.2, {fine:.2e} at 0.1"
+            );
+        }
+    }
+    let (coarse, fine) = (
+        blob_energy::<0, Paper>(FitForm::Difference, 0.2),
+        blob_energy::<0, Paper>(FitForm::Difference, 0.1),
+    );
+    eprintln!("paper: drift {coarse:.2e} (CFL 0.2), {fine:.2e} (0.1)");
+    assert!(
+        fine.abs() > coarse.abs() / 2.0 && fine.abs() > 1e-5,
+        "the paper's scheme converged too: {coarse:.2e}, {fine:.2e}"
+    );
+}

@@ -86,6 +86,34 @@ fn the_dam_break_never_gains_energy() {
 }
 
 #[test]
+fn sph_i_at_order_0_never_gains_energy_either() {
+    // SPH-i n = 0 (adjoint, difference FIT; the walls are outside the adjoint pair, so only the
+    // dissipation makes the sign): measured (N = 10, to T = 2.5) at most −3.5e-5 M g L after
+    // the start, −5.4e-2 at T = 2.5. The same bound as textbook SPH's.
+    let scene = DamBreak::default();
+    let r = run::<W6, 0, Adjoint, NoShifting, NoTensileTreatment>(
+        &scene,
+        10,
+        Variant::sph_i(1.5, FitForm::Difference),
+        2.5,
+        25,
+        Par::Seq,
+    )
+    .unwrap();
+    assert!(r.stopped.is_none(), "{:?}", r.stopped);
+    let worst = r.rows[1..]
+        .iter()
+        .map(|r| r.energy_change)
+        .fold(f64::MIN, f64::max);
+    let last = r.rows.last().unwrap().energy_change;
+    eprintln!("SPH-i n = 0 energy change: largest {worst:.2e}, last {last:.2e} M g L");
+    assert!(
+        worst <= 1e-6 && last < 0.0,
+        "largest {worst:.2e}, last {last:.2e}"
+    );
+}
+
+#[test]
 fn the_surge_front_follows_the_experiments() {
     let scene = DamBreak::default();
     let r = run::<W6, 0, Paper, NoShifting, NoTensileTreatment>(

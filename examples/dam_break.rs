@@ -143,6 +143,26 @@ fn run_case(c: &Case, n: usize, t_end: f64) -> Result<Run, sphi::Error> {
 
 const TIMES: [f64; 4] = [1.0, 1.5, 2.0, 2.5];
 
+/// The table cells both run tables share: the T reached (and why a run stopped), the front at
+/// each of [`TIMES`], and the largest energy change over the run, the start included.
+fn cells(r: &Run) -> String {
+    let reached = r.rows.last().map_or(0.0, |r| r.t);
+    let why = match &r.stopped {
+        Some(e) => format!("{reached:.2} (stopped: {e})"),
+        None => format!("{reached:.2}"),
+    };
+    let z: Vec<String> = TIMES
+        .iter()
+        .map(|&t| r.front_at(t).map_or("–".into(), |z| format!("{z:.3}")))
+        .collect();
+    let de = r
+        .rows
+        .iter()
+        .map(|r| r.energy_change)
+        .fold(f64::MIN, f64::max);
+    format!("{why} | {} | {de:+.2e}", z.join(" | "))
+}
+
 fn main() -> ExitCode {
     let mut out = PathBuf::from("docs/dam_break.md");
     let mut quick = false;
@@ -309,28 +329,11 @@ fn study(out: &std::path::Path, quick: bool) -> Result<(), String> {
     for c in &cases {
         for &n in sizes {
             let r = run_case(c, n, t_end).map_err(|e| e.to_string())?;
-            let reached = r.rows.last().map_or(0.0, |r| r.t);
-            let why = match &r.stopped {
-                Some(e) => format!("{reached:.2} (stopped: {e})"),
-                None => format!("{reached:.2}"),
-            };
-            let z: Vec<String> = TIMES
-                .iter()
-                .map(|&t| r.front_at(t).map_or("–".into(), |z| format!("{z:.3}")))
-                .collect();
-            let de = r
-                .rows
-                .iter()
-                .map(|r| r.energy_change)
-                .fold(f64::MIN, f64::max);
             let line = format!(
-                "| {} | {n} | {} | {why} | {} | {} | {} | {} | {de:+.2e} | {:.1} | {:.2e} |",
+                "| {} | {n} | {} | {} | {:.1} | {:.2e} |",
                 c.label,
                 r.count,
-                z[0],
-                z[1],
-                z[2],
-                z[3],
+                cells(&r),
                 r.seconds,
                 r.rate()
             );
@@ -371,24 +374,7 @@ fn study(out: &std::path::Path, quick: bool) -> Result<(), String> {
                 variant,
             };
             let r = run_case(&c, 20, t_end).map_err(|e| e.to_string())?;
-            let reached = r.rows.last().map_or(0.0, |r| r.t);
-            let why = match &r.stopped {
-                Some(e) => format!("{reached:.2} (stopped: {e})"),
-                None => format!("{reached:.2}"),
-            };
-            let z: Vec<String> = TIMES
-                .iter()
-                .map(|&t| r.front_at(t).map_or("–".into(), |z| format!("{z:.3}")))
-                .collect();
-            let de = r
-                .rows
-                .iter()
-                .map(|r| r.energy_change)
-                .fold(f64::MIN, f64::max);
-            let line = format!(
-                "| {label} | {why} | {} | {} | {} | {} | {de:+.2e} | {:.1} |",
-                z[0], z[1], z[2], z[3], r.seconds
-            );
+            let line = format!("| {label} | {} | {:.1} |", cells(&r), r.seconds);
             eprintln!("{line}");
             let _ = writeln!(md, "{line}");
         }

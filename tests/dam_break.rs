@@ -72,16 +72,9 @@ fn the_dam_break_never_gains_energy() {
     )
     .unwrap();
     assert!(r.stopped.is_none(), "{:?}", r.stopped);
-    let worst = r.rows[1..]
-        .iter()
-        .map(|r| r.energy_change)
-        .fold(f64::MIN, f64::max);
-    eprintln!(
-        "energy change: largest {worst:.2e}, last {:.2e} M g L",
-        r.rows.last().unwrap().energy_change
-    );
+    let (worst, last) = r.energy_changes();
+    eprintln!("energy change: largest {worst:.2e}, last {last:.2e} M g L");
     assert!(worst <= 1e-6, "energy grew by {worst:.2e} M g L");
-    let last = r.rows.last().unwrap().energy_change;
     assert!(last < -1e-3, "no dissipation at all? {last:.2e}");
 }
 
@@ -101,11 +94,7 @@ fn sph_i_at_order_0_never_gains_energy_either() {
     )
     .unwrap();
     assert!(r.stopped.is_none(), "{:?}", r.stopped);
-    let worst = r.rows[1..]
-        .iter()
-        .map(|r| r.energy_change)
-        .fold(f64::MIN, f64::max);
-    let last = r.rows.last().unwrap().energy_change;
+    let (worst, last) = r.energy_changes();
     eprintln!("SPH-i n = 0 energy change: largest {worst:.2e}, last {last:.2e} M g L");
     assert!(
         worst <= 1e-6 && last < 0.0,

@@ -101,6 +101,18 @@ impl Run {
             .map(|w| w[0].front + (w[1].front - w[0].front) * (t - w[0].t) / (w[1].t - w[0].t))
     }
 
+    /// The largest total-energy change after the start and the last one (M g L).
+    pub fn energy_changes(&self) -> (f64, f64) {
+        let largest = self.rows[1..]
+            .iter()
+            .map(|r| r.energy_change)
+            .fold(f64::MIN, f64::max);
+        (
+            largest,
+            self.rows.last().map_or(f64::NAN, |r| r.energy_change),
+        )
+    }
+
     /// Particle-steps per second.
     pub fn rate(&self) -> f64 {
         self.count as f64 * self.steps as f64 / self.seconds.max(1e-9)

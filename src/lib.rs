@@ -88,7 +88,7 @@
 //! * [`model`] (feature `alloc`): the SPH-i flow model (4.6)–(4.9) as a time stepper whose
 //!   physical terms are compile-time components bundled in a [`model::Physics`].
 //! * [`scene`] (feature `alloc`): the 2D validation scenes with their analytic solutions;
-//!   `examples/sph2d` is the driver built on them.
+//!   `drivers/examples/sph2d` is the driver built on them.
 //!
 //! [`error`] and [`par`] (the execution policy [`Par`]) sit beside the layers and import
 //! nothing from them.
@@ -105,8 +105,8 @@
 //! | feature | default | effect |
 //! |---|---|---|
 //! | `std` | yes | float maths from `std` |
-//! | `libm` | no | float maths from `libm`, for `#![no_std]` (build with `--no-default-features --features libm`) |
-//! | `alloc` | with `std` | growable storage |
+//! | `libm` | no | float maths from `libm`, for `#![no_std]` (in this repository: `cargo build -p sphi --no-default-features --features libm`) |
+//! | `alloc` | with `std` | growable storage, the model and the scenes (with `libm`, also without `std`) |
 //! | `rayon` | no | parallel particle loops (implies `std`) |
 //!
 //! ## Accuracy notes

@@ -14,6 +14,10 @@
 //! [`M4Prime`] (q = 2) therefore caps the scheme at second order, [`Lambda42`] (q = 4) at
 //! fourth.
 
+// f64 maths through `libm` when there is no `std` (the inherent methods need `std`).
+#[cfg(not(feature = "std"))]
+use num_traits::Float;
+
 use super::{ModelParticles, Tag};
 use crate::error::{Error, Quantity};
 use crate::math::real::Real;

@@ -1,5 +1,9 @@
 //! The lid-driven cavity, against the benchmark of Ghia, Ghia & Shin (1982).
 
+// f64 maths through `libm` when there is no `std` (the inherent methods need `std`).
+#[cfg(not(feature = "std"))]
+use num_traits::Float;
+
 use super::{Sample, Scene, SceneInfo, Setup, Table, check_resolution};
 use crate::error::Error;
 use crate::kernel::WendlandC4;

@@ -1,6 +1,10 @@
 //! The 2D dam break: a water column collapsing under gravity in a tank, against the surge-front
 //! measurements of Martin & Moyce (1952) and Koshizuka & Oka (1996).
 
+// f64 maths through `libm` when there is no `std` (the inherent methods need `std`).
+#[cfg(not(feature = "std"))]
+use num_traits::Float;
+
 use super::{Sample, Scene, SceneInfo, Setup, Table, check_resolution, fluid};
 use crate::error::Error;
 use crate::model::{Eos, Lattice, ModelParticles, Tag};

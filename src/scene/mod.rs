@@ -4,7 +4,11 @@
 //! cover the support radius), its domain and its equation of state; where an analytic solution
 //! exists the scene evaluates it. [`Scene`] is what a driver needs from a scene: its set-up,
 //! the columns and values of its diagnostics, when it is steady, its summary and the tables it
-//! writes. `examples/sph2d` drives every scene through it; the tests run them short.
+//! writes. `drivers/examples/sph2d` drives every scene through it; the tests run them short.
+
+// f64 maths through `libm` when there is no `std` (the inherent methods need `std`).
+#[cfg(not(feature = "std"))]
+use num_traits::Float;
 
 mod cavity;
 mod dam_break;

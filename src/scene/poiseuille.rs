@@ -1,5 +1,9 @@
 //! Plane Poiseuille flow started from rest, with its series solution.
 
+// f64 maths through `libm` when there is no `std` (the inherent methods need `std`).
+#[cfg(not(feature = "std"))]
+use num_traits::Float;
+
 use super::{Sample, Scene, SceneInfo, Setup, Table, check_resolution, fluid};
 use crate::error::Error;
 use crate::model::{Eos, Lattice, ModelParticles, Tag};

@@ -1,5 +1,9 @@
 //! The Taylor–Green vortex: periodic, decaying, with an exact solution.
 
+// f64 maths through `libm` when there is no `std` (the inherent methods need `std`).
+#[cfg(not(feature = "std"))]
+use num_traits::Float;
+
 use super::{Sample, Scene, SceneInfo, Setup, check_resolution, fluid};
 use crate::error::Error;
 use crate::model::{Eos, Lattice, ModelParticles};

@@ -315,7 +315,24 @@ where
             .max()
             .unwrap_or(0) as u32;
     let legend_width = legend_width.clamp(120, 420);
-    let root = BitMapBackend::new(path, (820 + legend_width, 620)).into_drawing_area();
+    let size = (820 + legend_width, 620);
+    let mut pixels = canvas(size);
+    draw_lines_on(&mut pixels, size, fig, x, y)?;
+    write_png(path, &pixels, size).map_err(err)
+}
+
+fn draw_lines_on<X, Y>(
+    pixels: &mut [u8],
+    size: (u32, u32),
+    fig: &Figure<'_>,
+    x: X,
+    y: Y,
+) -> Result<(), String>
+where
+    X: Ranged<ValueType = f64, FormatOption = DefaultFormatting>,
+    Y: Ranged<ValueType = f64, FormatOption = DefaultFormatting>,
+{
+    let root = BitMapBackend::with_buffer(pixels, size).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let (main, side) = root.split_horizontally(820);
     let mut chart = ChartBuilder::on(&main)
@@ -396,8 +413,7 @@ where
         }
     }
     draw_legend(&side, &legend).map_err(err)?;
-    root.present().map_err(err)?;
-    Ok(())
+    root.present().map_err(err)
 }
 
 /// Writes a line plot as PNG, with the legend to the right of the plot.
@@ -470,7 +486,28 @@ pub fn snapshot(
         (side * w / h, side)
     };
     let size = ((pw + 230.0) as u32, (ph + 110.0) as u32);
-    let root = BitMapBackend::new(path, size).into_drawing_area();
+    let mut pixels = canvas(size);
+    draw_snapshot(
+        &mut pixels,
+        size,
+        (pw, x, value, wall),
+        box_,
+        title,
+        quantity,
+    )?;
+    write_png(path, &pixels, size)
+}
+
+/// The drawing of [`snapshot`] into `pixels`: the plot width and the particles, then as there.
+fn draw_snapshot(
+    pixels: &mut [u8],
+    size: (u32, u32),
+    (pw, x, value, wall): (f64, &[[f64; 2]], &[f64], &[bool]),
+    (lo, hi): ([f64; 2], [f64; 2]),
+    title: &str,
+    quantity: &str,
+) -> PlotResult {
+    let root = BitMapBackend::with_buffer(pixels, size).into_drawing_area();
     root.fill(&WHITE)?;
     let (plot, bar) = root.split_horizontally(size.0 - 130);
     let fluid = || {
@@ -540,5 +577,23 @@ pub fn snapshot(
         )
     }))?;
     root.present()?;
+    Ok(())
+}
+
+/// An RGB pixel buffer of `size` for plotters' bitmap backend.
+fn canvas(size: (u32, u32)) -> Vec<u8> {
+    vec![255; 3 * size.0 as usize * size.1 as usize]
+}
+
+/// Encodes an RGB buffer as PNG (with the `png` crate: plotters' own encoder pulls in the whole
+/// `image` crate, which doubled the drivers' first build).
+fn write_png(path: &Path, pixels: &[u8], (w, h): (u32, u32)) -> PlotResult {
+    let file = std::io::BufWriter::new(std::fs::File::create(path)?);
+    let mut enc = png::Encoder::new(file, w, h);
+    enc.set_color(png::ColorType::Rgb);
+    enc.set_depth(png::BitDepth::Eight);
+    let mut writer = enc.write_header()?;
+    writer.write_image_data(pixels)?;
+    writer.finish()?;
     Ok(())
 }

@@ -48,14 +48,14 @@ fn budget(cfg: &Config, particles: usize, h: f64, c0: f64) -> Result<(), String>
         ));
     }
     let need = particles as u64 * BYTES_PER_PARTICLE;
-    if let Some(have) = available_memory() {
-        if need > have {
-            return Err(format!(
-                "{particles} particles need about {} MiB, more than the {} MiB available: lower --resolution",
-                need >> 20,
-                have >> 20
-            ));
-        }
+    if let Some(have) = available_memory()
+        && need > have
+    {
+        return Err(format!(
+            "{particles} particles need about {} MiB, more than the {} MiB available: lower --resolution",
+            need >> 20,
+            have >> 20
+        ));
     }
     Ok(())
 }
@@ -68,17 +68,61 @@ fn available_memory() -> Option<u64> {
     Some(kib * 1024)
 }
 
-/// Runs `scene` with filter `F`, order `N` and `physics`, writes every output and returns the
-/// summary line (an error, with the line, when the run stopped early).
-pub fn run<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64> + Default>(
-    cfg: &Config,
-    scene: &dyn Scene,
-    setup: Setup,
-    layers: usize,
-    physics: P,
-) -> Result<String, String> {
-    let h = cfg.hdx * setup.dx;
-    let params = Params {
+/// What the run loop needs from a model. Object safe: the loop, the outputs and the summary
+/// are compiled once, not once per model type (each of which costs compile time).
+trait Stepper {
+    fn time(&self) -> f64;
+    fn steps(&self) -> usize;
+    fn dt(&self, p: &ModelParticles<f64, 2>) -> f64;
+    fn step(&mut self, p: &mut ModelParticles<f64, 2>, dt: f64) -> Result<(), sphi::Error>;
+    fn kinetic_energy(&self, p: &ModelParticles<f64, 2>) -> f64;
+    fn rho0(&self) -> f64;
+    /// The sub-particle stress (2.13) of `q`, which it sorts by a cell list of its own.
+    fn sub_particle_stress(
+        &self,
+        par: sphi::Par,
+        q: &mut ModelParticles<f64, 2>,
+    ) -> Result<Vec<nalgebra::Matrix2<f64>>, sphi::Error>;
+}
+
+impl<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64>> Stepper
+    for Model<F, 2, N, f64, P, S>
+{
+    fn time(&self) -> f64 {
+        Model::time(self)
+    }
+    fn steps(&self) -> usize {
+        Model::steps(self)
+    }
+    fn dt(&self, p: &ModelParticles<f64, 2>) -> f64 {
+        Model::dt(self, p)
+    }
+    fn step(&mut self, p: &mut ModelParticles<f64, 2>, dt: f64) -> Result<(), sphi::Error> {
+        Model::step(self, p, dt)
+    }
+    fn kinetic_energy(&self, p: &ModelParticles<f64, 2>) -> f64 {
+        self.diagnostics(p).kinetic_energy
+    }
+    fn rho0(&self) -> f64 {
+        self.eos().rho0
+    }
+    fn sub_particle_stress(
+        &self,
+        par: sphi::Par,
+        q: &mut ModelParticles<f64, 2>,
+    ) -> Result<Vec<nalgebra::Matrix2<f64>>, sphi::Error> {
+        let mut cells = CellList::new();
+        cells.rebuild(q, self.domain(), self.sph().radius())?;
+        let mut stress = vec![nalgebra::Matrix2::zeros(); q.len()];
+        self.sph()
+            .sub_particle_stress(par, &cells, FitForm::Direct, &q.fields(), &mut stress)?;
+        Ok(stress)
+    }
+}
+
+/// The run's parameters for [`Model`].
+fn params(cfg: &Config) -> Params<f64> {
+    Params {
         cfl: cfg.cfl,
         textbook: cfg.baseline,
         fit_form: match cfg.fit {
@@ -90,10 +134,36 @@ pub fn run<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64> + Defau
             IntegratorName::Symplectic => Integrator::Symplectic,
         },
         ..Params::default()
-    };
-    let model =
-        Model::<F, 2, N, f64, P, S>::new(h, setup.eos, physics, params, setup.domain, cfg.par)
+    }
+}
+
+/// Runs `scene` with filter `F`, order `N` and `physics`, writes every output and returns the
+/// summary line (an error, with the line, when the run stopped early).
+pub fn run<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64> + Default>(
+    cfg: &Config,
+    scene: &dyn Scene,
+    setup: Setup,
+    layers: usize,
+    physics: P,
+) -> Result<String, String> {
+    let h = cfg.hdx * setup.dx;
+    let mut model =
+        Model::<F, 2, N, f64, P, S>::new(h, setup.eos, physics, params(cfg), setup.domain, cfg.par)
             .map_err(io)?;
+    report(cfg, scene, &mut model, setup, layers, h, (F::NAME, N))
+}
+
+/// Runs the model and writes everything: the part of [`run`] that does not depend on the
+/// model's type.
+fn report(
+    cfg: &Config,
+    scene: &dyn Scene,
+    model: &mut dyn Stepper,
+    setup: Setup,
+    layers: usize,
+    h: f64,
+    (filter, order): (&str, usize),
+) -> Result<String, String> {
     budget(cfg, setup.particles.len(), h, setup.eos.c0)?;
     let o = simulate(cfg, scene, model, setup.particles, &setup.lattice)?;
     let n = cfg.resolution;
@@ -104,8 +174,7 @@ pub fn run<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64> + Defau
         Csv::write(&cfg.out.join(t.file), t.header, &t.rows).map_err(io)?;
         table_figure(cfg, scene, &t)?;
     }
-    let rows: Vec<(Sample, Vec<f64>)> = o.rows.clone();
-    for t in scene.series(n, &rows) {
+    for t in scene.series(n, &o.rows) {
         Csv::write(&cfg.out.join(t.file), t.header, &t.rows).map_err(io)?;
         table_figure(cfg, scene, &t)?;
     }
@@ -129,8 +198,8 @@ pub fn run<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64> + Defau
     let line = format!(
         "{} | {} n={}{} h/dx={} shifting={} diffusion={}{}{} {:?} | {} particles ({} fluid) | {} steps to t={:.4} | {} | {:.1} s, {:.3e} particle-steps/s",
         scene.info().name,
-        F::NAME,
-        N,
+        filter,
+        order,
         variant,
         cfg.hdx,
         cfg.shifting,
@@ -160,10 +229,10 @@ pub fn run<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64> + Defau
 }
 
 /// Steps the model to the end time (or a steady state), recording at every output time.
-fn simulate<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64>>(
+fn simulate(
     cfg: &Config,
     scene: &dyn Scene,
-    mut model: Model<F, 2, N, f64, P, S>,
+    model: &mut dyn Stepper,
     mut p: ModelParticles<f64, 2>,
     lattice: &Lattice<f64, 2>,
 ) -> Result<Outcome, String> {
@@ -177,13 +246,13 @@ fn simulate<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64>>(
             .map_err(io)?,
     );
     let mut rows: Vec<(Sample, Vec<f64>)> = Vec::new();
-    let mut record = |model: &Model<F, 2, N, f64, P, S>,
+    let mut record = |model: &dyn Stepper,
                       p: &ModelParticles<f64, 2>,
                       rows: &mut Vec<(Sample, Vec<f64>)>|
      -> Result<(), String> {
         let now = Sample {
             time: model.time(),
-            kinetic_energy: model.diagnostics(p).kinetic_energy,
+            kinetic_energy: model.kinetic_energy(p),
         };
         let first = rows.first().map_or(now, |r| r.0);
         let previous = rows.last().map(|r| r.0);
@@ -191,16 +260,8 @@ fn simulate<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64>>(
         // The sub-particle stress (2.13) on a copy sorted by a cell list of its own (the
         // model's belongs to the particle order of its last step, before any remeshing).
         let mut q = p.clone();
-        let mut cells = CellList::new();
-        cells
-            .rebuild(&mut q, model.domain(), model.sph().radius())
-            .map_err(io)?;
-        let mut stress = vec![nalgebra::Matrix2::zeros(); q.len()];
-        model
-            .sph()
-            .sub_particle_stress(cfg.par, &cells, FitForm::Direct, &q.fields(), &mut stress)
-            .map_err(io)?;
-        let rho0 = model.eos().rho0;
+        let stress = model.sub_particle_stress(cfg.par, &mut q).map_err(io)?;
+        let rho0 = model.rho0();
         let norm: Vec<f64> = stress.iter().map(|f| f.norm() / rho0).collect();
         let fluid: Vec<f64> = norm
             .iter()
@@ -232,7 +293,7 @@ fn simulate<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64>>(
         };
         vtk.write(now.time, &frame).map_err(io)
     };
-    record(&model, &p, &mut rows)?;
+    record(model, &p, &mut rows)?;
     let start = Instant::now();
     let mut next = 1;
     let mut stopped = None;
@@ -243,7 +304,7 @@ fn simulate<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64>>(
             stopped = Some(e.to_string());
             break;
         }
-        if cfg.remesh > 0 && model.steps() % cfg.remesh == 0 {
+        if cfg.remesh > 0 && model.steps().is_multiple_of(cfg.remesh) {
             let remeshed = match cfg.remesh_kernel {
                 RemeshKernelName::Lambda42 => remesh::<Lambda42, f64, 2>(&mut p, lattice),
                 RemeshKernelName::M4prime => remesh::<M4Prime, f64, 2>(&mut p, lattice),
@@ -254,7 +315,7 @@ fn simulate<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64>>(
             }
         }
         if model.time() >= target * (1.0 - 1e-12) {
-            record(&model, &p, &mut rows)?;
+            record(model, &p, &mut rows)?;
             next += 1;
             let own: Vec<Vec<f64>> = rows.iter().map(|r| r.1.clone()).collect();
             if scene.steady(&own) {

@@ -14,7 +14,7 @@
 //! monomorphised model, [`report`] runs it and writes every output.
 
 mod cli;
-#[path = "../shared/defaults.rs"]
+#[path = "../../../examples/shared/defaults.rs"]
 mod defaults;
 mod dispatch;
 mod report;

@@ -1,0 +1,202 @@
+//! From the run-time choice (filter, order, physical terms) to one monomorphised model: the
+//! filters come from the library's catalogue, every (viscosity, diffusion, shifting) is its own
+//! model type, so a term that is off is absent from the compiled step.
+//!
+//! Each model type costs about half a second of compilation on a 2-core machine, so the
+//! default build compiles what the documented runs use (the filters `rational-9` and
+//! `wendland-c6` at every order, Laplacian viscosity with or without shifting and diffusion, and
+//! the dam break's free-surface set); `--features all-filters` adds every filter of the catalogue
+//! and `--features all-terms` every physics bundle. A configuration that is not compiled in is
+//! refused before the run with the feature that enables it.
+
+use crate::cli::{Config, SchemeName, TensileName, ViscousForm};
+use crate::report;
+use sphi::Filter;
+use sphi::model::{
+    Adjoint, BodyForce, Diffusion, FickianShifting, LaplacianViscosity, NoDiffusion, NoShifting,
+    NoTensileTreatment, Paper, Scheme, Shifting, Tensile, Terms, ThermalDiffusion, UniformBody,
+    Viscosity,
+};
+use sphi::scene::wall_layers;
+
+/// Adiabatic index γ of the thermal-diffusion terms.
+pub const GAMMA: f64 = 1.4;
+
+/// The filters the driver offers: names and highest orders, whether compiled in or not.
+macro_rules! offered {
+    ($($name:literal => $f:ty: [$($n:literal)*];)*) => {
+        /// The filters the driver offers (`--features all-filters` compiles every one).
+        pub const FILTER_NAMES: &[&str] = &[$($name),*];
+
+        /// The highest order the driver offers for `filter`.
+        pub fn max_order(filter: &str) -> Option<usize> {
+            match filter {
+                $($name => Some(<$f as Filter>::MAX_ORDER),)*
+                _ => None,
+            }
+        }
+    };
+}
+
+// Every fixed filter, the Gaussian (cut at 4h) and one rational filter.
+sphi::filters! {offered: "gaussian", "wendland-c2", "wendland-c4", "wendland-c6", "cubic-spline",
+"quintic-spline", "polynomial-7", "rational-9"}
+
+/// The filters compiled into this build: the dispatch to `physics::<F, N>`.
+macro_rules! compiled {
+    ($($name:literal => $f:ty: [$($n:literal)*];)*) => {
+        /// Runs the configuration with its monomorphised filter and order.
+        pub fn dispatch(cfg: &Config) -> Result<String, String> {
+            match (cfg.filter.as_str(), cfg.order) {
+                $($(($name, $n) => physics::<$f, $n>(cfg),)*)*
+                (f, _) => Err(format!(
+                    "filter {f} is not compiled into this build of the driver: rebuild with --features all-filters"
+                )),
+            }
+        }
+    };
+}
+
+#[cfg(feature = "all-filters")]
+sphi::filters! {compiled: "gaussian", "wendland-c2", "wendland-c4", "wendland-c6", "cubic-spline",
+"quintic-spline", "polynomial-7", "rational-9"}
+// The default SPH-i filter and the textbook baseline's, at every order.
+#[cfg(not(feature = "all-filters"))]
+sphi::filters! {compiled: "wendland-c6", "rational-9"}
+
+fn physics<F: Filter, const N: usize>(cfg: &Config) -> Result<String, String> {
+    // Textbook SPH has the same operators in both schemes: one monomorphisation serves.
+    match (cfg.scheme, cfg.baseline) {
+        (SchemeName::Adjoint, false) => terms::<F, N, Adjoint>(cfg),
+        _ => terms::<F, N, Paper>(cfg),
+    }
+}
+
+/// The message for a physics bundle that this build leaves out.
+#[cfg_attr(feature = "all-terms", allow(dead_code))]
+fn not_compiled(what: &str) -> String {
+    format!(
+        "{what} is not compiled into this build of the driver: rebuild with --features all-terms"
+    )
+}
+
+fn terms<F: Filter, const N: usize, S: Scheme<f64> + Default>(
+    cfg: &Config,
+) -> Result<String, String> {
+    type L = LaplacianViscosity<f64>;
+    type H = ThermalDiffusion<f64>;
+    type Fs = FickianShifting<f64>;
+    type Nt = NoTensileTreatment;
+    macro_rules! with_terms {
+        ($v:ty) => {
+            match (cfg.diffusion > 0.0, cfg.shifting > 0.0) {
+                (true, true) => run::<F, N, S, $v, H, Fs, Nt>(cfg),
+                (true, false) => run::<F, N, S, $v, H, NoShifting, Nt>(cfg),
+                (false, true) => run::<F, N, S, $v, NoDiffusion, Fs, Nt>(cfg),
+                (false, false) => run::<F, N, S, $v, NoDiffusion, NoShifting, Nt>(cfg),
+            }
+        };
+    }
+    if cfg.scene.scene(cfg.mach, cfg.tensile).info().free_surface {
+        // A free surface: Laplacian (artificial) viscosity and the diffusion type always (δ = 0
+        // is α = 0); the projected shifting and the pressure floor are variants.
+        #[cfg(feature = "all-terms")]
+        {
+            use sphi::model::{PressureFloor, SurfaceShifting};
+            type Sh = SurfaceShifting<f64>;
+            return match (cfg.shifting > 0.0, cfg.tensile) {
+                (true, TensileName::Floor) => run::<F, N, S, L, H, Sh, PressureFloor>(cfg),
+                (true, TensileName::None) => run::<F, N, S, L, H, Sh, Nt>(cfg),
+                (false, TensileName::Floor) => run::<F, N, S, L, H, NoShifting, PressureFloor>(cfg),
+                (false, TensileName::None) => run::<F, N, S, L, H, NoShifting, Nt>(cfg),
+            };
+        }
+        #[cfg(not(feature = "all-terms"))]
+        return match (cfg.shifting > 0.0, cfg.tensile) {
+            (false, TensileName::None) => run::<F, N, S, L, H, NoShifting, Nt>(cfg),
+            (true, _) => Err(not_compiled("--shifting on a free surface")),
+            (false, TensileName::Floor) => Err(not_compiled("--tensile floor")),
+        };
+    }
+    match cfg.viscosity {
+        ViscousForm::Laplacian => with_terms!(L),
+        #[cfg(feature = "all-terms")]
+        ViscousForm::Stress => with_terms!(sphi::model::Newtonian<f64>),
+        #[cfg(not(feature = "all-terms"))]
+        ViscousForm::Stress => Err(not_compiled("--viscosity stress")),
+    }
+}
+
+/// Builds the scene and its physics. Every scene gets the same body-force type (zero where a
+/// scene has none) to halve the number of monomorphisations; the library's `NoBodyForce`
+/// removes the term entirely (see `benches/steps.rs`).
+fn run<F, const N: usize, Sc, V, H, S, W>(cfg: &Config) -> Result<String, String>
+where
+    F: Filter,
+    Sc: Scheme<f64> + Default,
+    V: Viscosity<f64>,
+    H: Diffusion<f64>,
+    S: Shifting<f64>,
+    W: Tensile + Default,
+{
+    let scene = cfg.scene.scene(cfg.mach, cfg.tensile);
+    let layers = wall_layers(cfg.hdx * F::SUPPORT);
+    let setup = scene
+        .setup(cfg.resolution, layers)
+        .map_err(|e| e.to_string())?;
+    let h = cfg.hdx * setup.dx;
+    let physics = Terms::new(
+        V::with_mu(setup.mu),
+        H::from_delta(cfg.diffusion, h, setup.eos.c0, GAMMA),
+        UniformBody::with_acceleration(setup.body),
+        S::with_coefficient(cfg.shifting),
+    )
+    .with_tensile(W::default());
+    report::run::<F, N, _, Sc>(cfg, &*scene, setup, layers, physics)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[cfg(not(all(feature = "all-filters", feature = "all-terms")))]
+    use crate::cli::tests::parse;
+
+    #[test]
+    fn every_offered_filter_is_in_the_catalogue_with_its_orders() {
+        for name in FILTER_NAMES {
+            assert!(max_order(name).is_some(), "{name}");
+        }
+        // Independent of the catalogue: the smoothness argument of the README's filter table.
+        assert_eq!(max_order("wendland-c6"), Some(3));
+        assert_eq!(max_order("rational-9"), Some(4));
+        assert_eq!(max_order("cubic-spline"), Some(1));
+        assert_eq!(max_order("nope"), None);
+    }
+
+    /// A configuration this build leaves out is refused with the feature that adds it, before
+    /// any particle is set up.
+    #[test]
+    #[cfg(not(feature = "all-filters"))]
+    fn a_filter_that_is_not_compiled_in_names_its_feature() {
+        let cfg = parse("taylor-green --filter gaussian --order 2").unwrap();
+        let e = dispatch(&cfg).unwrap_err();
+        assert!(
+            e.contains("gaussian") && e.contains("--features all-filters"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    #[cfg(not(feature = "all-terms"))]
+    fn a_term_that_is_not_compiled_in_names_its_feature() {
+        for args in [
+            "taylor-green --viscosity stress",
+            "dam-break --tensile floor",
+            "dam-break --shifting 0.1",
+        ] {
+            let cfg = parse(args).unwrap();
+            let e = dispatch(&cfg).unwrap_err();
+            assert!(e.contains("--features all-terms"), "{args}: {e}");
+        }
+    }
+}

@@ -40,7 +40,7 @@ fn pars() -> Vec<(&'static str, Par)> {
 /// A scene's set-up at resolution `n`, with the wall layers of Wendland C6 at h/Δx = 3.
 fn setup(scene: &dyn Scene, n: usize) -> Setup {
     scene
-        .setup(n, wall_layers(HDX * WendlandC6::SUPPORT))
+        .setup(n, wall_layers(HDX * WendlandC6::SUPPORT).unwrap())
         .unwrap()
 }
 
@@ -66,7 +66,7 @@ fn step<const N: usize, P: Physics<f64, 2>>(
         .unwrap();
         // One step first: the state is cell-sorted and the scratch is allocated.
         let mut p = scene.particles.clone();
-        let dt = model.dt(&p);
+        let dt = model.dt(&p).unwrap();
         model.step(&mut p, dt).unwrap();
         g.bench_function(BenchmarkId::new(id, name), |b| {
             b.iter_batched_ref(

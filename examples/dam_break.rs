@@ -47,7 +47,7 @@ fn balance<F: Filter, const N: usize, S: Scheme<f64> + Default>(
 ) -> Result<[f64; 4], sphi::Error> {
     let scene = DamBreak::hydrostatic();
     let n = 20;
-    let setup = scene.setup(n, wall_layers(hdx * F::SUPPORT))?;
+    let setup = scene.setup(n, wall_layers(hdx * F::SUPPORT)?)?;
     let h = hdx * setup.dx;
     let physics = Terms::new(
         LaplacianViscosity { mu: setup.mu },

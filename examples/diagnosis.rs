@@ -65,14 +65,14 @@ fn energy<F: Filter, const N: usize, S: Scheme<f64> + Default>(
             par(),
         )?;
         let total = |d: Diagnostics<f64, 2>| d.kinetic_energy + d.internal_energy;
-        let d0 = m.diagnostics(&p);
+        let d0 = m.diagnostics(&p)?;
         let mut worst = 0.0f64;
         while m.time() < t_end - 1e-12 {
-            let dt = m.dt(&p).min(t_end - m.time());
+            let dt = m.dt(&p)?.min(t_end - m.time());
             m.step(&mut p, dt)?;
-            worst = worst.max((total(m.diagnostics(&p)) - total(d0)).abs() / d0.kinetic_energy);
+            worst = worst.max((total(m.diagnostics(&p)?) - total(d0)).abs() / d0.kinetic_energy);
         }
-        let d = m.diagnostics(&p);
+        let d = m.diagnostics(&p)?;
         Ok((worst, d.internal_energy / d0.kinetic_energy, m.steps()))
     };
     match run() {
@@ -119,7 +119,7 @@ fn turned(n: usize) -> ModelParticles<f64, 2> {
     )
     .expect("valid model");
     while m.time() < 1.0 - 1e-12 {
-        let dt = m.dt(&p).min(1.0 - m.time());
+        let dt = m.dt(&p).expect("a finite state").min(1.0 - m.time());
         m.step(&mut p, dt).expect("a stable textbook run");
     }
     p

@@ -23,7 +23,7 @@
 //!    |∫φ_n − 1| with φ_n evaluated in each type (a Gauss–Legendre quadrature in f64 of the
 //!    evaluated values, so that only the evaluation's round-off shows).
 //!
-//! The two configurations are the driver's (`drivers/examples/sph2d`): textbook SPH (order 0, the
+//! The two configurations are the driver's (`drivers/src/sph2d`): textbook SPH (order 0, the
 //! paper's operators, midpoint integrator, Fickian shifting 0.3) and SPH-i (the adjoint
 //! momentum operators, the symplectic integrator, remeshing with Λ₄,₂ after every step), both
 //! with the Laplacian viscosity of Re = 100 and the driver's h/Δx for the (filter, n).

@@ -182,11 +182,16 @@ fn run<F: Filter, const N: usize, S: Scheme<f64>, Sh: Shifting<f64>, H: Diffusio
         Ok(m) => m,
         Err(e) => return Run::Refused(e.to_string()),
     };
-    let ke0 = model.diagnostics(&p).kinetic_energy;
+    let ke0 = match model.diagnostics(&p) {
+        Ok(d) => d.kinetic_energy,
+        Err(e) => return Run::Refused(e.to_string()),
+    };
     let start = Instant::now();
     while model.time() < T_END * (1.0 - 1e-12) {
-        let dt = model.dt(&p).min(T_END - model.time());
-        if let Err(e) = model.step(&mut p, dt) {
+        let stepped = model
+            .dt(&p)
+            .and_then(|dt| model.step(&mut p, dt.min(T_END - model.time())));
+        if let Err(e) = stepped {
             return Run::Unstable(format!("{e}"));
         }
         if c.remesh > 0
@@ -196,9 +201,12 @@ fn run<F: Filter, const N: usize, S: Scheme<f64>, Sh: Shifting<f64>, H: Diffusio
             return Run::Unstable(format!("remeshing failed: {e}"));
         }
     }
-    let ke = model.diagnostics(&p).kinetic_energy / ke0 / tg.energy_ratio(T_END);
+    let (ke, e) = match (model.diagnostics(&p), tg.errors(T_END, &p)) {
+        (Ok(d), Ok(e)) => (d.kinetic_energy / ke0 / tg.energy_ratio(T_END), e),
+        (Err(e), _) | (_, Err(e)) => return Run::Unstable(e.to_string()),
+    };
     Run::Done {
-        e: tg.errors(T_END, &p),
+        e,
         ke,
         steps: model.steps(),
         seconds: start.elapsed().as_secs_f64(),

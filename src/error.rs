@@ -30,6 +30,14 @@ pub enum Quantity {
     Output,
     /// The smoothing length h.
     SmoothingLength,
+    /// The momentum Σ m u of a diagnostic sum.
+    Momentum,
+    /// The kinetic energy Σ ½ m |u|² of a diagnostic sum.
+    KineticEnergy,
+    /// The internal energy Σ m e(ρ) of a diagnostic sum.
+    InternalEnergy,
+    /// A time step.
+    TimeStep,
 }
 
 impl fmt::Display for Quantity {
@@ -47,6 +55,10 @@ impl fmt::Display for Quantity {
             Quantity::Coefficient => "coefficient",
             Quantity::Output => "operator output",
             Quantity::SmoothingLength => "smoothing length",
+            Quantity::Momentum => "momentum sum",
+            Quantity::KineticEnergy => "kinetic-energy sum",
+            Quantity::InternalEnergy => "internal-energy sum",
+            Quantity::TimeStep => "time step",
         })
     }
 }
@@ -114,7 +126,7 @@ pub enum Error {
         /// The coordinate, widened to `f64`.
         coordinate: f64,
     },
-    /// The domain's bounds on an axis are not finite with `lo < hi`.
+    /// The domain's bounds on an axis are not finite with `lo < hi` and a finite length.
     InvalidDomain {
         /// Axis.
         axis: usize,
@@ -136,6 +148,16 @@ pub enum Error {
         capacity: usize,
         /// What was required.
         required: usize,
+    },
+    /// A layout's size computed from a parameter overflows, or exceeds the most particles a
+    /// neighbour structure indexes ([`MAX_PARTICLES`](crate::particles::MAX_PARTICLES)).
+    TooManyParticles {
+        /// The parameter that sets the size.
+        name: &'static str,
+        /// Its value, as `f64`.
+        value: f64,
+        /// The largest size allowed.
+        limit: usize,
     },
     /// A field's length differs from the number of particles.
     LengthMismatch {
@@ -184,6 +206,23 @@ pub enum Error {
         /// The number of particles.
         len: usize,
     },
+    /// A particle moved after the neighbour structure was built farther than the structure
+    /// allows (see [`Neighbours::check_positions`](crate::Neighbours::check_positions)): its
+    /// sums would miss pairs.
+    MovedSinceRebuild {
+        /// The first particle found (in the structure's order).
+        index: usize,
+        /// How far beyond its cell it may move, in the positions' units (0 for a pair list).
+        allowed: f64,
+    },
+    /// A scene diagnostic came out infinite or NaN for a finite state (see
+    /// [`Scene::diagnostics`](crate::scene::Scene::diagnostics)).
+    NonFiniteDiagnostic {
+        /// The diagnostic's column name.
+        column: &'static str,
+        /// Its value.
+        value: f64,
+    },
     /// A neighbour structure was built for a different particle set.
     StaleNeighbours {
         /// Particles the structure was built for.
@@ -231,7 +270,10 @@ impl fmt::Display for Error {
                 Num(coordinate)
             ),
             Error::InvalidDomain { axis } => {
-                write!(f, "domain axis {axis}: bounds must be finite with lo < hi")
+                write!(
+                    f,
+                    "domain axis {axis}: bounds must be finite with lo < hi and a finite length hi - lo"
+                )
             }
             Error::PeriodicAxisTooShort {
                 axis,
@@ -250,6 +292,11 @@ impl fmt::Display for Error {
             } => write!(
                 f,
                 "{storage} storage full: capacity {capacity}, {required} required"
+            ),
+            Error::TooManyParticles { name, value, limit } => write!(
+                f,
+                "parameter {name} = {} asks for more than {limit} particles (or cells)",
+                Num(value)
             ),
             Error::LengthMismatch {
                 quantity,
@@ -286,6 +333,16 @@ impl fmt::Display for Error {
             Error::IndexOutOfRange { index, len } => write!(
                 f,
                 "particle index {index} is out of range for a set of {len} particles"
+            ),
+            Error::MovedSinceRebuild { index, allowed } => write!(
+                f,
+                "particle {index} moved farther than {} since the neighbour structure was built: rebuild it",
+                Num(allowed)
+            ),
+            Error::NonFiniteDiagnostic { column, value } => write!(
+                f,
+                "diagnostic {column} = {} is not finite: the state is beyond the range of the scene's formulas",
+                Num(value)
             ),
             Error::StaleNeighbours { built_for, given } => write!(
                 f,

@@ -88,7 +88,7 @@
 //! * [`model`] (feature `alloc`): the SPH-i flow model (4.6)–(4.9) as a time stepper whose
 //!   physical terms are compile-time components bundled in a [`model::Physics`].
 //! * [`scene`] (feature `alloc`): the 2D validation scenes with their analytic solutions;
-//!   `drivers/examples/sph2d` is the driver built on them.
+//!   the driver `sphi_drivers::sph2d` (`drivers/`) is built on them.
 //!
 //! [`error`] and [`par`] (the execution policy [`Par`]) sit beside the layers and import
 //! nothing from them.

@@ -133,7 +133,7 @@ fn the_surge_front_follows_the_experiments() {
 #[test]
 fn a_particle_that_leaves_the_tank_is_reported() {
     let scene = DamBreak::default();
-    let layers = sphi::scene::wall_layers(1.5 * 2.0);
+    let layers = sphi::scene::wall_layers(1.5 * 2.0).unwrap();
     let setup = scene.setup(8, layers).unwrap();
     let mut p = setup.particles;
     // The top fluid particle of the first column, shot upwards at 0.4 c₀.
@@ -159,7 +159,7 @@ fn a_particle_that_leaves_the_tank_is_reported() {
     )
     .unwrap();
     let err = loop {
-        let dt = model.dt(&p);
+        let dt = model.dt(&p).unwrap();
         if let Err(e) = model.step(&mut p, dt) {
             break e;
         }
@@ -258,13 +258,13 @@ fn blob_energy<const N: usize, S: sphi::model::Scheme<f64> + Default>(
     .unwrap();
     let mut p = blob();
     let energy = |m: &Model<W6, 2, N, f64, Euler, S>, p: &ModelParticles<f64, 2>| {
-        let d = m.diagnostics(p);
+        let d = m.diagnostics(p).unwrap();
         d.kinetic_energy + d.internal_energy
     };
     let e0 = energy(&m, &p);
     let t_end = 0.2;
     while m.time() < t_end * (1.0 - 1e-12) {
-        let dt = m.dt(&p).min(t_end - m.time());
+        let dt = m.dt(&p).unwrap().min(t_end - m.time());
         m.step(&mut p, dt).unwrap();
     }
     (energy(&m, &p) - e0) / e0

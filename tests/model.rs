@@ -23,7 +23,7 @@ fn advance<const N: usize, P: Physics<f64, 2>>(
     t_end: f64,
 ) -> Result<(), Error> {
     while model.time() < t_end * (1.0 - 1e-12) {
-        let dt = model.dt(p).min(t_end - model.time());
+        let dt = model.dt(p).unwrap().min(t_end - model.time());
         model.step(p, dt)?;
     }
     Ok(())
@@ -61,10 +61,10 @@ fn taylor_green<const N: usize>(
     let h = hdx / n as f64;
     let mut model =
         M::<N, _>::new(h, tg.eos(), terms, params(textbook), tg.domain(), Par::Seq).unwrap();
-    let ke0 = model.diagnostics(&p).kinetic_energy;
+    let ke0 = model.diagnostics(&p).unwrap().kinetic_energy;
     advance(&mut model, &mut p, t_end).unwrap();
-    let ke = model.diagnostics(&p).kinetic_energy / ke0;
-    (tg.errors(t_end, &p), ke / tg.energy_ratio(t_end))
+    let ke = model.diagnostics(&p).unwrap().kinetic_energy / ke0;
+    (tg.errors(t_end, &p).unwrap(), ke / tg.energy_ratio(t_end))
 }
 
 #[test]
@@ -125,14 +125,14 @@ fn conserves<const N: usize, V: Viscosity<f64>, H: sphi::model::Diffusion<f64>>(
         Par::Seq,
     )
     .unwrap();
-    let d0 = model.diagnostics(&p);
+    let d0 = model.diagnostics(&p).unwrap();
     let m0 = sorted_bits(p.m());
     let scale: f64 = p.m().iter().zip(p.u()).map(|(m, u)| m * u.norm()).sum();
     for _ in 0..40 {
-        let dt = model.dt(&p);
+        let dt = model.dt(&p).unwrap();
         model.step(&mut p, dt).unwrap();
     }
-    let d = model.diagnostics(&p);
+    let d = model.diagnostics(&p).unwrap();
     // Mass exactly: the same multiset of particle masses (the sum's rounding depends on order).
     assert_eq!(sorted_bits(p.m()), m0, "masses changed");
     let drift = (d.momentum - d0.momentum).norm() / scale;
@@ -166,7 +166,7 @@ fn mass_and_momentum_are_conserved_in_periodic_taylor_green() {
 /// Poiseuille flow from rest at `n` across the channel: profile errors at `t`.
 fn poiseuille<const N: usize>(n: usize, hdx: f64, textbook: bool, t: f64) -> f64 {
     let pf = Poiseuille::default();
-    let layers = sphi::scene::wall_layers(hdx * WendlandC6::SUPPORT);
+    let layers = sphi::scene::wall_layers(hdx * WendlandC6::SUPPORT).unwrap();
     let mut p = pf.particles(n, layers).unwrap();
     let terms = Terms {
         viscosity: LaplacianViscosity {
@@ -190,7 +190,7 @@ fn poiseuille<const N: usize>(n: usize, hdx: f64, textbook: bool, t: f64) -> f64
     )
     .unwrap();
     advance(&mut model, &mut p, t).unwrap();
-    let e = pf.errors(n, t, &p);
+    let e = pf.errors(n, t, &p).unwrap();
     eprintln!("Poiseuille N={N} textbook {textbook} t={t}: {e:?}");
     e.l2
 }
@@ -214,7 +214,7 @@ fn cavity_reaches_a_bounded_steady_state() {
         ..Cavity::default()
     };
     let (n, hdx) = (20, 1.5);
-    let layers = sphi::scene::wall_layers(hdx * WendlandC6::SUPPORT);
+    let layers = sphi::scene::wall_layers(hdx * WendlandC6::SUPPORT).unwrap();
     let mut p = cav.particles(n, layers).unwrap();
     let terms = driver_terms(cav.nu() * cav.rho0);
     let mut model = M::<0, _>::new(
@@ -234,7 +234,7 @@ fn cavity_reaches_a_bounded_steady_state() {
         let mut sum = 0.0;
         for k in 1..=20 {
             advance(model, p, t0 + 0.1 * k as f64).unwrap();
-            sum += model.diagnostics(p).kinetic_energy;
+            sum += model.diagnostics(p).unwrap().kinetic_energy;
         }
         sum / 20.0
     };
@@ -249,7 +249,7 @@ fn cavity_reaches_a_bounded_steady_state() {
         }
         last = mean;
     }
-    let d = model.diagnostics(&p);
+    let d = model.diagnostics(&p).unwrap();
     eprintln!("cavity: steady {steady} at t = {}, {d:?}", model.time());
     assert!(steady, "no steady state by t = 30");
     assert!(d.max_speed.is_finite() && d.max_speed <= cav.lid, "{d:?}");
@@ -395,7 +395,7 @@ fn an_unstable_step_names_step_time_and_particle_and_keeps_the_state() {
     let mut p = tg.particles(n).unwrap();
     let mut model = plain_taylor_green(n);
     for _ in 0..3 {
-        let dt = model.dt(&p);
+        let dt = model.dt(&p).unwrap();
         model.step(&mut p, dt).unwrap();
     }
     let before = state(&p);
@@ -465,7 +465,7 @@ fn a_runaway_velocity_is_reported_even_with_a_sane_density() {
         *v *= 1.25;
     }
     let mut model = plain_taylor_green(n);
-    let dt = model.dt(&p);
+    let dt = model.dt(&p).unwrap();
     let volumes = |p: &ModelParticles<f64, 2>| {
         let mut v: Vec<(u64, u64, u64)> = (0..p.len())
             .map(|i| {
@@ -519,12 +519,12 @@ fn strong_thermal_diffusion_is_stable_at_the_reported_time_step() {
     };
     let mut model =
         M::<1, _>::new(h, tg.eos(), terms, Params::default(), tg.domain(), Par::Seq).unwrap();
-    let ke0 = model.diagnostics(&p).kinetic_energy;
+    let ke0 = model.diagnostics(&p).unwrap().kinetic_energy;
     for _ in 0..60 {
-        let dt = model.dt(&p);
+        let dt = model.dt(&p).unwrap();
         model.step(&mut p, dt).unwrap();
     }
     // Diffusion acts on p and ρ only: the energy still decays, never grows.
-    let ke = model.diagnostics(&p).kinetic_energy;
+    let ke = model.diagnostics(&p).unwrap().kinetic_energy;
     assert!(ke < ke0 && ke > 0.5 * ke0, "{ke} vs {ke0}");
 }

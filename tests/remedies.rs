@@ -41,12 +41,13 @@ fn energy_drift<F: Filter, const N: usize, S: Scheme<f64> + Default>(
         tg.domain(),
         Par::Seq,
     )?;
-    let d0 = m.diagnostics(&p);
+    let d0 = m.diagnostics(&p).unwrap();
     let mut worst = 0.0f64;
     while m.time() < t_end - 1e-12 {
-        let dt = m.dt(&p).min(t_end - m.time());
+        let dt = m.dt(&p).unwrap().min(t_end - m.time());
         m.step(&mut p, dt)?;
-        worst = worst.max((total(m.diagnostics(&p)) - total(d0)).abs() / d0.kinetic_energy);
+        worst =
+            worst.max((total(m.diagnostics(&p).unwrap()) - total(d0)).abs() / d0.kinetic_energy);
     }
     Ok(worst)
 }
@@ -94,12 +95,12 @@ fn the_adjoint_momentum_conserves_momentum() {
     )
     .unwrap();
     let scale: f64 = p.m().iter().zip(p.u()).map(|(m, u)| m * u.norm()).sum();
-    let d0 = m.diagnostics(&p);
+    let d0 = m.diagnostics(&p).unwrap();
     for _ in 0..30 {
-        let dt = m.dt(&p);
+        let dt = m.dt(&p).unwrap();
         m.step(&mut p, dt).unwrap();
     }
-    let drift = (m.diagnostics(&p).momentum - d0.momentum).norm() / scale;
+    let drift = (m.diagnostics(&p).unwrap().momentum - d0.momentum).norm() / scale;
     assert!(drift < 1e-13, "momentum drift {drift:e}");
 }
 
@@ -255,13 +256,13 @@ fn remeshing_rescues_the_run_that_disorder_ruins() {
         )
         .unwrap();
         while m.time() < 0.5 - 1e-12 {
-            let dt = m.dt(&p).min(0.5 - m.time());
+            let dt = m.dt(&p).unwrap().min(0.5 - m.time());
             m.step(&mut p, dt).unwrap();
             if every > 0 && m.steps() % every == 0 {
                 remesh::<Lambda42, f64, 2>(&mut p, &lattice).unwrap();
             }
         }
-        tg.errors(0.5, &p).l2
+        tg.errors(0.5, &p).unwrap().l2
     };
     let (plain, remeshed) = (run(0), run(1));
     eprintln!("L2 at t = 0.5: without remeshing {plain:.2e}, remeshed {remeshed:.2e}");
@@ -300,12 +301,12 @@ fn the_symplectic_integrator_does_not_amplify_sound() {
             Par::Seq,
         )
         .unwrap();
-        let e0 = total(m.diagnostics(&p));
+        let e0 = total(m.diagnostics(&p).unwrap());
         for _ in 0..600 {
-            let dt = m.dt(&p);
+            let dt = m.dt(&p).unwrap();
             m.step(&mut p, dt).unwrap();
         }
-        total(m.diagnostics(&p)) / e0
+        total(m.diagnostics(&p).unwrap()) / e0
     };
     let (mid, sym) = (run(Integrator::Midpoint), run(Integrator::Symplectic));
     eprintln!("acoustic energy after 600 steps: midpoint {mid:.4}, symplectic {sym:.4}");
@@ -389,7 +390,7 @@ fn the_remedies_off_reproduce_the_previous_results_bit_for_bit() {
     )
     .unwrap();
     for _ in 0..12 {
-        let dt = m.dt(&p);
+        let dt = m.dt(&p).unwrap();
         m.step(&mut p, dt).unwrap();
     }
     assert_eq!(state_hash(&p), PREVIOUS_HASH);

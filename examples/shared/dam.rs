@@ -135,7 +135,7 @@ where
     Sh: Shifting<f64>,
     W: Tensile + Default,
 {
-    let layers = wall_layers(v.hdx * F::SUPPORT);
+    let layers = wall_layers(v.hdx * F::SUPPORT)?;
     let setup = scene.setup(n, layers)?;
     let h = v.hdx * setup.dx;
     let physics = Terms::new(
@@ -162,21 +162,21 @@ where
         .sum();
     let unit = mass * scene.g * scene.column;
     let sample = |model: &Model<F, 2, N, f64, _, S>, p: &ModelParticles<f64, 2>| {
-        let ke = model.diagnostics(p).kinetic_energy;
+        let ke = model.diagnostics(p)?.kinetic_energy;
         let now = sphi::scene::Sample {
             time: model.time(),
             kinetic_energy: ke,
         };
-        let d = scene.diagnostics(n, now, p, now, None);
-        Row {
+        let d = scene.diagnostics(n, now, p, now, None)?;
+        Ok::<_, Error>(Row {
             t: d[0],
             front: d[1],
             height: d[2],
             kinetic: ke / unit,
             energy_change: d[5],
-        }
+        })
     };
-    let mut rows = vec![sample(&model, &p)];
+    let mut rows = vec![sample(&model, &p)?];
     let t_end = t_end / scale;
     let mut seconds = 0.0;
     let mut stopped = None;
@@ -184,15 +184,17 @@ where
         let target = t_end * k as f64 / outputs as f64;
         let start = Instant::now();
         while model.time() < target * (1.0 - 1e-12) {
-            let dt = model.dt(&p).min(target - model.time());
-            if let Err(e) = model.step(&mut p, dt) {
+            let stepped = model
+                .dt(&p)
+                .and_then(|dt| model.step(&mut p, dt.min(target - model.time())));
+            if let Err(e) = stepped {
                 seconds += start.elapsed().as_secs_f64();
                 stopped = Some(e);
                 break 'outer;
             }
         }
         seconds += start.elapsed().as_secs_f64();
-        rows.push(sample(&model, &p));
+        rows.push(sample(&model, &p)?);
     }
     Ok(Run {
         rows,

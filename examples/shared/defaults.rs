@@ -1,4 +1,4 @@
-//! Defaults shared by the driver (`drivers/examples/sph2d`) and the studies built on its configurations.
+//! Defaults shared by the driver (`drivers/src/sph2d`) and the studies built on its configurations.
 
 /// Default h/Δx per order: order 0 at the usual 1.5; order n ≥ 1 where its operators leave the
 /// lattice-sum floor (`docs/accuracy.md`, `docs/diagnosis.md` section 3): 3 for n ≤ 2 (2 for

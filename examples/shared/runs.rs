@@ -125,11 +125,12 @@ pub fn run<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64> + Defau
         }
         let e = energy(&p);
         if e.is_nan() || e > ENERGY_BOUND * e0 {
-            let d = model.diagnostics(&p);
+            let kinetic = model
+                .diagnostics(&p)
+                .map_or(f64::INFINITY, |d| d.kinetic_energy);
             debug(format_args!(
-                "{} n={N} C={cfl}: energy {e:e} (kinetic {:e}) of {e0:e} at t = {}",
+                "{} n={N} C={cfl}: energy {e:e} (kinetic {kinetic:e}) of {e0:e} at t = {}",
                 F::NAME,
-                d.kinetic_energy,
                 model.time()
             ));
             return None;

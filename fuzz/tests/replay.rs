@@ -43,3 +43,8 @@ fn operators() {
 fn stability() {
     replay("stability", sphi_fuzz::stability::check);
 }
+
+#[test]
+fn driver() {
+    replay("driver", sphi_fuzz::driver::check);
+}

@@ -111,19 +111,20 @@ impl<F: Filter, const D: usize, const N: usize> Adf<F, D, N> {
         Moments::<F, D>::adf_moments(N)
     };
 
-    /// φ_n(q), q = r/h ≥ 0 (dimensionless: the physical value is h^{−D} φ_n(q)).
+    /// φ_n(q), q = r/h (dimensionless: the physical value is h^{−D} φ_n(q)); a negative q is
+    /// read as the distance |q| (see [`Radial::value`](crate::math::radial::Radial::value)).
     #[inline]
     pub fn phi<T: Real>(q: T) -> T {
         Self::TABLE.value.value(q)
     }
 
-    /// dφ_n/dq.
+    /// dφ_n/dq at the distance |q|.
     #[inline]
     pub fn dphi<T: Real>(q: T) -> T {
         Self::TABLE.deriv.value(q)
     }
 
-    /// (dφ_n/dq)/q for q > 0.
+    /// (dφ_n/dq)/q at the distance |q| > 0.
     #[inline]
     pub fn dphi_over_q<T: Real>(q: T) -> T {
         Self::TABLE.deriv_over_q.value(q)
@@ -216,13 +217,13 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Scaled<Adf<F, D, N>, T>
     /// W(r) = h^{−D} φ_n(|r|/h).
     #[inline]
     pub fn value(&self, r: T) -> T {
-        self.norm * Adf::<F, D, N>::phi(r.abs() * self.inv_h)
+        self.norm * Adf::<F, D, N>::phi(r * self.inv_h)
     }
 
     /// dW/dr at distance |r|.
     #[inline]
     pub fn dr(&self, r: T) -> T {
-        self.norm * self.inv_h * Adf::<F, D, N>::dphi(r.abs() * self.inv_h)
+        self.norm * self.inv_h * Adf::<F, D, N>::dphi(r * self.inv_h)
     }
 
     /// (W, dW/dr) at distance |r|.

@@ -651,9 +651,16 @@ impl Radial {
         out
     }
 
-    /// Value at `q ≥ 0`: exactly zero from the support radius on; NaN propagates.
+    /// Value at the distance |q|: exactly zero from the support radius on; NaN propagates.
+    ///
+    /// Every radial function of the crate takes a distance, so a negative argument is read as
+    /// its absolute value (f(−q) = f(q), and for the derivative tables f'(−q) = f'(|q|), the
+    /// derivative with respect to the distance): one contract for [`Adf::phi`](crate::Adf::phi),
+    /// [`Scaled::value`](crate::Scaled::value) and [`Sph::w`](crate::Sph::w) alike. (The
+    /// polynomials themselves are not even: evaluated at q < 0 they are meaningless.)
     #[inline(always)]
     pub fn value<T: Real>(&self, q: T) -> T {
+        let q = q.abs();
         let last = self.count - 1;
         if q >= T::of(self.pieces[last].end) {
             return T::zero();

@@ -60,7 +60,7 @@
 //!     h, tg.eos(), physics, Params::default(), tg.domain(), sphi::Par::Seq,
 //! )?;
 //! let mut p = tg.particles(16)?;
-//! let dt = model.dt(&p);
+//! let dt = model.dt(&p)?;
 //! model.step(&mut p, dt)?;
 //! assert_eq!(model.steps(), 1);
 //! # let _: Eos<f64> = tg.eos();
@@ -77,7 +77,7 @@ pub use scheme::{
     Adjoint, AdjointOnW, AdjointSurfaceOnW, AdmRelaxation, DissipationOnW, NoRelaxation, Operators,
     Paper, Relaxation, Scheme,
 };
-pub use stepper::{Diagnostics, MAX_CFL, Model, Rates, SphI, Wcsph};
+pub use stepper::{Diagnostics, MAX_CFL, Model, Rates, SphI, TimeStepLimits, Wcsph};
 pub use terms::{
     BodyForce, Diffusion, Driven, Euler, FickianShifting, FreeSurface, Inviscid,
     LaplacianViscosity, Newtonian, NoBodyForce, NoDiffusion, NoShifting, NoTensileTreatment,

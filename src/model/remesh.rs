@@ -22,7 +22,7 @@ use super::{ModelParticles, Tag};
 use crate::error::{Error, Quantity};
 use crate::math::real::Real;
 use crate::neighbours::{CellList, PointNeighbours};
-use crate::particles::{Domain, Heap, Particles};
+use crate::particles::{Domain, Heap, Particles, layout_count, layout_size};
 use alloc::vec::Vec;
 use nalgebra::SVector;
 
@@ -129,8 +129,11 @@ impl<T: Real, const D: usize> Lattice<T, D> {
             if (n - n.round()).abs() > 1e-9 * n || n.round() < 1.0 {
                 return Err(bad("a whole fraction of every axis of the fluid box"));
             }
-            counts[a] = n.round() as usize;
+            counts[a] = layout_count("spacing", spacing.as_f64(), n.round())?;
         }
+        // The node count, checked (`len` multiplies the counts).
+        let nodes = counts.iter().try_fold(1usize, |p, &c| p.checked_mul(c));
+        layout_size("spacing", spacing.as_f64(), nodes)?;
         Ok(Lattice {
             domain,
             lo,

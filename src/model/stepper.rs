@@ -40,6 +40,47 @@ pub struct Diagnostics<T: Real, const D: usize> {
     pub max_speed: T,
 }
 
+/// The limits of the stable time step at one state; a limit is `None` where its term is off
+/// (or its coefficient zero).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TimeStepLimits<T> {
+    /// C h/(c₀ + |u|max).
+    pub acoustic: T,
+    /// 0.125 h²/ν.
+    pub viscous: Option<T>,
+    /// 0.125 h²/((1 + γ)α).
+    pub diffusion: Option<T>,
+    /// 0.25 √(h/|b|).
+    pub body: Option<T>,
+}
+
+impl<T: Real> TimeStepLimits<T> {
+    /// The smallest limit: the step [`Model::dt`] takes.
+    pub fn dt(&self) -> T {
+        self.named().fold(self.acoustic, |m, (_, v)| m.min(v))
+    }
+
+    /// The name of the smallest limit (`"acoustic"`, `"viscous"`, `"diffusion"` or `"body"`).
+    pub fn binding(&self) -> &'static str {
+        self.named()
+            .fold(
+                ("acoustic", self.acoustic),
+                |m, b| if b.1 < m.1 { b } else { m },
+            )
+            .0
+    }
+
+    fn named(&self) -> impl Iterator<Item = (&'static str, T)> {
+        [
+            ("viscous", self.viscous),
+            ("diffusion", self.diffusion),
+            ("body", self.body),
+        ]
+        .into_iter()
+        .filter_map(|(n, v)| v.map(|v| (n, v)))
+    }
+}
+
 /// Which update [`Model`]'s `advance` makes.
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Stage {
@@ -178,9 +219,19 @@ pub struct Model<F, const D: usize, const N: usize, T: Real, P = ShiftedViscous<
     steps: usize,
 }
 
-/// Euclidean length (`nalgebra`'s `norm` wants `ComplexField`, which `Real` avoids).
+/// Euclidean length, scaled by the largest component so that it overflows only where the
+/// length itself does (`nalgebra`'s `norm` wants `ComplexField`, which `Real` avoids).
 fn norm<T: Real, const D: usize>(v: &SVector<T, D>) -> T {
-    v.dot(v).sqrt()
+    let d = v.dot(v);
+    if d.is_finite() {
+        return d.sqrt();
+    }
+    let big = v.iter().fold(T::zero(), |m, x| m.max(x.abs()));
+    if big == T::zero() || !big.is_finite() {
+        return big;
+    }
+    let s = v / big;
+    s.dot(&s).sqrt() * big
 }
 
 fn bad<T: Real>(name: &'static str, value: T, requirement: &'static str) -> Error {
@@ -239,6 +290,17 @@ where
     ) -> Result<Self, Error> {
         let sph = Sph::new(h)?;
         eos.check()?;
+        // The neighbour search of every step covers the support and its skin.
+        let search = sph.radius() * T::of(1.0 + SKIN);
+        for a in 0..D {
+            if domain.periodic()[a] && domain.length(a) < search + search {
+                return Err(Error::PeriodicAxisTooShort {
+                    axis: a,
+                    length: domain.length(a).as_f64(),
+                    radius: search.as_f64(),
+                });
+            }
+        }
         if !(params.cfl > T::zero() && params.cfl <= T::one()) {
             return Err(bad("cfl", params.cfl, "in (0, 1]"));
         }
@@ -315,15 +377,55 @@ where
     }
 
     /// The stable time step: min(C h/(c₀ + |u|max), 0.125 h²/ν, 0.125 h²/((1 + γ)α),
-    /// 0.25 √(h/|b|)). The diffusion limit counts both terms of (4.7): γα L(κ_s,p|φ) diffuses p
-    /// with diffusivity γα, and α L(1/ρ,ρ|φ)/κ_s ≈ α c₀²∇²ρ acts on p like a diffusivity α.
-    pub fn dt(&self, particles: &ModelParticles<T, D>) -> T {
+    /// 0.25 √(h/|b|)), the smallest of [`Model::time_step_limits`]. Refused (with
+    /// [`Error::NonPositive`] for [`Quantity::TimeStep`], naming the fastest particle) when it is
+    /// not a finite positive number, e.g. for speeds near the largest `T`.
+    pub fn dt(&self, particles: &ModelParticles<T, D>) -> Result<T, Error> {
+        self.time_step_limits(particles).map(|l| l.dt())
+    }
+
+    /// Every limit of the stable time step at the particles' state. The diffusion limit counts
+    /// both terms of (4.7): γα L(κ_s,p|φ) diffuses p with diffusivity γα, and
+    /// α L(1/ρ,ρ|φ)/κ_s ≈ α c₀²∇²ρ acts on p like a diffusivity α.
+    pub fn time_step_limits(
+        &self,
+        particles: &ModelParticles<T, D>,
+    ) -> Result<TimeStepLimits<T>, Error> {
+        let (fastest, umax) = (0..particles.len())
+            .filter(|&i| !particles.extra()[i].wall)
+            .map(|i| (i, norm(&particles.u()[i])))
+            .fold((0, T::zero()), |a, b| if b.1 > a.1 { b } else { a });
+        let limits = self.limits_at(umax);
+        let dt = limits.dt();
+        if !(dt.is_finite() && dt > T::zero()) {
+            return Err(Error::NonPositive {
+                quantity: Quantity::TimeStep,
+                index: fastest,
+                value: dt.as_f64(),
+            });
+        }
+        Ok(limits)
+    }
+
+    /// The limits of a run's smallest possible step: at the fastest speed a step accepts,
+    /// [`Params::max_mach`] c₀. Every [`Model::dt`] of a run is at least their minimum, so
+    /// t / that minimum (plus one step per output time a driver stops at) bounds the number of
+    /// steps to time t.
+    pub fn worst_time_step_limits(&self) -> TimeStepLimits<T> {
+        self.limits_at(self.params.max_mach * self.eos.c0)
+    }
+
+    fn limits_at(&self, umax: T) -> TimeStepLimits<T> {
         let h = self.sph.h();
-        let umax = self.diagnostics(particles).max_speed;
-        let mut dt = self.params.cfl * h / (self.eos.c0 + umax);
+        let mut limits = TimeStepLimits {
+            acoustic: self.params.cfl * h / (self.eos.c0 + umax),
+            viscous: None,
+            diffusion: None,
+            body: None,
+        };
         if P::Viscosity::ON && self.physics.viscosity().mu() > T::zero() {
             let nu = self.physics.viscosity().mu() / self.eos.rho0;
-            dt = dt.min(T::of(0.125) * h * h / nu);
+            limits.viscous = Some(T::of(0.125) * h * h / nu);
         }
         if P::Diffusion::ON {
             let (alpha, gamma) = (
@@ -331,20 +433,27 @@ where
                 self.physics.diffusion().gamma(),
             );
             if alpha > T::zero() {
-                dt = dt.min(T::of(0.125) * h * h / ((T::one() + gamma) * alpha));
+                limits.diffusion = Some(T::of(0.125) * h * h / ((T::one() + gamma) * alpha));
             }
         }
         if P::Body::ON {
             let b = norm(&self.physics.body().acceleration());
             if b > T::zero() {
-                dt = dt.min(T::of(0.25) * (h / b).sqrt());
+                limits.body = Some(T::of(0.25) * (h / b).sqrt());
             }
         }
-        dt
+        limits
     }
 
-    /// Mass, momentum, kinetic energy and peak speed of the fluid particles.
-    pub fn diagnostics(&self, particles: &ModelParticles<T, D>) -> Diagnostics<T, D> {
+    /// Mass, momentum, kinetic and internal energy and peak speed of the fluid particles.
+    /// Refused with [`Error::NonFinite`] naming the sum ([`Quantity::Mass`],
+    /// [`Quantity::Momentum`], [`Quantity::KineticEnergy`], [`Quantity::InternalEnergy`]) and
+    /// the first particle after which it overflowed, for a state of finite but huge values
+    /// (speeds near 1e154 in `f64`: ½ m |u|² passes `T::MAX`).
+    pub fn diagnostics(
+        &self,
+        particles: &ModelParticles<T, D>,
+    ) -> Result<Diagnostics<T, D>, Error> {
         let mut d = Diagnostics {
             mass: T::zero(),
             momentum: SVector::zeros(),
@@ -362,8 +471,20 @@ where
             d.kinetic_energy += T::of(0.5) * m * u.dot(&u);
             d.internal_energy += m * self.eos.internal_energy(particles.rho()[i]);
             d.max_speed = d.max_speed.max(norm(&u));
+            let overflow = |ok: bool, quantity| {
+                if ok {
+                    Ok(())
+                } else {
+                    Err(Error::NonFinite { quantity, index: i })
+                }
+            };
+            overflow(d.mass.is_finite(), Quantity::Mass)?;
+            overflow(d.momentum.iter().all(|v| v.is_finite()), Quantity::Momentum)?;
+            overflow(d.kinetic_energy.is_finite(), Quantity::KineticEnergy)?;
+            overflow(d.internal_energy.is_finite(), Quantity::InternalEnergy)?;
+            overflow(d.max_speed.is_finite(), Quantity::Velocity)?;
         }
-        d
+        Ok(d)
     }
 
     /// The right-hand side dρ/dt, dp/dt, du/dt at the particles' current state, without
@@ -401,7 +522,9 @@ where
     /// velocities, densities and pressures as they were at the start of the step (in cell
     /// order; the filtered columns are scratch). `dt` must be positive and at most
     /// [`MAX_CFL`] h/c₀, beyond the stability limit of either integrator
-    /// (`docs/diagnosis.md`: at most 1.7).
+    /// (`docs/diagnosis.md`: at most 1.7). The neighbour structure is rebuilt once per step with
+    /// a skin of 10 % of the support radius; a step in which a particle moves farther than its
+    /// cell allows (far beyond a stable step) is refused with [`Error::MovedSinceRebuild`].
     pub fn step(&mut self, particles: &mut ModelParticles<T, D>, dt: T) -> Result<(), Error> {
         if !(dt.is_finite() && dt > T::zero()) {
             return Err(bad("dt", dt, "finite and positive"));

@@ -250,6 +250,70 @@ impl<T: Real, const D: usize, S: Store, C: Store> Neighbours<T, D> for CellList<
         self.visit(x, x[i], ci, f);
         Ok(())
     }
+
+    fn check_positions(&self, x: &[SVector<T, D>], support: T) -> Result<(), Error> {
+        self.positions_in_cells(x, support)
+    }
+}
+
+impl<T: Real, const D: usize, S: Store, C: Store> CellList<T, D, S, C> {
+    /// [`Neighbours::check_positions`]: every particle still lies within `slack` of the box of
+    /// the cell it was sorted into, per axis, where `slack` is half the cell edge beyond
+    /// `support`. Then two particles closer than `support` sit in neighbouring cells, which
+    /// the traversal visits. The test runs in the binning's own arithmetic
+    /// ((x − lo)/edge against the cell's integer coordinates), so positions that have not
+    /// moved pass at zero slack; the cells are walked in order with their coordinates counted
+    /// up, since the particles are sorted by cell (no division, no floor).
+    fn positions_in_cells(&self, x: &[SVector<T, D>], support: T) -> Result<(), Error> {
+        if x.len() != self.built_for {
+            return Err(Error::StaleNeighbours {
+                built_for: self.built_for,
+                given: x.len(),
+            });
+        }
+        if self.built_for == 0 {
+            return Ok(());
+        }
+        // Slack in cell units per axis; an axis with one cell constrains nothing.
+        let mut slack = [T::zero(); D];
+        let mut free = [false; D];
+        for a in 0..D {
+            free[a] = self.ncell[a] == 1;
+            let edge = self.length[a] / T::of(self.ncell[a] as f64);
+            let s = ((edge - support) * T::of(0.5)).max(T::zero()) * self.inv_cell[a];
+            // A few ulps of the largest cell coordinate: the binning computed the same number.
+            slack[a] = s + T::of(4.0 * T::EPS * self.ncell[a] as f64);
+        }
+        let total: usize = self.ncell.iter().product();
+        let mut k = [0usize; D];
+        for c in 0..total {
+            for i in self.start[c] as usize..self.start[c + 1] as usize {
+                for a in 0..D {
+                    if free[a] {
+                        continue;
+                    }
+                    let f = (x[i][a] - self.lo[a]) * self.inv_cell[a];
+                    let ka = T::of(k[a] as f64);
+                    // `!(..)` so that a NaN coordinate is refused too.
+                    if !(f >= ka - slack[a] && f <= ka + T::one() + slack[a]) {
+                        return Err(Error::MovedSinceRebuild {
+                            index: i,
+                            allowed: (slack[a] / self.inv_cell[a]).as_f64(),
+                        });
+                    }
+                }
+            }
+            // The next cell's coordinates (axis 0 fastest, as in the flat index).
+            for a in 0..D {
+                k[a] += 1;
+                if k[a] < self.ncell[a] {
+                    break;
+                }
+                k[a] = 0;
+            }
+        }
+        Ok(())
+    }
 }
 
 impl<T: Real, const D: usize, S: Store, C: Store> PointNeighbours<T, D> for CellList<T, D, S, C> {

@@ -34,6 +34,20 @@ pub trait Neighbours<T: Real, const D: usize>: Sync {
         i: usize,
         f: F,
     ) -> Result<(), Error>;
+
+    /// `Ok` when `x` is still a set this structure answers correctly for a kernel of support
+    /// radius `support`: every pair closer than `support` in `x` is among the pairs it visits.
+    /// Positions may change after a rebuild by what the structure allows: a [`CellList`] up to
+    /// half of what its cells' edge leaves beyond `support` (particles move between the stages
+    /// of a time step), a [`PairList`] not at all (it replays the separations it stored).
+    ///
+    /// Every operator ([`Sph::gather`](crate::Sph::gather) and the interpolation) calls it once
+    /// per call, before anything is summed: one pass over the positions, against a gather's pass
+    /// over every pair. [`Neighbours::for_each`] itself does not (it runs once per particle);
+    /// code that calls it directly checks once with this. Refused with
+    /// [`Error::StaleNeighbours`] when the count differs, [`Error::MovedSinceRebuild`] naming
+    /// the first particle that moved too far.
+    fn check_positions(&self, x: &[SVector<T, D>], support: T) -> Result<(), Error>;
 }
 
 /// A neighbour structure that also answers queries at arbitrary points (sampling, probes).

@@ -18,6 +18,8 @@ pub struct PairList<T: Real, const D: usize, S: Store = DefaultStore, P: Store =
     j: P::Col<u32>,
     r_vec: P::Col<SVector<T, D>>,
     r: P::Col<T>,
+    /// The positions the pairs were found for (the separations above are theirs).
+    x0: S::Col<SVector<T, D>>,
     radius: T,
 }
 
@@ -28,6 +30,7 @@ impl<T: Real, const D: usize, S: Store, P: Store> Default for PairList<T, D, S, 
             j: Default::default(),
             r_vec: Default::default(),
             r: Default::default(),
+            x0: Default::default(),
             radius: T::zero(),
         }
     }
@@ -99,11 +102,16 @@ impl<T: Real, const D: usize, S: Store, P: Store> PairList<T, D, S, P> {
         }
         // Every capacity before anything changes, so that a refusal leaves the previous list
         // usable. Fixed-capacity pair columns cost one more counting pass for that.
-        if n + 1 > self.offsets.max_len() {
+        source.check_positions(x, source.radius())?;
+        if n + 1 > self.offsets.max_len() || n > self.x0.max_len() {
             return Err(Error::CapacityExceeded {
                 storage: Storage::Particles,
-                capacity: self.offsets.max_len(),
-                required: n + 1,
+                capacity: self
+                    .offsets
+                    .max_len()
+                    .saturating_sub(1)
+                    .min(self.x0.max_len()),
+                required: n,
             });
         }
         let pair_cap = self
@@ -191,6 +199,14 @@ impl<T: Real, const D: usize, S: Store, P: Store> PairList<T, D, S, P> {
                 debug_assert!(visited.is_ok());
             }
         });
+        self.x0
+            .try_resize(n, SVector::zeros())
+            .map_err(|c| Error::CapacityExceeded {
+                storage: Storage::Particles,
+                capacity: c,
+                required: n,
+            })?;
+        self.x0.copy_from_slice(x);
         self.radius = source.radius();
         Ok(())
     }
@@ -218,5 +234,22 @@ impl<T: Real, const D: usize, S: Store, P: Store> Neighbours<T, D> for PairList<
             f(self.j[p] as usize, self.r_vec[p], self.r[p]);
         }
         Ok(())
+    }
+
+    /// Positions must be exactly those of the rebuild: the list replays their separations.
+    fn check_positions(&self, x: &[SVector<T, D>], _support: T) -> Result<(), Error> {
+        if x.len() != self.built_for() {
+            return Err(Error::StaleNeighbours {
+                built_for: self.built_for(),
+                given: x.len(),
+            });
+        }
+        match x.iter().zip(self.x0.iter()).position(|(a, b)| a != b) {
+            Some(index) => Err(Error::MovedSinceRebuild {
+                index,
+                allowed: 0.0,
+            }),
+            None => Ok(()),
+        }
     }
 }

@@ -198,7 +198,7 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         check_len(Quantity::Volume, n, vol.len())?;
         check_len(Quantity::Coefficient, n, values.len())?;
         check_len(Quantity::Output, points.len(), out.len())?;
-        self.check_neighbours(nb, n)?;
+        self.check_neighbours(nb, x)?;
         let mut bad = None;
         for (k, (o, p)) in out.iter_mut().zip(points).enumerate() {
             let (mut num, mut den) = (T::zero(), T::zero());

@@ -206,7 +206,7 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
     {
         let n = x.len();
         out.check(n)?;
-        self.check_neighbours(nb, n)?;
+        self.check_neighbours(nb, x)?;
         // The first particle with a non-finite row, whatever the order the blocks ran in.
         let bad = AtomicUsize::new(usize::MAX);
         for_blocks(par, out, |start, mut block: O| {

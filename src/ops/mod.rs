@@ -71,6 +71,7 @@ use crate::kernel::{Adf, Filter};
 use crate::math::real::{Real, powu};
 use crate::neighbours::Neighbours;
 use core::marker::PhantomData;
+use nalgebra::SVector;
 
 /// w = φ₀ and φ_N of filter `F` in `D` dimensions at smoothing length h.
 ///
@@ -146,16 +147,17 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         self.g_norm * Adf::<F, D, 0>::dphi_over_q(r * self.inv_h)
     }
 
-    /// `Ok` when `nb` was built for `n` particles at a radius covering the support.
+    /// `Ok` when `nb` was built for the particles at `x` (their count, and positions that have
+    /// not moved farther than it allows) at a radius covering the support.
     pub(crate) fn check_neighbours<Nb: Neighbours<T, D>>(
         &self,
         nb: &Nb,
-        n: usize,
+        x: &[SVector<T, D>],
     ) -> Result<(), Error> {
-        if nb.built_for() != n {
+        if nb.built_for() != x.len() {
             return Err(Error::StaleNeighbours {
                 built_for: nb.built_for(),
-                given: n,
+                given: x.len(),
             });
         }
         // A structure built for a smaller radius would silently drop pairs.
@@ -165,6 +167,6 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
                 support: self.radius.as_f64(),
             });
         }
-        Ok(())
+        nb.check_positions(x, self.radius)
     }
 }

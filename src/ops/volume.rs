@@ -73,7 +73,7 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
     ) -> Result<(), Error> {
         let n = x.len();
         check_len(Quantity::Output, n, out.len())?;
-        self.check_neighbours(nb, n)?;
+        self.check_neighbours(nb, x)?;
         let pair = move |(sp, sw): &mut (T, T), _: usize, _: usize, _: &SVector<T, D>, r: T| {
             *sp += self.phi(r);
             *sw += self.w(r);

@@ -14,10 +14,14 @@ pub struct Domain<T: Real, const D: usize> {
 
 impl<T: Real, const D: usize> Domain<T, D> {
     /// A box `lo ≤ x < hi` (closed on non-periodic axes), periodic where `periodic[a]`.
+    /// Refused with [`Error::InvalidDomain`] unless every bound is finite, `lo < hi` and the
+    /// length `hi − lo` is finite too (bounds near ±`T::MAX` overflow it, and a periodic wrap
+    /// by an infinite length gives NaN separations).
     pub fn new(lo: [T; D], hi: [T; D], periodic: [bool; D]) -> Result<Self, Error> {
         let () = crate::math::Dim::<D>::CHECK;
         for a in 0..D {
-            if !(lo[a].is_finite() && hi[a].is_finite() && lo[a] < hi[a]) {
+            let length = hi[a] - lo[a];
+            if !(lo[a].is_finite() && hi[a].is_finite() && lo[a] < hi[a] && length.is_finite()) {
                 return Err(Error::InvalidDomain { axis: a });
             }
         }

@@ -22,6 +22,32 @@ use crate::error::{Error, Quantity, Storage};
 use crate::math::real::Real;
 use nalgebra::SVector;
 
+/// The most particles (and cells) a neighbour structure indexes: 31 bits, so that every index
+/// and count fits a `u32` with a bit to spare.
+pub const MAX_PARTICLES: usize = (u32::MAX >> 1) as usize;
+
+/// A layout size computed from a parameter, checked: `size` is the count built with checked
+/// arithmetic (`None` where it overflowed). Refused with [`Error::TooManyParticles`] naming the
+/// parameter and [`MAX_PARTICLES`] when it overflowed or exceeds that limit, so that no layout
+/// helper panics (with overflow checks) or wraps (without) on a large argument.
+pub fn layout_size(name: &'static str, value: f64, size: Option<usize>) -> Result<usize, Error> {
+    match size {
+        Some(n) if n <= MAX_PARTICLES => Ok(n),
+        _ => Err(Error::TooManyParticles {
+            name,
+            value,
+            limit: MAX_PARTICLES,
+        }),
+    }
+}
+
+/// A count from a non-negative `f64` (rounded, floored or ceiled by the caller), checked as in
+/// [`layout_size`]: NaN, infinities and values above [`MAX_PARTICLES`] are refused.
+pub fn layout_count(name: &'static str, value: f64, count: f64) -> Result<usize, Error> {
+    let fits = count >= 0.0 && count <= MAX_PARTICLES as f64;
+    layout_size(name, value, fits.then_some(count as usize))
+}
+
 /// Something whose particles a neighbour structure may reorder.
 pub trait ParticleSet<T: Real, const D: usize> {
     /// Number of particles.

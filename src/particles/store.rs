@@ -26,11 +26,18 @@ impl<E: Copy + Send + Sync> Column<E> for alloc::vec::Vec<E> {
     fn max_len(&self) -> usize {
         usize::MAX
     }
+    // `try_reserve` first: an allocation that fails is a typed error, not an abort.
     fn try_push(&mut self, e: E) -> Result<(), E> {
+        if self.try_reserve(1).is_err() {
+            return Err(e);
+        }
         self.push(e);
         Ok(())
     }
     fn try_resize(&mut self, n: usize, e: E) -> Result<(), usize> {
+        if n > self.len() && self.try_reserve(n - self.len()).is_err() {
+            return Err(self.capacity());
+        }
         self.resize(n, e);
         Ok(())
     }

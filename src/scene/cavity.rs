@@ -4,13 +4,13 @@
 #[cfg(not(feature = "std"))]
 use num_traits::Float;
 
-use super::{Sample, Scene, SceneInfo, Setup, Table, check_resolution};
+use super::{Sample, Scene, SceneInfo, Setup, Table, check_resolution, finite_row, grid};
 use crate::error::Error;
 use crate::kernel::WendlandC4;
 use crate::model::{Eos, Lattice, ModelParticles, Tag};
 use crate::neighbours::CellList;
 use crate::ops::Sph;
-use crate::particles::Domain;
+use crate::particles::{Domain, layout_size};
 use alloc::format;
 use alloc::string::String;
 use alloc::vec;
@@ -146,8 +146,9 @@ impl Cavity {
         let dx = 1.0 / n as f64;
         let m = self.rho0 * dx * dx;
         let mut p = ModelParticles::<f64, 2>::default();
-        let total = n + 2 * layers;
-        for (ix, iy) in (0..total * total).map(|k| (k % total, k / total)) {
+        let side = layers.checked_mul(2).and_then(|w| w.checked_add(n));
+        let total = layout_size("layers", layers as f64, side)?;
+        for (ix, iy) in (0..grid("resolution", n, total, total)?).map(|k| (k % total, k / total)) {
             let x = Vector2::new(
                 (ix as f64 - layers as f64 + 0.5) * dx,
                 (iy as f64 - layers as f64 + 0.5) * dx,
@@ -268,7 +269,7 @@ impl Scene for Cavity {
         particles: &ModelParticles<f64, 2>,
         _first: Sample,
         previous: Option<Sample>,
-    ) -> Vec<f64> {
+    ) -> Result<Vec<f64>, Error> {
         let umax = particles
             .u()
             .iter()
@@ -281,7 +282,9 @@ impl Scene for Cavity {
             Some(p) if t > p.time => ((e - p.kinetic_energy) / e.max(1e-300)).abs() / (t - p.time),
             _ => f64::NAN,
         };
-        vec![umax, change]
+        // The change is NaN, by definition, at the first output time.
+        finite_row(&self.columns()[..1], vec![umax])?;
+        Ok(vec![umax, change])
     }
 
     /// Steady: the kinetic energy changes by less than 1e-3 of itself per unit time, at two

@@ -5,10 +5,10 @@
 #[cfg(not(feature = "std"))]
 use num_traits::Float;
 
-use super::{Sample, Scene, SceneInfo, Setup, Table, check_resolution, fluid};
+use super::{Sample, Scene, SceneInfo, Setup, Table, check_resolution, finite_row, fluid};
 use crate::error::Error;
 use crate::model::{Eos, Lattice, ModelParticles, Tag};
-use crate::particles::Domain;
+use crate::particles::{Domain, layout_count, layout_size};
 use alloc::format;
 use alloc::string::String;
 use alloc::vec;
@@ -169,13 +169,13 @@ impl DamBreak {
     }
 
     /// Tank width in spacings at resolution `n` (the tank rounded to whole spacings).
-    fn tank_cells(&self, n: usize) -> usize {
-        (self.tank * n as f64).round() as usize
+    fn tank_cells(&self, n: usize) -> Result<usize, Error> {
+        layout_count("resolution", n as f64, (self.tank * n as f64).round())
     }
 
     /// Wall height in spacings.
-    fn wall_cells(&self, n: usize) -> usize {
-        (self.walls * n as f64).round() as usize
+    fn wall_cells(&self, n: usize) -> Result<usize, Error> {
+        layout_count("resolution", n as f64, (self.walls * n as f64).round())
     }
 
     /// The tank with `layers` wall layers; its top is the walls' top.
@@ -187,8 +187,8 @@ impl DamBreak {
         Domain::new(
             [-t, -t],
             [
-                self.tank_cells(n) as f64 * dx + t,
-                self.wall_cells(n) as f64 * dx,
+                self.tank_cells(n)? as f64 * dx + t,
+                self.wall_cells(n)? as f64 * dx,
             ],
             [false, false],
         )
@@ -199,11 +199,14 @@ impl DamBreak {
         self.check()?;
         check_resolution(n)?;
         let (dx, eos) = (self.dx(n), self.eos());
-        let (tank, top, l) = (
-            self.tank_cells(n) as isize,
-            self.wall_cells(n) as isize,
-            layers as isize,
-        );
+        let (tank, top) = (self.tank_cells(n)?, self.wall_cells(n)?);
+        // The rectangle the loops walk, (tank + 2 layers) × (top + layers), checked: then every
+        // index below fits an isize.
+        let wide = layers.checked_mul(2).and_then(|w| w.checked_add(tank));
+        let wide = layout_size("layers", layers as f64, wide)?;
+        let high = layout_size("layers", layers as f64, top.checked_add(layers))?;
+        layout_size("resolution", n as f64, wide.checked_mul(high))?;
+        let (tank, top, l) = (tank as isize, top as isize, layers as isize);
         let mut p = ModelParticles::<f64, 2>::default();
         for iy in -l..top {
             for ix in -l..tank + l {
@@ -356,20 +359,20 @@ impl Scene for DamBreak {
         particles: &ModelParticles<f64, 2>,
         _first: Sample,
         _previous: Option<Sample>,
-    ) -> Vec<f64> {
+    ) -> Result<Vec<f64>, Error> {
         let (z, height) = self.front(n, particles);
         let (pot, int) = self.energies(particles);
-        let change = self.initial_energy(n).map_or(f64::NAN, |(e0, scale)| {
-            (now.kinetic_energy + pot + int - e0) / scale
-        });
-        vec![
+        let (e0, scale) = self.initial_energy(n)?;
+        let change = (now.kinetic_energy + pot + int - e0) / scale;
+        let row = vec![
             now.time * self.time_scale(),
             z / self.column,
             height / self.column,
             pot,
             int,
             change,
-        ]
+        ];
+        finite_row(self.columns(), row)
     }
 
     fn summary(

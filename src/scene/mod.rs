@@ -4,7 +4,8 @@
 //! cover the support radius), its domain and its equation of state; where an analytic solution
 //! exists the scene evaluates it. [`Scene`] is what a driver needs from a scene: its set-up,
 //! the columns and values of its diagnostics, when it is steady, its summary and the tables it
-//! writes. `drivers/examples/sph2d` drives every scene through it; the tests run them short.
+//! writes. The driver `sphi_drivers::sph2d` (`drivers/`) drives every scene through it; the
+//! tests run them short.
 
 // f64 maths through `libm` when there is no `std` (the inherent methods need `std`).
 #[cfg(not(feature = "std"))]
@@ -22,7 +23,7 @@ pub use taylor_green::{TaylorGreen, TaylorGreenErrors};
 
 use crate::error::Error;
 use crate::model::{Eos, Lattice, ModelParticles};
-use crate::particles::Domain;
+use crate::particles::{Domain, layout_count, layout_size};
 use alloc::string::String;
 use alloc::vec::Vec;
 use nalgebra::Vector2;
@@ -103,7 +104,9 @@ pub trait Scene {
     /// Names of the scene's diagnostics, in the order [`Scene::diagnostics`] returns them.
     fn columns(&self) -> &'static [&'static str];
     /// The diagnostics of `particles` (resolution `n`) at the sample `now`, given the first
-    /// sample and the previous one.
+    /// sample and the previous one. Refused with [`Error::NonFiniteDiagnostic`] when a value
+    /// is not finite (a finite but extreme state, or a time far beyond the scene's, can
+    /// overflow the formulas), and with the scene's own errors where it checks its inputs.
     fn diagnostics(
         &self,
         n: usize,
@@ -111,7 +114,7 @@ pub trait Scene {
         particles: &ModelParticles<f64, 2>,
         first: Sample,
         previous: Option<Sample>,
-    ) -> Vec<f64>;
+    ) -> Result<Vec<f64>, Error>;
     /// Whether a run whose diagnostics rows (this scene's columns only) are `rows` has reached
     /// a steady state.
     fn steady(&self, _rows: &[Vec<f64>]) -> bool {
@@ -148,11 +151,34 @@ pub trait Scene {
 }
 
 /// Wall layers needed for a support radius of `radius_over_dx` particle spacings: enough that a
-/// fluid particle at the wall sees a full support of wall particles, plus one.
-pub fn wall_layers(radius_over_dx: f64) -> usize {
-    radius_over_dx.ceil() as usize + 1
+/// fluid particle at the wall sees a full support of wall particles, plus one. Refused unless
+/// `radius_over_dx` is finite, non-negative and the count fits ([`layout_count`]).
+pub fn wall_layers(radius_over_dx: f64) -> Result<usize, Error> {
+    let name = "radius_over_dx";
+    let layers = layout_count(name, radius_over_dx, radius_over_dx.ceil())?;
+    layout_size(name, radius_over_dx, layers.checked_add(1))
 }
 
+/// `a × b` particles, checked against `name` = `value`.
+pub(crate) fn grid(name: &'static str, value: usize, a: usize, b: usize) -> Result<usize, Error> {
+    layout_size(name, value as f64, a.checked_mul(b))
+}
+
+/// A diagnostics row of `columns`, refused at its first value that is not finite.
+pub(crate) fn finite_row(
+    columns: &'static [&'static str],
+    values: Vec<f64>,
+) -> Result<Vec<f64>, Error> {
+    match values.iter().position(|v| !v.is_finite()) {
+        Some(k) => Err(Error::NonFiniteDiagnostic {
+            column: columns.get(k).copied().unwrap_or("?"),
+            value: values[k],
+        }),
+        None => Ok(values),
+    }
+}
+
+/// At least 4 particles per unit length, and no more than a layout can hold.
 pub(crate) fn check_resolution(n: usize) -> Result<(), Error> {
     if n < 4 {
         return Err(Error::InvalidParameter {
@@ -161,7 +187,7 @@ pub(crate) fn check_resolution(n: usize) -> Result<(), Error> {
             requirement: "at least 4 particles per unit length",
         });
     }
-    Ok(())
+    layout_size("resolution", n as f64, Some(n)).map(|_| ())
 }
 
 /// The fluid particles' (position, velocity).

@@ -4,10 +4,10 @@
 #[cfg(not(feature = "std"))]
 use num_traits::Float;
 
-use super::{Sample, Scene, SceneInfo, Setup, Table, check_resolution, fluid};
+use super::{Sample, Scene, SceneInfo, Setup, Table, check_resolution, finite_row, fluid, grid};
 use crate::error::Error;
 use crate::model::{Eos, Lattice, ModelParticles, Tag};
-use crate::particles::Domain;
+use crate::particles::{Domain, layout_size};
 use alloc::format;
 use alloc::string::String;
 use alloc::vec;
@@ -72,12 +72,14 @@ impl Poiseuille {
     }
     /// Particle columns of the periodic channel section: half the width, or enough for the
     /// periodic axis to hold the support (with margin) at wide kernels.
-    pub fn columns(n: usize, layers: usize) -> usize {
-        (n / 2).max(3 * layers)
+    /// Refused when `3 · layers` overflows ([`Error::TooManyParticles`]).
+    pub fn columns(n: usize, layers: usize) -> Result<usize, Error> {
+        let wide = layout_size("layers", layers as f64, layers.checked_mul(3))?;
+        Ok((n / 2).max(wide))
     }
     /// Length of the periodic channel section.
-    pub fn length(&self, n: usize, layers: usize) -> f64 {
-        Self::columns(n, layers) as f64 * self.width / n as f64
+    pub fn length(&self, n: usize, layers: usize) -> Result<f64, Error> {
+        Ok(Self::columns(n, layers)? as f64 * self.width / n as f64)
     }
     /// Domain: periodic along x, walls included along y.
     pub fn domain(&self, n: usize, layers: usize) -> Result<Domain<f64, 2>, Error> {
@@ -86,7 +88,7 @@ impl Poiseuille {
         let t = layers as f64 * dx;
         Domain::new(
             [0.0, -t],
-            [self.length(n, layers), self.width + t],
+            [self.length(n, layers)?, self.width + t],
             [true, false],
         )
     }
@@ -102,8 +104,22 @@ impl Poiseuille {
         }
         u
     }
-    /// Profile errors of the fluid particles at time `t`, `n` particles across the channel.
-    pub fn errors(&self, n: usize, t: f64, particles: &ModelParticles<f64, 2>) -> ProfileErrors {
+    /// Profile errors of the fluid particles at time `t ≥ 0`, `n` particles across the channel.
+    /// Refused for a negative or non-finite `t` (the series grows without bound there) and with
+    /// [`Error::NonFiniteDiagnostic`] for velocities so large that the sums overflow.
+    pub fn errors(
+        &self,
+        n: usize,
+        t: f64,
+        particles: &ModelParticles<f64, 2>,
+    ) -> Result<ProfileErrors, Error> {
+        if !(t.is_finite() && t >= 0.0) {
+            return Err(Error::InvalidParameter {
+                name: "t",
+                value: t,
+                requirement: "finite and non-negative",
+            });
+        }
         let (mut l2, mut linf, mut count) = (0.0, 0.0f64, 0usize);
         let (mut centre, mut cn) = (0.0, 0usize);
         let dy = self.width / n.max(1) as f64;
@@ -118,21 +134,29 @@ impl Poiseuille {
             }
         }
         let umax = self.u_max();
-        ProfileErrors {
+        let e = ProfileErrors {
             l2: (l2 / count.max(1) as f64).sqrt() / umax,
             linf: linf / umax,
             centre: centre / cn.max(1) as f64,
             centre_exact: self.velocity(0.5 * self.width, t),
-        }
+        };
+        finite_row(
+            Scene::columns(self),
+            vec![e.l2, e.linf, e.centre, e.centre_exact],
+        )?;
+        Ok(e)
     }
     /// `n` particles across the channel, `layers` wall layers on each side.
     pub fn particles(&self, n: usize, layers: usize) -> Result<ModelParticles<f64, 2>, Error> {
         check_resolution(n)?;
         let dx = self.width / n as f64;
-        let nx = Self::columns(n, layers);
+        let nx = Self::columns(n, layers)?;
         let mut p = ModelParticles::<f64, 2>::default();
         let m = self.rho0 * dx * dx;
-        for iy in 0..n + 2 * layers {
+        let rows = layers.checked_mul(2).and_then(|w| w.checked_add(n));
+        let rows = layout_size("layers", layers as f64, rows)?;
+        grid("resolution", n, rows, nx)?;
+        for iy in 0..rows {
             let y = (iy as f64 - layers as f64 + 0.5) * dx;
             let wall = iy < layers || iy >= n + layers;
             for ix in 0..nx {
@@ -180,7 +204,7 @@ impl Scene for Poiseuille {
             lattice: Lattice::in_box(
                 self.domain(n, layers)?,
                 [0.0, 0.0],
-                [self.length(n, layers), self.width],
+                [self.length(n, layers)?, self.width],
                 self.width / n as f64,
             )?,
         })
@@ -202,9 +226,9 @@ impl Scene for Poiseuille {
         particles: &ModelParticles<f64, 2>,
         _first: Sample,
         _previous: Option<Sample>,
-    ) -> Vec<f64> {
-        let e = self.errors(n, now.time, particles);
-        vec![e.l2, e.linf, e.centre, e.centre_exact]
+    ) -> Result<Vec<f64>, Error> {
+        let e = self.errors(n, now.time, particles)?;
+        Ok(vec![e.l2, e.linf, e.centre, e.centre_exact])
     }
 
     fn summary(

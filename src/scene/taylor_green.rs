@@ -4,7 +4,7 @@
 #[cfg(not(feature = "std"))]
 use num_traits::Float;
 
-use super::{Sample, Scene, SceneInfo, Setup, check_resolution, fluid};
+use super::{Sample, Scene, SceneInfo, Setup, check_resolution, finite_row, fluid, grid};
 use crate::error::Error;
 use crate::model::{Eos, Lattice, ModelParticles};
 use crate::particles::Domain;
@@ -78,7 +78,22 @@ impl TaylorGreen {
         (2.0 * self.decay() * t).exp()
     }
     /// Velocity errors of the fluid particles against the exact solution at time `t`.
-    pub fn errors(&self, t: f64, particles: &ModelParticles<f64, 2>) -> TaylorGreenErrors {
+    /// Refused for a time at which the exact amplitude U e^{−8π²νt} is not a normal number
+    /// (the errors are relative to it), and with [`Error::NonFiniteDiagnostic`] for velocities
+    /// so large that the sums overflow.
+    pub fn errors(
+        &self,
+        t: f64,
+        particles: &ModelParticles<f64, 2>,
+    ) -> Result<TaylorGreenErrors, Error> {
+        let amp = self.u0 * (self.decay() * t).exp();
+        if !(t.is_finite() && amp.is_normal()) {
+            return Err(Error::InvalidParameter {
+                name: "t",
+                value: t,
+                requirement: "finite, with the exact amplitude U exp(-8 pi^2 nu t) a normal number",
+            });
+        }
         let (mut l2, mut norm, mut linf, mut umax, mut l1, mut l1n) =
             (0.0, 0.0, 0.0f64, 0.0f64, 0.0, 0.0);
         for (x, u) in fluid(particles) {
@@ -91,13 +106,15 @@ impl TaylorGreen {
             l1 += (u.norm() - ex.norm()).abs();
             l1n += ex.norm();
         }
-        let amp = self.u0 * (self.decay() * t).exp();
-        TaylorGreenErrors {
+        let e = TaylorGreenErrors {
             l2: (l2 / norm.max(f64::MIN_POSITIVE)).sqrt(),
             linf: linf / amp,
             decay_amplitude: (umax - amp).abs() / amp,
             l1_speed: l1 / l1n.max(f64::MIN_POSITIVE),
-        }
+        };
+        let row = [e.l2, e.linf, e.decay_amplitude, e.l1_speed].to_vec();
+        finite_row(&self.columns()[1..], row)?;
+        Ok(e)
     }
     /// `n × n` particles on a regular lattice, with the exact fields at t = 0.
     pub fn particles(&self, n: usize) -> Result<ModelParticles<f64, 2>, Error> {
@@ -105,7 +122,7 @@ impl TaylorGreen {
         let dx = 1.0 / n as f64;
         let eos = self.eos();
         let mut p = ModelParticles::<f64, 2>::default();
-        for k in 0..n * n {
+        for k in 0..grid("resolution", n, n, n)? {
             let x = Vector2::new((k % n) as f64 + 0.5, (k / n) as f64 + 0.5) * dx;
             let pr = self.pressure(&x, 0.0);
             let rho = eos.density(pr);
@@ -171,16 +188,17 @@ impl Scene for TaylorGreen {
         particles: &ModelParticles<f64, 2>,
         first: Sample,
         _previous: Option<Sample>,
-    ) -> Vec<f64> {
+    ) -> Result<Vec<f64>, Error> {
         let t = now.time;
-        let e = self.errors(t, particles);
-        vec![
+        let e = self.errors(t, particles)?;
+        let row = vec![
             first.kinetic_energy * self.energy_ratio(t),
             e.l2,
             e.linf,
             e.decay_amplitude,
             e.l1_speed,
-        ]
+        ];
+        finite_row(self.columns(), row)
     }
 
     fn summary(

@@ -361,16 +361,16 @@ fn run<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64> + Default>(
     let mut p = tg.particles(n).map_err(|e| e.to_string())?;
     let start = Instant::now();
     while m.time() < t_end * (1.0 - 1e-12) {
-        let dt = m.dt(&p).min(t_end - m.time());
+        let dt = m.dt(&p).map_err(|e| e.to_string())?.min(t_end - m.time());
         step(&mut m, &mut p, dt)?;
     }
     let steps = m.steps();
     let step_par = start.elapsed().as_secs_f64() / steps as f64;
-    let error = tg.errors(t_end, &p).l2;
+    let error = tg.errors(t_end, &p).map_err(|e| e.to_string())?.l2;
     // One core: a few steps of a fresh run.
     let mut m = model(Par::Seq)?;
     let mut q = tg.particles(n).map_err(|e| e.to_string())?;
-    let dt = m.dt(&q);
+    let dt = m.dt(&q).map_err(|e| e.to_string())?;
     step(&mut m, &mut q, dt)?; // warm-up
     let start = Instant::now();
     for _ in 0..seq_steps.max(1) {

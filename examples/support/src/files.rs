@@ -39,6 +39,26 @@ impl VtkSeries {
         }
     }
 
+    /// The most bytes [`VtkSeries::write`] writes for one frame of `n` particles with
+    /// `scalars` scalar and `vectors` vector fields: every number in `{:e}` form takes at most
+    /// 24 characters (`-1.2345678901234567e-308`) and a separator, every index at most 20.
+    pub fn frame_bytes_bound(n: usize, scalars: usize, vectors: usize) -> u64 {
+        const NUMBER: u64 = 25;
+        const INDEX: u64 = 21;
+        const TAGS: u64 = 1024;
+        let per_particle = (scalars as u64 + 2 * vectors as u64 + 2) * NUMBER
+            + 2 * (vectors as u64 + 1) // the zero third components
+            + 2 // the wall flag
+            + 2 * INDEX; // connectivity and offsets
+        let arrays = (scalars + vectors) as u64 + 5;
+        (n as u64).saturating_mul(per_particle) + arrays * 160 + TAGS
+    }
+
+    /// The most bytes of the collection file after `frames` frames.
+    pub fn collection_bytes_bound(frames: u64) -> u64 {
+        frames.saturating_mul(96) + 128
+    }
+
     /// Writes one frame and rewrites the collection file.
     pub fn write(&mut self, time: f64, f: &Frame<'_>) -> io::Result<()> {
         let name = format!("frame_{:04}.vtp", self.frames.len());
@@ -160,5 +180,41 @@ impl Csv {
             csv.row(r)?;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The bound holds for the longest numbers there are and for the driver's field counts.
+    #[test]
+    fn frames_stay_within_their_bound() {
+        let dir = std::env::temp_dir().join(format!("vtk-bound-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let long = -1.234_567_890_123_456_7e-308;
+        for n in [0usize, 1, 7, 1000] {
+            let x = vec![[long, long]; n];
+            let s = vec![long; n];
+            let wall = vec![true; n];
+            let scalars: Vec<(&str, &[f64])> =
+                (0..6).map(|_| ("a_long_field_name", &s[..])).collect();
+            let frame = Frame {
+                x: &x,
+                scalars: &scalars,
+                vectors: &[("velocity", &x)],
+                wall: &wall,
+            };
+            let mut series = VtkSeries::new(&dir);
+            series.write(1e-300, &frame).unwrap();
+            let written = std::fs::metadata(dir.join("frame_0000.vtp")).unwrap().len();
+            assert!(
+                written <= VtkSeries::frame_bytes_bound(n, 6, 1),
+                "{n}: {written}"
+            );
+            let pvd = std::fs::metadata(dir.join("particles.pvd")).unwrap().len();
+            assert!(pvd <= VtkSeries::collection_bytes_bound(1), "{pvd}");
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

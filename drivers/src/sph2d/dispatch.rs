@@ -9,8 +9,8 @@
 //! and `--features all-terms` every physics bundle. A configuration that is not compiled in is
 //! refused before the run with the feature that enables it.
 
-use crate::cli::{Config, SchemeName, TensileName, ViscousForm};
-use crate::report;
+use super::cli::{Config, SchemeName, TensileName, ViscousForm};
+use super::report::{self, Summary};
 use sphi::Filter;
 use sphi::model::{
     Adjoint, BodyForce, Diffusion, FickianShifting, LaplacianViscosity, NoDiffusion, NoShifting,
@@ -46,7 +46,7 @@ sphi::filters! {offered: "gaussian", "wendland-c2", "wendland-c4", "wendland-c6"
 macro_rules! compiled {
     ($($name:literal => $f:ty: [$($n:literal)*];)*) => {
         /// Runs the configuration with its monomorphised filter and order.
-        pub fn dispatch(cfg: &Config) -> Result<String, String> {
+        pub fn dispatch(cfg: &Config) -> Result<Summary, String> {
             match (cfg.filter.as_str(), cfg.order) {
                 $($(($name, $n) => physics::<$f, $n>(cfg),)*)*
                 (f, _) => Err(format!(
@@ -64,7 +64,7 @@ sphi::filters! {compiled: "gaussian", "wendland-c2", "wendland-c4", "wendland-c6
 #[cfg(not(feature = "all-filters"))]
 sphi::filters! {compiled: "wendland-c6", "rational-9"}
 
-fn physics<F: Filter, const N: usize>(cfg: &Config) -> Result<String, String> {
+fn physics<F: Filter, const N: usize>(cfg: &Config) -> Result<Summary, String> {
     // Textbook SPH has the same operators in both schemes: one monomorphisation serves.
     match (cfg.scheme, cfg.baseline) {
         (SchemeName::Adjoint, false) => terms::<F, N, Adjoint>(cfg),
@@ -82,7 +82,7 @@ fn not_compiled(what: &str) -> String {
 
 fn terms<F: Filter, const N: usize, S: Scheme<f64> + Default>(
     cfg: &Config,
-) -> Result<String, String> {
+) -> Result<Summary, String> {
     type L = LaplacianViscosity<f64>;
     type H = ThermalDiffusion<f64>;
     type Fs = FickianShifting<f64>;
@@ -130,7 +130,7 @@ fn terms<F: Filter, const N: usize, S: Scheme<f64> + Default>(
 /// Builds the scene and its physics. Every scene gets the same body-force type (zero where a
 /// scene has none) to halve the number of monomorphisations; the library's `NoBodyForce`
 /// removes the term entirely (see `benches/steps.rs`).
-fn run<F, const N: usize, Sc, V, H, S, W>(cfg: &Config) -> Result<String, String>
+fn run<F, const N: usize, Sc, V, H, S, W>(cfg: &Config) -> Result<Summary, String>
 where
     F: Filter,
     Sc: Scheme<f64> + Default,
@@ -140,7 +140,7 @@ where
     W: Tensile + Default,
 {
     let scene = cfg.scene.scene(cfg.mach, cfg.tensile);
-    let layers = wall_layers(cfg.hdx * F::SUPPORT);
+    let layers = wall_layers(cfg.hdx * F::SUPPORT).map_err(|e| e.to_string())?;
     let setup = scene
         .setup(cfg.resolution, layers)
         .map_err(|e| e.to_string())?;
@@ -153,50 +153,4 @@ where
     )
     .with_tensile(W::default());
     report::run::<F, N, _, Sc>(cfg, &*scene, setup, layers, physics)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    #[cfg(not(all(feature = "all-filters", feature = "all-terms")))]
-    use crate::cli::tests::parse;
-
-    #[test]
-    fn every_offered_filter_is_in_the_catalogue_with_its_orders() {
-        for name in FILTER_NAMES {
-            assert!(max_order(name).is_some(), "{name}");
-        }
-        // Independent of the catalogue: the smoothness argument of the README's filter table.
-        assert_eq!(max_order("wendland-c6"), Some(3));
-        assert_eq!(max_order("rational-9"), Some(4));
-        assert_eq!(max_order("cubic-spline"), Some(1));
-        assert_eq!(max_order("nope"), None);
-    }
-
-    /// A configuration this build leaves out is refused with the feature that adds it, before
-    /// any particle is set up.
-    #[test]
-    #[cfg(not(feature = "all-filters"))]
-    fn a_filter_that_is_not_compiled_in_names_its_feature() {
-        let cfg = parse("taylor-green --filter gaussian --order 2").unwrap();
-        let e = dispatch(&cfg).unwrap_err();
-        assert!(
-            e.contains("gaussian") && e.contains("--features all-filters"),
-            "{e}"
-        );
-    }
-
-    #[test]
-    #[cfg(not(feature = "all-terms"))]
-    fn a_term_that_is_not_compiled_in_names_its_feature() {
-        for args in [
-            "taylor-green --viscosity stress",
-            "dam-break --tensile floor",
-            "dam-break --shifting 0.1",
-        ] {
-            let cfg = parse(args).unwrap();
-            let e = dispatch(&cfg).unwrap_err();
-            assert!(e.contains("--features all-terms"), "{args}: {e}");
-        }
-    }
 }

@@ -1,7 +1,7 @@
 //! The command line: what a run can be asked for, and the checks that refuse, before the run
 //! starts, every configuration that cannot run.
 
-use crate::dispatch::{FILTER_NAMES, max_order};
+use super::dispatch::{FILTER_NAMES, max_order};
 use clap::{Parser, ValueEnum};
 use sphi::Par;
 use sphi::scene::{Cavity, DamBreak, Poiseuille, Scene, TaylorGreen};
@@ -188,32 +188,65 @@ pub struct Cli {
     /// Run on one thread (the default uses rayon on every core; results are identical).
     #[arg(long)]
     serial: bool,
+    /// Check the configuration and print its estimate (particles, steps, memory, output), but
+    /// do not run.
+    #[arg(long)]
+    dry_run: bool,
+    /// Print only the summary line: no estimate, no progress bar.
+    #[arg(long)]
+    quiet: bool,
 }
 
-/// A checked run configuration.
+/// A checked run configuration: every field within its documented range (see [`Cli`] for what
+/// each means on the command line).
 #[derive(Clone, Debug)]
 pub struct Config {
+    /// The scene.
     pub scene: SceneName,
+    /// The filter's catalogue name.
     pub filter: String,
+    /// Deconvolution order n.
     pub order: usize,
+    /// Textbook SPH (order 0, no FIT).
     pub baseline: bool,
+    /// Particles per unit length.
     pub resolution: usize,
+    /// End time (the longest wait for a steady scene).
     pub t_end: f64,
+    /// CFL number of the acoustic limit.
     pub cfl: f64,
+    /// h/Δx.
     pub hdx: f64,
+    /// Fickian shifting coefficient (0: off).
     pub shifting: f64,
+    /// Thermal diffusion as δ-SPH's δ (0: off).
     pub diffusion: f64,
+    /// Tensile-instability treatment.
     pub tensile: TensileName,
+    /// Form of the viscous term.
     pub viscosity: ViscousForm,
+    /// Momentum operators.
     pub scheme: SchemeName,
+    /// Form of the FIT.
     pub fit: FitName,
+    /// Time integrator.
     pub integrator: IntegratorName,
+    /// Remesh every this many steps (0: never).
     pub remesh: usize,
+    /// Remeshing kernel.
     pub remesh_kernel: RemeshKernelName,
+    /// Mach number, where given.
     pub mach: Option<f64>,
+    /// Output times.
     pub outputs: usize,
+    /// Output directory (checked writable).
     pub out: PathBuf,
+    /// Sequential or rayon.
     pub par: Par,
+    /// Estimate only (`--dry-run`).
+    pub dry_run: bool,
+    /// No estimate line and no progress bar (`--quiet`).
+    pub quiet: bool,
 }
 
 pub use crate::defaults::default_hdx;
@@ -379,7 +412,22 @@ pub fn config(cli: Cli) -> Result<Config, String> {
         outputs,
         out,
         par,
+        dry_run: cli.dry_run,
+        quiet: cli.quiet,
     })
+}
+
+/// The checked configuration of a command line `args` (without the program's name), or the
+/// one-line refusal `main` prints.
+pub fn parse<I, S>(args: I) -> Result<Config, String>
+where
+    I: IntoIterator<Item = S>,
+    S: Into<std::ffi::OsString> + Clone,
+{
+    let argv =
+        std::iter::once(std::ffi::OsString::from("sph2d")).chain(args.into_iter().map(Into::into));
+    let cli = Cli::try_parse_from(argv).map_err(|e| one_line(&e))?;
+    config(cli)
 }
 
 /// A clap error as one line (no usage block).
@@ -390,116 +438,4 @@ pub fn one_line(e: &clap::Error) -> String {
         .filter(|l| !l.is_empty() && !l.starts_with("Usage") && !l.starts_with("For more"))
         .collect::<Vec<_>>()
         .join(" ")
-}
-
-#[cfg(test)]
-pub(crate) mod tests {
-    use super::*;
-
-    pub(crate) fn parse(args: &str) -> Result<Config, String> {
-        // One directory per call: the tests run in parallel threads of one process.
-        static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
-        let k = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-        let tmp =
-            std::env::temp_dir().join(format!("sph2d-config-test-{}-{k}", std::process::id()));
-        let argv = format!("sph2d {args} --out {}", tmp.display());
-        let cli = Cli::try_parse_from(argv.split_whitespace()).map_err(|e| one_line(&e))?;
-        config(cli)
-    }
-
-    fn refused(args: &str, needle: &str) {
-        match parse(args) {
-            Ok(c) => panic!("'{args}' was accepted: {c:?}"),
-            Err(e) => assert!(e.contains(needle), "'{args}': '{e}' lacks '{needle}'"),
-        }
-    }
-
-    #[test]
-    fn defaults_are_the_documented_ones() {
-        let c = parse("taylor-green").unwrap();
-        assert_eq!(
-            (c.filter.as_str(), c.order, c.resolution),
-            ("rational-9", 1, 32)
-        );
-        assert_eq!((c.hdx, c.cfl, c.t_end, c.shifting), (3.0, 0.25, 1.0, 0.0));
-        assert_eq!(
-            (c.scheme, c.integrator, c.remesh),
-            (SchemeName::Adjoint, IntegratorName::Symplectic, 1)
-        );
-        let c = parse("cavity --baseline").unwrap();
-        assert_eq!((c.order, c.hdx, c.resolution), (0, 1.5, 40));
-        assert_eq!(
-            (c.filter.as_str(), c.remesh, c.shifting),
-            ("wendland-c6", 0, 0.3)
-        );
-        let c = parse("taylor-green --remesh 0").unwrap();
-        assert_eq!(c.shifting, 0.3);
-        let c = parse("poiseuille").unwrap();
-        assert_eq!((c.resolution, c.t_end, c.shifting), (20, 1.0, 0.0));
-        // The dam break: textbook SPH unless an order is given, then SPH-i with the difference
-        // FIT; δ = 0.1, 64 outputs, no tensile treatment, no shifting.
-        let c = parse("dam-break").unwrap();
-        assert!(c.baseline);
-        assert_eq!(
-            (c.filter.as_str(), c.order, c.resolution),
-            ("wendland-c6", 0, 40)
-        );
-        assert_eq!((c.diffusion, c.outputs, c.shifting), (0.1, 64, 0.0));
-        assert_eq!((c.tensile, c.fit), (TensileName::None, FitName::Direct));
-        let c = parse("dam-break --order 1").unwrap();
-        assert!(!c.baseline);
-        assert_eq!(
-            (c.scheme, c.fit),
-            (SchemeName::Adjoint, FitName::Difference)
-        );
-        let c = parse("dam-break --tensile floor --diffusion 0").unwrap();
-        assert_eq!((c.tensile, c.diffusion), (TensileName::Floor, 0.0));
-    }
-
-    #[test]
-    fn configurations_that_cannot_run_are_refused_before_the_run() {
-        refused("taylor-green --resolution 0", "resolution");
-        refused("taylor-green --t-end 0", "t-end");
-        refused("taylor-green --t-end -1", "t-end");
-        refused("taylor-green --t-end NaN", "t-end");
-        refused("taylor-green --cfl 0", "cfl");
-        refused("taylor-green --cfl 1.5", "cfl");
-        refused("taylor-green --hdx 0.5", "hdx");
-        refused(
-            "taylor-green --filter wendland-c6 --order 4",
-            "choose 0..=3",
-        );
-        refused(
-            "taylor-green --filter wendland-c2 --order 2",
-            "choose 0..=1",
-        );
-        refused("taylor-green --baseline --order 1", "--order 0");
-        refused("taylor-green --filter nope", "wendland-c4");
-        refused("taylor-green --shifting -1", "shifting");
-        refused("taylor-green --diffusion -0.1", "diffusion");
-        refused("taylor-green --diffusion nan", "diffusion");
-        refused("taylor-green --mach 0", "mach");
-        refused("taylor-green --mach 0.5", "mach");
-        refused("taylor-green --scheme nope", "adjoint");
-        refused("vortex", "taylor-green");
-        refused("taylor-green --tensile floor", "free surface");
-        refused("dam-break --viscosity stress", "dam break");
-        refused("dam-break --tensile nope", "floor");
-        refused("dam-break --fit nope", "difference");
-    }
-
-    #[test]
-    fn an_output_directory_that_cannot_be_written_is_refused() {
-        let file = std::env::temp_dir().join("sph2d-not-a-directory");
-        std::fs::write(&file, b"").unwrap();
-        let cli = Cli::try_parse_from([
-            "sph2d",
-            "poiseuille",
-            "--out",
-            file.join("sub").to_str().unwrap(),
-        ])
-        .unwrap();
-        let e = config(cli).unwrap_err();
-        assert!(e.contains("cannot write to output directory"), "{e}");
-    }
 }

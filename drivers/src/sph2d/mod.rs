@@ -2,7 +2,7 @@
 //!
 //! ```text
 //! cargo run --release --features rayon --example sph2d -- taylor-green
-//! cargo run --release --features rayon --example sph2d -- poiseuille --filter wendland-c4 --order 1
+//! cargo run --release --features rayon --example sph2d -- poiseuille --filter wendland-c6 --order 1
 //! cargo run --release --features rayon --example sph2d -- cavity --resolution 40
 //! cargo run --release --features rayon --example sph2d -- taylor-green --order 0 --baseline
 //! ```
@@ -10,19 +10,26 @@
 //! Writes to `--out` (default `out/<scene>`): `particles.pvd` + `frame_*.vtp` (ParaView),
 //! `diagnostics.csv`, `snapshot.png` (final speed field with a colour bar), `diagnostics.png`,
 //! and the scene's tables (`profile.csv` for Poiseuille, `centerline_u.csv`/`centerline_v.csv`
-//! for the cavity). Three parts: [`cli`] checks the command line, [`dispatch`] turns it into a
-//! monomorphised model, [`report`] runs it and writes every output.
+//! for the cavity). Four parts: [`cli`] checks the command line, [`dispatch`] turns it into a
+//! monomorphised model, [`budget`] estimates what the run will cost and refuses what it
+//! cannot afford, [`report`] runs it and writes every output.
 
-mod cli;
-#[path = "../../../examples/shared/defaults.rs"]
-mod defaults;
-mod dispatch;
-mod report;
+pub mod budget;
+pub mod cli;
+pub mod dispatch;
+pub mod report;
+
+pub use budget::Estimate;
+pub use cli::{Config, parse};
+pub use dispatch::dispatch as run;
+pub use report::Summary;
 
 use clap::Parser;
 use std::process::ExitCode;
 
-fn main() -> ExitCode {
+/// The driver's `main`: parses `std::env::args`, runs, prints the summary line (or the refusal,
+/// in one line) and returns the exit code.
+pub fn main() -> ExitCode {
     let parsed = match cli::Cli::try_parse() {
         Ok(c) => c,
         Err(e)
@@ -44,8 +51,10 @@ fn main() -> ExitCode {
     };
     let result = cli::config(parsed).and_then(|cfg| dispatch::dispatch(&cfg));
     match result {
-        Ok(line) => {
-            println!("{line}");
+        Ok(summary) => {
+            if !summary.line.is_empty() {
+                println!("{}", summary.line);
+            }
             ExitCode::SUCCESS
         }
         Err(e) => {

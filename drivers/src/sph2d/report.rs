@@ -1,10 +1,12 @@
 //! One run of a scene and everything it writes: the diagnostics CSV and VTK series while it
 //! runs, then the scene's tables, a snapshot and a diagnostics plot, and the summary line.
 
-use crate::cli::{Config, FitName, IntegratorName, RemeshKernelName};
+use super::budget::{self, Estimate};
+use super::cli::{Config, FitName, IntegratorName, RemeshKernelName};
 use indicatif::{ProgressBar, ProgressStyle};
 use sphi::model::{
-    Integrator, Lambda42, Lattice, M4Prime, Model, ModelParticles, Params, Physics, Scheme, remesh,
+    Integrator, Lambda42, Lattice, M4Prime, Model, ModelParticles, Params, Physics, Scheme,
+    TimeStepLimits, remesh,
 };
 use sphi::scene::{Sample, Scene, Setup};
 use sphi::{CellList, Filter, FitForm, Real};
@@ -27,55 +29,15 @@ fn io(e: impl std::fmt::Display) -> String {
     e.to_string()
 }
 
-/// Resident memory per particle, with a margin of about 2: Taylor–Green with rational-9
-/// n = 4 and rayon grew from 17.0 to 48.3 MiB between N = 100 and 200 (`/usr/bin/time -v`),
-/// 1.07 KiB per particle.
-const BYTES_PER_PARTICLE: u64 = 2048;
-
-/// Time steps a run may take; at the driver's typical 1e6 particle-steps/s this bounds a run of
-/// 10⁴ particles to about a day.
-const MAX_STEPS: f64 = 1e7;
-
-/// Refuses a configuration that passed every range check but cannot run: more particles than
-/// the machine's available memory holds, or so small a time step that the run would not end.
-fn budget(cfg: &Config, particles: usize, h: f64, c0: f64) -> Result<(), String> {
-    let dt = cfg.cfl * h / c0;
-    let steps = (cfg.t_end / dt).ceil();
-    if steps.is_nan() || steps > MAX_STEPS {
-        return Err(format!(
-            "the run would take {steps:.3e} time steps (t_end {} / dt {dt:.3e}), more than {MAX_STEPS:.0e}: raise --cfl or lower --t-end",
-            cfg.t_end
-        ));
-    }
-    let need = particles as u64 * BYTES_PER_PARTICLE;
-    if let Some(have) = available_memory()
-        && need > have
-    {
-        return Err(format!(
-            "{particles} particles need about {} MiB, more than the {} MiB available: lower --resolution",
-            need >> 20,
-            have >> 20
-        ));
-    }
-    Ok(())
-}
-
-/// `MemAvailable` of `/proc/meminfo`, where there is one.
-fn available_memory() -> Option<u64> {
-    let info = std::fs::read_to_string("/proc/meminfo").ok()?;
-    let line = info.lines().find(|l| l.starts_with("MemAvailable:"))?;
-    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kib * 1024)
-}
-
 /// What the run loop needs from a model. Object safe: the loop, the outputs and the summary
 /// are compiled once, not once per model type (each of which costs compile time).
 trait Stepper {
     fn time(&self) -> f64;
     fn steps(&self) -> usize;
-    fn dt(&self, p: &ModelParticles<f64, 2>) -> f64;
+    fn dt(&self, p: &ModelParticles<f64, 2>) -> Result<f64, sphi::Error>;
+    fn worst_limits(&self) -> TimeStepLimits<f64>;
     fn step(&mut self, p: &mut ModelParticles<f64, 2>, dt: f64) -> Result<(), sphi::Error>;
-    fn kinetic_energy(&self, p: &ModelParticles<f64, 2>) -> f64;
+    fn kinetic_energy(&self, p: &ModelParticles<f64, 2>) -> Result<f64, sphi::Error>;
     fn rho0(&self) -> f64;
     /// The sub-particle stress (2.13) of `q`, which it sorts by a cell list of its own.
     fn sub_particle_stress(
@@ -94,14 +56,17 @@ impl<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64>> Stepper
     fn steps(&self) -> usize {
         Model::steps(self)
     }
-    fn dt(&self, p: &ModelParticles<f64, 2>) -> f64 {
+    fn dt(&self, p: &ModelParticles<f64, 2>) -> Result<f64, sphi::Error> {
         Model::dt(self, p)
+    }
+    fn worst_limits(&self) -> TimeStepLimits<f64> {
+        self.worst_time_step_limits()
     }
     fn step(&mut self, p: &mut ModelParticles<f64, 2>, dt: f64) -> Result<(), sphi::Error> {
         Model::step(self, p, dt)
     }
-    fn kinetic_energy(&self, p: &ModelParticles<f64, 2>) -> f64 {
-        self.diagnostics(p).kinetic_energy
+    fn kinetic_energy(&self, p: &ModelParticles<f64, 2>) -> Result<f64, sphi::Error> {
+        Ok(self.diagnostics(p)?.kinetic_energy)
     }
     fn rho0(&self) -> f64 {
         self.eos().rho0
@@ -137,15 +102,26 @@ fn params(cfg: &Config) -> Params<f64> {
     }
 }
 
+/// A finished run: its summary line, the steps it took and the estimate it was given.
+#[derive(Clone, Debug)]
+pub struct Summary {
+    /// The line the driver prints (empty for `--dry-run`).
+    pub line: String,
+    /// Time steps taken.
+    pub steps: usize,
+    /// The estimate printed before the run.
+    pub estimate: Estimate,
+}
+
 /// Runs `scene` with filter `F`, order `N` and `physics`, writes every output and returns the
-/// summary line (an error, with the line, when the run stopped early).
+/// summary (an error, with the line, when the run stopped early).
 pub fn run<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64> + Default>(
     cfg: &Config,
     scene: &dyn Scene,
     setup: Setup,
     layers: usize,
     physics: P,
-) -> Result<String, String> {
+) -> Result<Summary, String> {
     let h = cfg.hdx * setup.dx;
     let mut model =
         Model::<F, 2, N, f64, P, S>::new(h, setup.eos, physics, params(cfg), setup.domain, cfg.par)
@@ -163,8 +139,18 @@ fn report(
     layers: usize,
     h: f64,
     (filter, order): (&str, usize),
-) -> Result<String, String> {
-    budget(cfg, setup.particles.len(), h, setup.eos.c0)?;
+) -> Result<Summary, String> {
+    let estimate = budget::estimate(cfg, setup.particles.len(), model.worst_limits())?;
+    if !cfg.quiet {
+        eprintln!("sph2d: {estimate}");
+    }
+    if cfg.dry_run {
+        return Ok(Summary {
+            line: String::new(),
+            steps: 0,
+            estimate,
+        });
+    }
     let o = simulate(cfg, scene, model, setup.particles, &setup.lattice)?;
     let n = cfg.resolution;
     for t in scene
@@ -224,7 +210,11 @@ fn report(
             "{line} | STOPPED: {e} (output so far is in {})",
             cfg.out.display()
         )),
-        None => Ok(line),
+        None => Ok(Summary {
+            line,
+            steps: o.steps,
+            estimate,
+        }),
     }
 }
 
@@ -240,7 +230,11 @@ fn simulate(
     header.extend(scene.columns());
     let mut csv = Csv::create(&cfg.out.join("diagnostics.csv"), &header).map_err(io)?;
     let mut vtk = VtkSeries::new(&cfg.out);
-    let bar = ProgressBar::new(1000);
+    let bar = if cfg.quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(1000)
+    };
     bar.set_style(
         ProgressStyle::with_template("{bar:40} t = {msg} [{elapsed_precise} < {eta_precise}]")
             .map_err(io)?,
@@ -252,11 +246,13 @@ fn simulate(
      -> Result<(), String> {
         let now = Sample {
             time: model.time(),
-            kinetic_energy: model.kinetic_energy(p),
+            kinetic_energy: model.kinetic_energy(p).map_err(io)?,
         };
         let first = rows.first().map_or(now, |r| r.0);
         let previous = rows.last().map(|r| r.0);
-        let diag = scene.diagnostics(cfg.resolution, now, p, first, previous);
+        let diag = scene
+            .diagnostics(cfg.resolution, now, p, first, previous)
+            .map_err(io)?;
         // The sub-particle stress (2.13) on a copy sorted by a cell list of its own (the
         // model's belongs to the particle order of its last step, before any remeshing).
         let mut q = p.clone();
@@ -299,7 +295,13 @@ fn simulate(
     let mut stopped = None;
     while model.time() < cfg.t_end * (1.0 - 1e-12) {
         let target = cfg.t_end * next as f64 / cfg.outputs as f64;
-        let dt = model.dt(&p).min(target - model.time());
+        let dt = match model.dt(&p) {
+            Ok(dt) => dt.min(target - model.time()),
+            Err(e) => {
+                stopped = Some(e.to_string());
+                break;
+            }
+        };
         if let Err(e) = model.step(&mut p, dt) {
             stopped = Some(e.to_string());
             break;
@@ -443,27 +445,4 @@ fn figures(cfg: &Config, scene: &dyn Scene, o: &Outcome) -> Result<(), String> {
         series,
     };
     plot::lines(&cfg.out.join("diagnostics.png"), &fig).map_err(io)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::cli::tests::parse;
-
-    #[test]
-    fn runs_that_cannot_finish_or_fit_are_refused_before_they_start() {
-        // Taylor–Green at the defaults: N = 32, h = 3/32, c₀ = 10 U: 1.1e3 steps, accepted.
-        let cfg = parse("taylor-green").unwrap();
-        assert_eq!(budget(&cfg, 1024, 3.0 / 32.0, 10.0), Ok(()));
-        // The same with a CFL of 1e-9 passes the range check but would take 1.1e12 steps.
-        let cfg = parse("taylor-green --cfl 1e-9").unwrap();
-        let e = budget(&cfg, 1024, 3.0 / 32.0, 10.0).unwrap_err();
-        assert!(e.contains("time steps") && e.contains("--cfl"), "{e}");
-        // More particles than any machine's memory holds.
-        let cfg = parse("taylor-green").unwrap();
-        if available_memory().is_some() {
-            let e = budget(&cfg, usize::MAX >> 12, 3.0 / 32.0, 10.0).unwrap_err();
-            assert!(e.contains("MiB") && e.contains("--resolution"), "{e}");
-        }
-    }
 }

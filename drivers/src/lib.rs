@@ -1,0 +1,9 @@
+//! The time-stepping drivers of `sphi`, as a library with thin executables in `examples/`, so
+//! that their configuration checks and run budgets can be tested and fuzzed (`fuzz/`) through
+//! the same code the executables run.
+//!
+//! * [`sph2d`]: the 2D driver (`cargo run --release --example sph2d -- taylor-green`).
+
+#[path = "../../examples/shared/defaults.rs"]
+mod defaults;
+pub mod sph2d;

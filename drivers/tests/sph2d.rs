@@ -1,0 +1,240 @@
+//! The driver's configuration checks, its refusals and its run budget, through the same code
+//! the `sph2d` executable runs.
+
+use sphi_drivers::sph2d::cli::{FitName, IntegratorName, SchemeName, TensileName};
+use sphi_drivers::sph2d::{self, Config};
+
+/// `args` with an output directory of this call's own (the tests run in parallel threads).
+fn parse(args: &str) -> Result<Config, String> {
+    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let k = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let tmp = std::env::temp_dir().join(format!("sph2d-test-{}-{k}", std::process::id()));
+    let out = tmp.display().to_string();
+    sph2d::parse(args.split_whitespace().chain(["--out", out.as_str()]))
+}
+
+fn refused(args: &str, needle: &str) {
+    match parse(args) {
+        Ok(c) => panic!("'{args}' was accepted: {c:?}"),
+        Err(e) => assert!(e.contains(needle), "'{args}': '{e}' lacks '{needle}'"),
+    }
+}
+
+#[test]
+fn defaults_are_the_documented_ones() {
+    let c = parse("taylor-green").unwrap();
+    assert_eq!(
+        (c.filter.as_str(), c.order, c.resolution),
+        ("rational-9", 1, 32)
+    );
+    assert_eq!((c.hdx, c.cfl, c.t_end, c.shifting), (3.0, 0.25, 1.0, 0.0));
+    assert_eq!(
+        (c.scheme, c.integrator, c.remesh),
+        (SchemeName::Adjoint, IntegratorName::Symplectic, 1)
+    );
+    let c = parse("cavity --baseline").unwrap();
+    assert_eq!((c.order, c.hdx, c.resolution), (0, 1.5, 40));
+    assert_eq!(
+        (c.filter.as_str(), c.remesh, c.shifting),
+        ("wendland-c6", 0, 0.3)
+    );
+    let c = parse("taylor-green --remesh 0").unwrap();
+    assert_eq!(c.shifting, 0.3);
+    let c = parse("poiseuille").unwrap();
+    assert_eq!((c.resolution, c.t_end, c.shifting), (20, 1.0, 0.0));
+    // The dam break: textbook SPH unless an order is given, then SPH-i with the difference
+    // FIT; δ = 0.1, 64 outputs, no tensile treatment, no shifting.
+    let c = parse("dam-break").unwrap();
+    assert!(c.baseline);
+    assert_eq!(
+        (c.filter.as_str(), c.order, c.resolution),
+        ("wendland-c6", 0, 40)
+    );
+    assert_eq!((c.diffusion, c.outputs, c.shifting), (0.1, 64, 0.0));
+    assert_eq!((c.tensile, c.fit), (TensileName::None, FitName::Direct));
+    let c = parse("dam-break --order 1").unwrap();
+    assert!(!c.baseline);
+    assert_eq!(
+        (c.scheme, c.fit),
+        (SchemeName::Adjoint, FitName::Difference)
+    );
+    let c = parse("dam-break --tensile floor --diffusion 0").unwrap();
+    assert_eq!((c.tensile, c.diffusion), (TensileName::Floor, 0.0));
+}
+
+#[test]
+fn configurations_that_cannot_run_are_refused_before_the_run() {
+    refused("taylor-green --resolution 0", "resolution");
+    refused("taylor-green --t-end 0", "t-end");
+    refused("taylor-green --t-end -1", "t-end");
+    refused("taylor-green --t-end NaN", "t-end");
+    refused("taylor-green --cfl 0", "cfl");
+    refused("taylor-green --cfl 1.5", "cfl");
+    refused("taylor-green --hdx 0.5", "hdx");
+    refused(
+        "taylor-green --filter wendland-c6 --order 4",
+        "choose 0..=3",
+    );
+    refused(
+        "taylor-green --filter wendland-c2 --order 2",
+        "choose 0..=1",
+    );
+    refused("taylor-green --baseline --order 1", "--order 0");
+    refused("taylor-green --filter nope", "wendland-c4");
+    refused("taylor-green --shifting -1", "shifting");
+    refused("taylor-green --diffusion -0.1", "diffusion");
+    refused("taylor-green --diffusion nan", "diffusion");
+    refused("taylor-green --mach 0", "mach");
+    refused("taylor-green --mach 0.5", "mach");
+    refused("taylor-green --scheme nope", "adjoint");
+    refused("vortex", "taylor-green");
+    refused("taylor-green --tensile floor", "free surface");
+    refused("dam-break --viscosity stress", "dam break");
+    refused("dam-break --tensile nope", "floor");
+    refused("dam-break --fit nope", "difference");
+}
+
+#[test]
+fn an_output_directory_that_cannot_be_written_is_refused() {
+    let file = std::env::temp_dir().join("sph2d-not-a-directory");
+    std::fs::write(&file, b"").unwrap();
+    let e = sph2d::parse(["poiseuille", "--out", file.join("sub").to_str().unwrap()]).unwrap_err();
+    assert!(e.contains("cannot write to output directory"), "{e}");
+}
+
+#[test]
+fn every_offered_filter_is_in_the_catalogue_with_its_orders() {
+    use sphi_drivers::sph2d::dispatch::{FILTER_NAMES, max_order};
+    for name in FILTER_NAMES {
+        assert!(max_order(name).is_some(), "{name}");
+    }
+    // Independent of the catalogue: the smoothness argument of the README's filter table.
+    assert_eq!(max_order("wendland-c6"), Some(3));
+    assert_eq!(max_order("rational-9"), Some(4));
+    assert_eq!(max_order("cubic-spline"), Some(1));
+    assert_eq!(max_order("nope"), None);
+}
+
+/// A configuration this build leaves out is refused with the feature that adds it, before any
+/// particle is set up.
+#[test]
+#[cfg(not(feature = "all-filters"))]
+fn a_filter_that_is_not_compiled_in_names_its_feature() {
+    let cfg = parse("taylor-green --filter gaussian --order 2").unwrap();
+    let e = sph2d::run(&cfg).unwrap_err();
+    assert!(
+        e.contains("gaussian") && e.contains("--features all-filters"),
+        "{e}"
+    );
+}
+
+#[test]
+#[cfg(not(feature = "all-terms"))]
+fn a_term_that_is_not_compiled_in_names_its_feature() {
+    for args in [
+        "taylor-green --viscosity stress",
+        "dam-break --tensile floor",
+        "dam-break --shifting 0.1",
+    ] {
+        let cfg = parse(args).unwrap();
+        let e = sph2d::run(&cfg).unwrap_err();
+        assert!(e.contains("--features all-terms"), "{args}: {e}");
+    }
+}
+
+/// For a sample of accepted configurations, one per limit that can set the time step, the
+/// steps a run takes stay within the estimate printed before it.
+#[test]
+fn runs_stay_within_their_estimate() {
+    // The limits at the smallest step (Ma 0.5), from the scenes' parameters: Taylor–Green and
+    // the cavity at N = 16 and 8 are acoustic (C h/(1.5 c₀) = 3.1e-3 and 6.3e-3 against
+    // 0.125 h²/ν = 0.44 and 1.8); Poiseuille at N = 8 is viscous (0.125 h²/ν = 0.018 against
+    // 0.25); the dam break at N = 6 acoustic (2.1e-3 √(L/g) against the diffusion's 2.6e-3);
+    // δ = 10 makes Taylor–Green's diffusion limit 3.9e-5.
+    for (args, binding) in [
+        ("taylor-green --resolution 16 --t-end 0.05", "acoustic"),
+        (
+            "taylor-green --resolution 16 --t-end 0.05 --baseline",
+            "acoustic",
+        ),
+        (
+            "poiseuille --resolution 8 --t-end 0.1 --outputs 3",
+            "viscous",
+        ),
+        ("cavity --resolution 8 --t-end 0.02 --outputs 1", "acoustic"),
+        (
+            "dam-break --resolution 6 --t-end 0.01 --outputs 2",
+            "acoustic",
+        ),
+        (
+            "taylor-green --resolution 16 --t-end 0.005 --diffusion 10 --remesh 0",
+            "diffusion",
+        ),
+    ] {
+        let cfg = parse(&format!("{args} --serial")).unwrap();
+        let s = sph2d::run(&cfg).unwrap_or_else(|e| panic!("{args}: {e}"));
+        assert_eq!(s.estimate.binding, binding, "{args}: {:?}", s.estimate);
+        assert!(
+            s.steps as u64 <= s.estimate.steps && s.steps > 0,
+            "{args}: {} steps, estimate {}",
+            s.steps,
+            s.estimate.steps
+        );
+    }
+}
+
+/// Configurations that pass every range check but cannot finish or fit are refused before
+/// they start, with the numbers; a dry run prints the estimate and runs nothing.
+#[test]
+fn runs_that_cannot_finish_or_fit_are_refused_before_they_start() {
+    let refused_run = |args: &str, needles: &[&str]| {
+        let cfg = parse(args).unwrap();
+        let e = sph2d::run(&cfg).unwrap_err();
+        for n in needles {
+            assert!(e.contains(n), "'{args}': '{e}' lacks '{n}'");
+        }
+    };
+    // A CFL of 1e-9: 1e11 acoustic steps.
+    refused_run(
+        "taylor-green --cfl 1e-9 --dry-run",
+        &["time steps", "acoustic", "--cfl"],
+    );
+    // Strong diffusion at a large resolution: the diffusion limit, not the acoustic one, sets
+    // the step (the acoustic estimate alone would accept it).
+    refused_run(
+        "taylor-green --resolution 1024 --diffusion 10 --remesh 0 --dry-run",
+        &["diffusion limit", "--diffusion"],
+    );
+    // A periodic box too small for the support and the neighbour search's skin.
+    refused_run(
+        "taylor-green --resolution 8 --hdx 6 --dry-run",
+        &["periodic axis 0"],
+    );
+    let cfg = parse("taylor-green --resolution 16 --dry-run").unwrap();
+    let s = sph2d::run(&cfg).unwrap();
+    assert_eq!((s.steps, s.line.as_str()), (0, ""));
+    assert_eq!(s.estimate.particles, 256);
+    // Taylor–Green at N = 16: h = 3/16, c₀ = U/Ma = 10, the smallest step at Ma 0.5 is
+    // 0.25 h/(1.5 c₀) = 1/320, so t = 1 takes at most 320 steps plus two per output time.
+    assert!((s.estimate.dt_min - 1.0 / 320.0).abs() < 1e-17);
+    assert!((360..=361).contains(&s.estimate.steps), "{:?}", s.estimate);
+}
+
+/// The disk and memory bounds, on the estimate itself: a million particles fit this machine's
+/// memory, ten thousand frames of them no disk here.
+#[test]
+fn output_that_does_not_fit_the_disk_is_refused() {
+    use sphi::model::TimeStepLimits;
+    let limits = TimeStepLimits {
+        acoustic: 1e-2,
+        viscous: None,
+        diffusion: None,
+        body: None,
+    };
+    let cfg = parse("taylor-green --outputs 10000 --t-end 1").unwrap();
+    let e = sph2d::budget::estimate(&cfg, 1_000_000, limits).unwrap_err();
+    assert!(e.contains("free under") && e.contains("--outputs"), "{e}");
+    let cfg = parse("taylor-green --outputs 1 --t-end 1").unwrap();
+    let ok = sph2d::budget::estimate(&cfg, 1000, limits).unwrap();
+    assert_eq!(ok.steps, 100 + 2);
+}

@@ -215,6 +215,13 @@ pub enum Error {
         /// How far beyond its cell it may move, in the positions' units (0 for a pair list).
         allowed: f64,
     },
+    /// A particle's neighbours do not determine its moment correction (see
+    /// [`Sph::corrections`](crate::Sph::corrections)): fewer than the basis has monomials, or
+    /// all of them on a lower-dimensional set.
+    SingularMoments {
+        /// The particle.
+        index: usize,
+    },
     /// A scene diagnostic came out infinite or NaN for a finite state (see
     /// [`Scene::diagnostics`](crate::scene::Scene::diagnostics)).
     NonFiniteDiagnostic {
@@ -338,6 +345,10 @@ impl fmt::Display for Error {
                 f,
                 "particle {index} moved farther than {} since the neighbour structure was built: rebuild it",
                 Num(allowed)
+            ),
+            Error::SingularMoments { index } => write!(
+                f,
+                "particle {index}: its neighbours do not determine the moment correction (too few, or on a lower-dimensional set)"
             ),
             Error::NonFiniteDiagnostic { column, value } => write!(
                 f,

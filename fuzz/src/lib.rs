@@ -8,9 +8,10 @@
 //!   brute-force search, on any positions in any domain.
 //! * [`operators`]: every particle operator on small arbitrary particle sets.
 //! * [`stability`]: short runs of the model inside the limits `docs/stability.md` claims.
-//! * [`driver`]: the 2D driver's configuration checks and run budget on arbitrary command
+//! * `driver` (feature `driver`, on by default): the 2D driver's configuration checks and run budget on arbitrary command
 //!   lines.
 
+#[cfg(feature = "driver")]
 pub mod driver;
 pub mod input;
 pub mod kernels;

@@ -44,6 +44,7 @@ fn stability() {
     replay("stability", sphi_fuzz::stability::check);
 }
 
+#[cfg(feature = "driver")]
 #[test]
 fn driver() {
     replay("driver", sphi_fuzz::driver::check);

@@ -55,6 +55,8 @@
 //!   needs resolution: below h/Δx ≈ 5 the lattice sums of the top-order φ_n alias and the DIT can
 //!   be worse than no deconvolution (`tests/extremes.rs` has the numbers).
 
+#[cfg(feature = "alloc")]
+pub mod corrected;
 pub mod defiltered;
 pub mod filtering;
 mod gather;

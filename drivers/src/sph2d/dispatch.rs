@@ -54,6 +54,11 @@ macro_rules! compiled {
                 )),
             }
         }
+
+        // Every compiled (filter, order) is admissible: the filter's tables are evaluated
+        // here, at `cargo check` (so clippy with --all-features proves the whole catalogue
+        // without compiling its models).
+        const _: () = {$($(let _tables = sphi::Adf::<$f, 2, $n>::MOMENTS;)*)*};
     };
 }
 

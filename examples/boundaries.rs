@@ -382,6 +382,120 @@ fn column<F: Filter, const N: usize>(
     Ok(worst)
 }
 
+/// How section 3 takes the pressure gradient.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum GradientForm {
+    /// The model's G(p|w) with ρ = ⟨ρ⟩ = 1: the symmetric textbook form (conservative).
+    Textbook,
+    /// Corrected towards `targets`, difference form Σ V_j (p_j − p_i) ∇̃_ij (consistent).
+    Difference(Targets, usize),
+    /// Corrected towards `targets`, antisymmetrised Σ V_j (p_i + p_j) Â_ij (conservative).
+    Conservative(Targets, usize),
+}
+
+impl GradientForm {
+    fn name(&self) -> String {
+        let t = |t: &Targets| match t {
+            Targets::Identity => "textbook RK",
+            Targets::Kernels => "SPH-i corrected",
+        };
+        match self {
+            GradientForm::Textbook => "textbook, symmetric".into(),
+            GradientForm::Difference(tg, m) => format!("{}, m = {m}, difference", t(tg)),
+            GradientForm::Conservative(tg, m) => format!("{}, m = {m}, antisymmetrised", t(tg)),
+        }
+    }
+}
+
+/// Section 3: ∇f on the jittered lattice: the max-norm error relative to max |∇f|, and the
+/// momentum residual |Σ_i V_i ∇f_i| / Σ_i V_i |∇f_i| (zero for a conservative form).
+fn gradient_error<F: Filter, const N: usize>(
+    form: GradientForm,
+    n: usize,
+    hdx: f64,
+) -> Result<(f64, f64), sphi::Error> {
+    let sph = Sph::<F, 2, N, f64>::new(hdx / n as f64)?;
+    let (p, cells, _) = jittered(n, sph.radius(), 0.25);
+    let (x, vol) = (p.x(), p.vol());
+    let mut g = vec![Vector2::zeros(); p.len()];
+    match form {
+        GradientForm::Textbook => {
+            let f = Fields::textbook(x, vol, p.rho(), p.p(), p.u());
+            sph.gradient(Par::Seq, &cells, &f, &mut g)?;
+        }
+        GradientForm::Difference(t, m) | GradientForm::Conservative(t, m) => {
+            let c = sph.corrections(Par::Seq, &cells, x, vol, m, t)?;
+            // SPH-i differentiates the filtered field with φ_n (∇(φ_n ∗ w ∗ f) = ∇f + O(h^{2n+2}));
+            // the reproducing-kernel baseline the field itself.
+            let mut field = p.p().to_vec();
+            if t == Targets::Kernels {
+                sph.fit_corrected(Par::Seq, &cells, &c, x, vol, p.p(), &mut field)?;
+            }
+            if matches!(form, GradientForm::Difference(..)) {
+                sph.gradient_corrected(Par::Seq, &cells, &c, x, vol, &field, &mut g)?;
+            } else {
+                sph.gradient_conservative(Par::Seq, &cells, &c, x, vol, &field, &mut g)?;
+            }
+        }
+    }
+    let exact = |x: &Vector2<f64>| {
+        let (s0, c0) = (TAU * x.x).sin_cos();
+        let (s1, c1) = (TAU * x.y).sin_cos();
+        Vector2::new(TAU * c0 * s1, TAU * s0 * c1)
+    };
+    let (mut err, mut peak, mut sum, mut abs) = (0.0f64, 0.0f64, Vector2::zeros(), 0.0);
+    for ((xi, gi), v) in x.iter().zip(&g).zip(vol) {
+        let e = exact(xi);
+        err = err.max((gi - e).norm());
+        peak = peak.max(e.norm());
+        sum += gi * *v;
+        abs += gi.norm() * v;
+    }
+    Ok((err / peak, sum.norm() / abs))
+}
+
+/// Section 3's table for filter F (n = 1, the corrections of degree 3).
+fn gradient_rows<F: Filter>(resolutions: &[usize], md: &mut String) {
+    let forms: [(GradientForm, f64); 5] = [
+        (GradientForm::Textbook, 3.0),
+        (GradientForm::Difference(Targets::Identity, 3), 2.0),
+        (GradientForm::Conservative(Targets::Identity, 3), 2.0),
+        (GradientForm::Difference(Targets::Kernels, 3), 2.0),
+        (GradientForm::Conservative(Targets::Kernels, 3), 2.0),
+    ];
+    for (form, hdx) in forms {
+        let points: Vec<(usize, f64, f64, f64)> = resolutions
+            .iter()
+            .map(|&n| {
+                let r = match form {
+                    GradientForm::Textbook => gradient_error::<F, 0>(form, n, hdx),
+                    GradientForm::Difference(Targets::Identity, _)
+                    | GradientForm::Conservative(Targets::Identity, _) => {
+                        gradient_error::<F, 0>(form, n, hdx)
+                    }
+                    _ => gradient_error::<F, 1>(form, n, hdx),
+                };
+                let (e, m) = r.unwrap_or_else(|err| {
+                    eprintln!("{} {} N={n}: {err}", F::NAME, form.name());
+                    (f64::NAN, f64::NAN)
+                });
+                (n, e, m, 0.0)
+            })
+            .collect();
+        let _ = write!(md, "| {} | {} | {hdx} |", F::NAME, form.name());
+        for p in &points {
+            let _ = write!(md, " {} |", sci(p.1));
+        }
+        let last = points[points.len() - 1];
+        let _ = writeln!(
+            md,
+            " {} | {} |",
+            fixed(order(&points, |p| p.1)),
+            sci(last.2)
+        );
+    }
+}
+
 fn main() -> ExitCode {
     let mut out = None;
     let mut quick = false;
@@ -427,6 +541,9 @@ fn main() -> ExitCode {
     }
     surface_rows!(WendlandC6, 0: 1.5, 1; 1: 3.0, 3; 2: 3.0, 5;);
     surface_rows!(Rational<9>, 0: 1.5, 1; 1: 3.0, 3; 2: 3.0, 5; 3: 4.0, 5;);
+    let mut gradients = String::new();
+    gradient_rows::<Rational<9>>(resolutions, &mut gradients);
+    gradient_rows::<WendlandC6>(resolutions, &mut gradients);
     let minutes = start.elapsed().as_secs_f64() / 60.0;
     let _ = write!(
         md,
@@ -456,6 +573,23 @@ fn main() -> ExitCode {
          | filter | n | h/Δx | plain | corrected |\n|---|---|---|---|---|\n",
     );
     md.push_str(&surface);
+    let _ = write!(
+        md,
+        "\n## 3. What the correction costs in conservation: the pressure gradient\n\n\
+         ∇f for f = sin 2πx sin 2πy on the jittered lattice of section 1 (SPH-i: of the \
+         corrected FIT ⟨f⟩ with the corrected ∇φ₁): the max-norm error \
+         relative to max |∇f| and its order, and the momentum residual \
+         |Σ_i V_i ∇f_i| / Σ_i V_i |∇f_i| at the finest N (zero to round-off for a form whose pair \
+         terms are antisymmetric, so that pressure forces sum to zero).\n\n\
+         | filter | form | h/Δx |{} order | momentum residual, N = {} |\n|---|---|---|{}---|---|\n",
+        resolutions
+            .iter()
+            .map(|n| format!(" N = {n} |"))
+            .collect::<String>(),
+        resolutions[resolutions.len() - 1],
+        "---|".repeat(resolutions.len())
+    );
+    md.push_str(&gradients);
     md.push_str(include_str!("boundaries_notes.md"));
     if let Err(e) = std::fs::write(&out, &md) {
         eprintln!("boundaries: cannot write {out}: {e}");

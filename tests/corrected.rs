@@ -242,3 +242,47 @@ macro_rules! reproduce_all {
 fn corrected_operators_reproduce_polynomials() {
     for_all_filters!(reproduce_all);
 }
+
+/// The antisymmetrised gradient conserves momentum on a disordered set: the pressure forces
+/// −V_i Σ_j V_j (p_i + p_j) Â_ij sum to zero to round-off (a conservation law, independent of
+/// the corrections' values), for any field; the consistent difference form does not (the
+/// control), which is what `docs/boundaries.md` section 3 measures.
+#[test]
+fn the_antisymmetrised_gradient_conserves_momentum() {
+    fn check<F: Filter, const N: usize>(targets: Targets) {
+        let mut particles = set::<2>(14, 0.1, None, 5);
+        let sph = Sph::<F, 2, N, f64>::new(0.25).unwrap();
+        let domain = Domain::new([-1.0, -1.0], [2.5, 2.5], [false; 2]).unwrap();
+        let mut cells = CellList::new();
+        cells
+            .rebuild(&mut particles, &domain, sph.radius())
+            .unwrap();
+        let (x, vol) = (particles.x(), particles.vol());
+        let c = sph
+            .corrections(Par::Seq, &cells, x, vol, 3, targets)
+            .unwrap();
+        let mut rng = Lcg(17);
+        let p: Vec<f64> = x.iter().map(|_| 2.0 * rng.next() - 1.0).collect();
+        let residual = |g: &[SVector<f64, 2>]| {
+            let sum: SVector<f64, 2> = g.iter().zip(vol).map(|(g, v)| g * *v).sum();
+            let abs: f64 = g.iter().zip(vol).map(|(g, v)| g.norm() * v).sum();
+            sum.norm() / abs
+        };
+        let mut g = vec![SVector::zeros(); x.len()];
+        sph.gradient_conservative(Par::Seq, &cells, &c, x, vol, &p, &mut g)
+            .unwrap();
+        let conservative = residual(&g);
+        sph.gradient_corrected(Par::Seq, &cells, &c, x, vol, &p, &mut g)
+            .unwrap();
+        let difference = residual(&g);
+        assert!(
+            conservative < 1e-13 && difference > 1e-6,
+            "{} n={N} {targets:?}: residual {conservative:.2e} (antisymmetrised), \
+             {difference:.2e} (difference form)",
+            F::NAME
+        );
+    }
+    check::<sphi::Rational<9>, 1>(Targets::Kernels);
+    check::<sphi::WendlandC6, 1>(Targets::Kernels);
+    check::<sphi::WendlandC6, 0>(Targets::Identity);
+}

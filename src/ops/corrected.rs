@@ -595,6 +595,42 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
     }
 }
 
+impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
+    /// The momentum-conserving form of the corrected gradient: Σ_j V_j (f_i + f_j) Â_ij with
+    /// the antisymmetrised kernel Â_ij = (∇̃φ_ij − ∇̃φ_ji)/2, each side with its own particle's
+    /// correction. Â_ji = −Â_ij, so the pressure forces −V_i Σ_j V_j (p_i + p_j) Â_ij of all
+    /// particles sum to zero exactly; the price is consistency: Σ_j V_j Â_ij vanishes only
+    /// where neighbouring corrections agree (measured in `docs/boundaries.md`).
+    #[allow(clippy::too_many_arguments)] // the plain operator's arguments and the corrections
+    pub fn gradient_conservative<Nb: Neighbours<T, D>>(
+        &self,
+        par: Par,
+        nb: &Nb,
+        c: &Corrections<T, D>,
+        x: &[SVector<T, D>],
+        vol: &[T],
+        field: &[T],
+        out: &mut [SVector<T, D>],
+    ) -> Result<(), Error> {
+        let n = x.len();
+        check_len(Quantity::Volume, n, vol.len())?;
+        check_len(Quantity::Coefficient, n, field.len())?;
+        c.check(n)?;
+        let k = c.basis.len();
+        let half = T::of(0.5);
+        let op = self.sum(
+            |_| (SVector::<T, D>::zeros(), vec![T::zero(); k]),
+            move |(s, p): &mut (SVector<T, D>, Vec<T>), i, j, rij, r| {
+                let gi = self.corrected(c, i, rij, r, p).grad_phi;
+                let gj = self.corrected(c, j, &-*rij, r, p).grad_phi;
+                *s += (gi - gj) * ((field[i] + field[j]) * vol[j] * half);
+            },
+            |_, (s, _)| s,
+        );
+        self.gather(par, nb, x, &op, out)
+    }
+}
+
 /// A field the corrected FIT and DIT sum: a scalar or a vector.
 pub trait Field<T>:
     Copy + Send + Sync + Add<Output = Self> + Mul<T, Output = Self> + super::Finite

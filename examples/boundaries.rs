@@ -20,6 +20,7 @@ use sphi::{
     CellList, Domain, Fields, Filter, FitForm, Neighbours, Par, Particles, Rational, Sph,
     WendlandC6,
 };
+use sphi_support::measure::{seconds_per_call, xorshift};
 use std::fmt::Write as _;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -58,25 +59,6 @@ struct Row {
     hdx: f64,
     /// Per resolution: (N, D(u|φ) error, DIT∘FIT error (NaN where there is none), µs).
     points: Vec<(usize, f64, f64, f64)>,
-}
-
-fn xorshift(s: &mut u64) -> f64 {
-    *s ^= *s << 13;
-    *s ^= *s >> 7;
-    *s ^= *s << 17;
-    (*s >> 11) as f64 / (1u64 << 53) as f64
-}
-
-/// Seconds per call of `f`, over at least `min` seconds (after one warm-up call).
-fn time(min: f64, mut f: impl FnMut()) -> f64 {
-    f();
-    let start = Instant::now();
-    let mut calls = 0u32;
-    while calls < 2 || start.elapsed().as_secs_f64() < min {
-        f();
-        calls += 1;
-    }
-    start.elapsed().as_secs_f64() / calls as f64
 }
 
 /// The jittered N × N lattice of the periodic unit square with f = sin 2πx sin 2πy, u = (f, f),
@@ -194,7 +176,7 @@ fn measure<F: Filter, const N: usize>(
         }
     };
     let (mut d2, mut b2) = (div.clone(), back.clone());
-    let seconds = time(timing, || {
+    let seconds = seconds_per_call(timing, || {
         let _ = once(&mut d2, &mut b2);
     });
     Ok((e_div, e_dit, seconds * 1e6))

@@ -10,6 +10,7 @@ use nalgebra::SVector;
 use sphi::ops::FluidOutputs;
 use sphi::ops::LaplacianInputs;
 use sphi::{CellList, Domain, Fields, Filter, FitForm, Par, Particles, Sph};
+use sphi_support::measure::xorshift;
 use std::f64::consts::PI;
 
 /// Lattice kind.
@@ -34,13 +35,6 @@ pub struct Errors {
     pub divergence: f64,
     /// L(κ, f|φ) against ∇·(κ∇f).
     pub laplacian: f64,
-}
-
-fn xorshift(s: &mut u64) -> f64 {
-    *s ^= *s << 13;
-    *s ^= *s >> 7;
-    *s ^= *s << 17;
-    (*s >> 11) as f64 / (1u64 << 53) as f64
 }
 
 fn field<const D: usize>(x: &SVector<f64, D>) -> (f64, SVector<f64, D>, f64) {

@@ -18,6 +18,7 @@ use sphi::model::{
 use sphi::ops::FluidOutputs;
 use sphi::scene::TaylorGreen;
 use sphi::{CellList, Domain, Fields, Filter, FitForm, Neighbours, Par, Particles, Real, Sph};
+use sphi_support::measure::{seconds_per_call, xorshift};
 use std::time::Instant;
 
 /// What a configuration costs, with the error it reached.
@@ -107,25 +108,6 @@ pub fn mark_pareto(points: &mut [Point]) {
             .any(|&(j, c, t2, e2)| j != k && c == case && t2 <= t && e2 <= e && (t2 < t || e2 < e));
         points[k].pareto = !dominated;
     }
-}
-
-/// Repeats `f` until it has run for `min` seconds (at least twice); seconds per call.
-fn time(min: f64, mut f: impl FnMut()) -> f64 {
-    f(); // warm-up: caches, page faults, the thread pool
-    let start = Instant::now();
-    let mut calls = 0u32;
-    while calls < 2 || start.elapsed().as_secs_f64() < min {
-        f();
-        calls += 1;
-    }
-    start.elapsed().as_secs_f64() / calls as f64
-}
-
-fn xorshift(s: &mut u64) -> f64 {
-    *s ^= *s << 13;
-    *s ^= *s >> 7;
-    *s ^= *s << 17;
-    (*s >> 11) as f64 / (1u64 << 53) as f64
 }
 
 /// The static case of `docs/accuracy.md`: D(u|φ) of u_a = Π_b sin 2πx_b on an n^D lattice in the
@@ -231,8 +213,8 @@ pub fn static_case<F: Filter, const D: usize, const N: usize, T: Real>(
             .fold(0.0, f64::max)
             / peak;
         let mut scratch = div.clone();
-        let step_seq = time(timing, || once(Par::Seq, &mut scratch).unwrap_or(()));
-        let step_par = time(timing, || once(Par::rayon(), &mut scratch).unwrap_or(()));
+        let step_seq = seconds_per_call(timing, || once(Par::Seq, &mut scratch).unwrap_or(()));
+        let step_par = seconds_per_call(timing, || once(Par::rayon(), &mut scratch).unwrap_or(()));
         Ok(Cost {
             error,
             step_seq,

@@ -14,7 +14,7 @@ use nalgebra::{SMatrix, SVector};
 use sphi::ops::{FluidOutputs, LaplacianInputs, OperatorOutputs};
 use sphi::{
     CellList, Domain, Fields, Filter, FitForm, Neighbours, PairList, Par, Particles, Sph,
-    WendlandC4, WendlandC6,
+    VerletList, WendlandC4, WendlandC6,
 };
 use std::hint::black_box;
 use std::time::Duration;
@@ -96,6 +96,10 @@ fn rebuild<F: Filter, const D: usize>(c: &mut Criterion, per_axis: usize) {
         g.bench_function(BenchmarkId::new("pairs", name), |b| {
             b.iter(|| pl.rebuild(par, &s.cells, s.p.x()).unwrap())
         });
+        let mut vl = VerletList::<f64, D>::new();
+        g.bench_function(BenchmarkId::new("verlet", name), |b| {
+            b.iter(|| vl.rebuild(par, &s.cells, s.p.x(), &dom).unwrap())
+        });
     }
     g.finish();
 }
@@ -112,6 +116,11 @@ fn fit<F: Filter, const D: usize>(c: &mut Criterion, per_axis: usize) {
     let m = s.p.m().to_vec();
     let ones = vec![1.0; n];
     let mf = Fields::textbook(s.p.x(), &ones, s.p.rho(), s.p.p(), s.p.u());
+    // The cell list's candidates replayed (built at the support alone: no skin here).
+    let mut verlet = VerletList::<f64, D>::new();
+    verlet
+        .rebuild(Par::Seq, &s.cells, s.p.x(), &Domain::unit_periodic())
+        .unwrap();
     for (name, par) in pars() {
         g.bench_function(BenchmarkId::new("density", name), |b| {
             b.iter(|| {
@@ -127,6 +136,22 @@ fn fit<F: Filter, const D: usize>(c: &mut Criterion, per_axis: usize) {
                     u: &mut uf,
                 };
                 sph.fit(par, &s.cells, FitForm::Direct, &f, out).unwrap()
+            })
+        });
+        g.bench_function(BenchmarkId::new("density-verlet", name), |b| {
+            b.iter(|| {
+                sph.fit_scalar(par, &verlet, FitForm::Direct, &mf, &m, &mut rf)
+                    .unwrap()
+            })
+        });
+        g.bench_function(BenchmarkId::new("fit-verlet", name), |b| {
+            b.iter(|| {
+                let out = FluidOutputs {
+                    rho: &mut rf,
+                    p: &mut pf,
+                    u: &mut uf,
+                };
+                sph.fit(par, &verlet, FitForm::Direct, &f, out).unwrap()
             })
         });
     }

@@ -8,8 +8,9 @@
 //! Wendland C6 at h/Δx = 3 (the driver's SPH-i default) for n = 0 and n = 3 (its maximum), the
 //! driver's physics per scene (Laplacian viscosity; shifting 0.3 for Taylor–Green and the
 //! cavity, a body force for Poiseuille), one thread and rayon. Each iteration steps a copy of
-//! the same, already cell-sorted state, so every sample measures the same work; throughput is
-//! particles (fluid and wall), i.e. particle-steps per second.
+//! one of two states one step apart, in turn, so that every sample measures the same work,
+//! neighbour rebuilds included; throughput is particles (fluid and wall), i.e. particle-steps
+//! per second.
 //!
 //! `taylor-green-3d` is the 3D driver's step at 22³ (≈ 10⁴ particles): textbook SPH at its
 //! defaults (Wendland C6, h/Δx 1.5, midpoint), textbook SPH at SPH-i's G₉ and h/Δx 3, and SPH-i
@@ -20,7 +21,10 @@
 //! form (velocity gradient and D(σ|φ)), with a zero body force that is switched on, with
 //! shifting, and with the thermal diffusion of (4.7).
 
-use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use criterion::measurement::WallTime;
+use criterion::{
+    BatchSize, BenchmarkGroup, BenchmarkId, Criterion, Throughput, criterion_group, criterion_main,
+};
 use nalgebra::Vector2;
 use sphi::model::Diffusion as _;
 use sphi::model::{
@@ -49,6 +53,37 @@ fn setup(scene: &dyn Scene, n: usize) -> Setup {
         .unwrap()
 }
 
+/// The states after one and after two steps from `p` (cell-sorted, scratch allocated).
+fn two_states<Q: Clone>(p: &mut Q, mut step: impl FnMut(&mut Q)) -> [Q; 2] {
+    step(p);
+    let mut q = p.clone();
+    step(&mut q);
+    [p.clone(), q]
+}
+
+/// Benchmarks `step` on copies of the two `states` in turn: every iteration then starts from
+/// positions the model's Verlet list was not built at and rebuilds it, as a run that is not
+/// remeshed does (a remeshed run, back on its lattice every step, keeps the list; the driver's
+/// instruction counts in `docs/bench-steps.md` include that saving).
+fn bench_alternating<Q: Clone>(
+    g: &mut BenchmarkGroup<'_, WallTime>,
+    id: BenchmarkId,
+    states: [Q; 2],
+    mut step: impl FnMut(&mut Q),
+) {
+    let mut k = 0;
+    g.bench_function(id, |b| {
+        b.iter_batched_ref(
+            || {
+                k ^= 1;
+                states[k].clone()
+            },
+            &mut step,
+            BatchSize::LargeInput,
+        )
+    });
+}
+
 /// Benchmarks one step of `scene` with the given physics, as `group/id/par`.
 fn step<const N: usize, P: Physics<f64, 2>>(
     c: &mut Criterion,
@@ -69,16 +104,11 @@ fn step<const N: usize, P: Physics<f64, 2>>(
             par,
         )
         .unwrap();
-        // One step first: the state is cell-sorted and the scratch is allocated.
         let mut p = scene.particles.clone();
         let dt = model.dt(&p).unwrap();
-        model.step(&mut p, dt).unwrap();
-        g.bench_function(BenchmarkId::new(id, name), |b| {
-            b.iter_batched_ref(
-                || p.clone(),
-                |q| model.step(q, dt).unwrap(),
-                BatchSize::LargeInput,
-            )
+        let states = two_states(&mut p, |q| model.step(q, dt).unwrap());
+        bench_alternating(&mut g, BenchmarkId::new(id, name), states, |q| {
+            model.step(q, dt).unwrap()
         });
     }
     g.finish();
@@ -183,13 +213,9 @@ fn step3d<F: Filter, const N: usize, S: Scheme<f64> + Default>(
                 .unwrap();
         let mut p = s.particles.clone();
         let dt = model.dt(&p).unwrap();
-        model.step(&mut p, dt).unwrap();
-        g.bench_function(BenchmarkId::new(id, name), |b| {
-            b.iter_batched_ref(
-                || p.clone(),
-                |q| model.step(q, dt).unwrap(),
-                BatchSize::LargeInput,
-            )
+        let states = two_states(&mut p, |q| model.step(q, dt).unwrap());
+        bench_alternating(&mut g, BenchmarkId::new(id, name), states, |q| {
+            model.step(q, dt).unwrap()
         });
     }
     g.finish();

@@ -149,48 +149,54 @@ fn operators_table(entries: &[Entry]) {
         _ => "—".into(),
     };
     println!("Neighbour search (ns per particle):\n");
-    println!("| ν | filter | cell list rebuild | pair list, 1 thread | pair list, rayon speedup |");
-    println!("|---|---|---|---|---|");
+    println!(
+        "| ν | filter | cell list rebuild | pair list, 1 thread | pair list, rayon speedup | Verlet list, 1 thread | Verlet list, rayon speedup |"
+    );
+    println!("|---|---|---|---|---|---|---|");
     for (d, f) in &keys {
         let g = format!("operators/{d}/{f}/rebuild");
-        let (cells, seq, par) = (
-            get(entries, &g, "cells", ""),
-            get(entries, &g, "pairs", "seq"),
-            get(entries, &g, "pairs", "par"),
-        );
+        let at = |id: &str, par: &str| get(entries, &g, id, par);
+        let cells = at("cells", "");
         if cells.is_none() {
             continue;
         }
         let ns = |v: Option<f64>| v.map_or("—".into(), |v| format!("{v:.0}"));
         println!(
-            "| {d} | {f} | {} | {} | {} |",
+            "| {d} | {f} | {} | {} | {} | {} | {} |",
             ns(cells),
-            ns(seq),
-            speedup(seq, par)
+            ns(at("pairs", "seq")),
+            speedup(at("pairs", "seq"), at("pairs", "par")),
+            ns(at("verlet", "seq")),
+            speedup(at("verlet", "seq"), at("verlet", "par")),
         );
     }
-    println!("\nFiltering gathers (million pair evaluations per second on one core):\n");
-    println!("| ν | filter | density Σ m_j w_ij | rayon speedup | FIT (ρ, p, u) | rayon speedup |");
-    println!("|---|---|---|---|---|---|");
+    println!(
+        "\nFiltering gathers (million pair evaluations per second on one core), over the cell list and over its Verlet list:\n"
+    );
+    println!(
+        "| ν | filter | density Σ m_j w_ij | rayon speedup | FIT (ρ, p, u) | rayon speedup | density, Verlet | FIT, Verlet | FIT: Verlet / cells |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|");
     for (d, f) in &keys {
         let g = format!("operators/{d}/{f}/fit");
-        let (ds, dp) = (
-            get(entries, &g, "density", "seq"),
-            get(entries, &g, "density", "par"),
-        );
-        let (fs, fp) = (
-            get(entries, &g, "fit", "seq"),
-            get(entries, &g, "fit", "par"),
+        let at = |id: &str, par: &str| get(entries, &g, id, par);
+        let (ds, fs, fv) = (
+            at("density", "seq"),
+            at("fit", "seq"),
+            at("fit-verlet", "seq"),
         );
         if ds.is_none() {
             continue;
         }
         println!(
-            "| {d} | {f} | {} | {} | {} | {} |",
+            "| {d} | {f} | {} | {} | {} | {} | {} | {} | {} |",
             mpairs(ds),
-            speedup(ds, dp),
+            speedup(ds, at("density", "par")),
             mpairs(fs),
-            speedup(fs, fp)
+            speedup(fs, at("fit", "par")),
+            mpairs(at("density-verlet", "seq")),
+            mpairs(fv),
+            speedup(fs, fv),
         );
     }
     println!("\nDe-filtered operators (million pair evaluations per second on one core):\n");

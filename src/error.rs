@@ -212,7 +212,8 @@ pub enum Error {
     MovedSinceRebuild {
         /// The first particle found (in the structure's order).
         index: usize,
-        /// How far beyond its cell it may move, in the positions' units (0 for a pair list).
+        /// How far it may move, in the positions' units: beyond its cell for a cell list, from
+        /// its position at the rebuild for a Verlet list, 0 for a pair list.
         allowed: f64,
     },
     /// A particle's neighbours do not determine its moment correction (see

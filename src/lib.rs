@@ -157,7 +157,7 @@ pub use kernel::{
 };
 pub use math::tables::TABLE_LEN;
 pub use math::{Dim, Real};
-pub use neighbours::{CellList, Neighbours, PairList, PointNeighbours};
+pub use neighbours::{CellList, Neighbours, PairList, PointNeighbours, VerletList};
 pub use ops::{FitForm, Sph, VolumeElement};
 pub use par::Par;
 pub use particles::{Domain, Fields, Particles};

@@ -30,7 +30,8 @@
 //! **Time integration** is second-order position Verlet with a midpoint evaluation:
 //! y* = yⁿ + Δt/2 f(yⁿ); uⁿ⁺¹ = uⁿ + Δt a(y*), ρ and p likewise, xⁿ⁺¹ = xⁿ + Δt(uⁿ + uⁿ⁺¹)/2
 //! (symplectic for the mechanics; the explicit midpoint rule is not, and amplifies the acoustic
-//! modes), one neighbour rebuild per step at a radius enlarged by a skin, and
+//! modes), one neighbour rebuild per step at a radius enlarged by a skin (a cell list, whose
+//! candidates every pass of the step replays from a [`VerletList`](crate::VerletList)), and
 //! Δt = min(C h/(c₀ + |u|max), 0.125 h²/ν, 0.125 h²/((1 + γ)α), 0.25 √(h/|b|)), C the CFL
 //! number. A step is refused as unstable when a fluid particle gets a non-finite value, a
 //! density outside [`Params::density_band`], a speed above [`Params::max_mach`] c₀ or a

@@ -6,7 +6,7 @@ use super::{Eos, Integrator, ModelParticles, Params};
 use crate::error::{Error, Quantity};
 use crate::kernel::Filter;
 use crate::math::real::Real;
-use crate::neighbours::CellList;
+use crate::neighbours::{CellList, Neighbours, VerletList};
 use crate::ops::corrected::{Corrections, MAX_SIDE, Targets};
 use crate::ops::defiltered::{divergence_term, gradient_term, laplacian_pair, stress_term};
 use crate::ops::{FitForm, FluidOutputs, LaplacianInputs, Sph};
@@ -152,6 +152,9 @@ struct Work<T, const D: usize> {
     drho: Vec<T>,
     dp: Vec<T>,
     du: Vec<SVector<T, D>>,
+    /// p/ρ of each particle (with the pressure floor), once per evaluation instead of once
+    /// per pair.
+    p_over_rho: Vec<T>,
     grad_u: Vec<SMatrix<T, D, D>>,
     sigma: Vec<SMatrix<T, D, D>>,
     kappa: Vec<T>,
@@ -191,6 +194,7 @@ impl<T: Real, const D: usize> Default for Work<T, D> {
             rho0: Vec::new(),
             p0: Vec::new(),
             drho: Vec::new(),
+            p_over_rho: Vec::new(),
             dp: Vec::new(),
             du: Vec::new(),
             grad_u: Vec::new(),
@@ -228,6 +232,8 @@ pub struct Model<F, const D: usize, const N: usize, T: Real, P = ShiftedViscous<
     domain: Domain<T, D>,
     par: Par,
     cells: CellList<T, D>,
+    /// The cell list's candidates, replayed by every pass of a step.
+    pairs: VerletList<T, D>,
     work: Work<T, D>,
     time: T,
     steps: usize,
@@ -365,6 +371,7 @@ where
             domain,
             par,
             cells: CellList::new(),
+            pairs: VerletList::new(),
             work: Work::default(),
             time: T::zero(),
             steps: 0,
@@ -530,8 +537,7 @@ where
         &mut self,
         particles: &mut ModelParticles<T, D>,
     ) -> Result<Rates<'_, T, D>, Error> {
-        let radius = self.sph.radius() * T::of(1.0 + SKIN);
-        self.cells.rebuild(particles, &self.domain, radius)?;
+        self.rebuild_neighbours(particles)?;
         self.resize(particles.len());
         self.evaluate(particles)?;
         Ok(Rates {
@@ -557,9 +563,13 @@ where
     /// velocities, densities and pressures as they were at the start of the step (in cell
     /// order; the filtered columns are scratch). `dt` must be positive and at most
     /// [`MAX_CFL`] h/c₀, beyond the stability limit of either integrator
-    /// (`docs/diagnosis.md`: at most 1.7). The neighbour structure is rebuilt once per step with
-    /// a skin of 10 % of the support radius; a step in which a particle moves farther than its
-    /// cell allows (far beyond a stable step) is refused with [`Error::MovedSinceRebuild`].
+    /// (`docs/diagnosis.md`: at most 1.7). The cell list is rebuilt once per step with a skin
+    /// of 10 % of the support radius, and its candidates are kept as a [`VerletList`] that every
+    /// pass of the step replays (rebuilt within the step if a particle moves more than half the
+    /// skin; not rebuilt at all when the step starts from the positions it was built at, as a
+    /// remeshed run does): the same pairs in the same order, so the sums are those of the cell
+    /// list, bit for bit. A step in which a particle moves farther than its cell allows (far
+    /// beyond a stable step) is refused with [`Error::MovedSinceRebuild`].
     pub fn step(&mut self, particles: &mut ModelParticles<T, D>, dt: T) -> Result<(), Error> {
         if !(dt.is_finite() && dt > T::zero()) {
             return Err(bad("dt", dt, "finite and positive"));
@@ -571,8 +581,7 @@ where
                 "at most MAX_CFL = 2 acoustic time units h/c0",
             ));
         }
-        let radius = self.sph.radius() * T::of(1.0 + SKIN);
-        self.cells.rebuild(particles, &self.domain, radius)?;
+        self.rebuild_neighbours(particles)?;
         self.resize(particles.len());
         {
             let c = particles.columns_mut();
@@ -637,6 +646,31 @@ where
         self.check(particles)
     }
 
+    /// The cell list of the support and its skin (which sorts the particles by cell), and the
+    /// Verlet list of its candidates that the step's passes replay: kept when the sorted
+    /// positions are those it was built at (a remeshed run's lattice), where a rebuild would
+    /// store the same candidates.
+    fn rebuild_neighbours(&mut self, particles: &mut ModelParticles<T, D>) -> Result<(), Error> {
+        let radius = self.sph.radius() * T::of(1.0 + SKIN);
+        self.cells.rebuild(particles, &self.domain, radius)?;
+        if self.pairs.built_at(particles.x()) {
+            return Ok(());
+        }
+        self.pairs
+            .rebuild(self.par, &self.cells, particles.x(), &self.domain)
+    }
+
+    /// Rebuilds the Verlet list from the cell list if a particle has moved more than half the
+    /// skin since the start of the step (the cell list, whose cells are at least as wide, may
+    /// still hold; if it does not, its refusal is the step's). Same pairs, same order: the sums
+    /// do not change.
+    fn refresh_pairs(&mut self, x: &[SVector<T, D>]) -> Result<(), Error> {
+        if self.pairs.check_positions(x, self.sph.radius()).is_err() {
+            self.pairs.rebuild(self.par, &self.cells, x, &self.domain)?;
+        }
+        Ok(())
+    }
+
     fn resize(&mut self, n: usize) {
         let w = &mut self.work;
         let z = SVector::<T, D>::zeros();
@@ -649,6 +683,7 @@ where
         w.drho.resize(n, zt);
         w.dp.resize(n, zt);
         w.du.resize(n, z);
+        w.p_over_rho.resize(n, zt);
         w.wall_p.resize(n, zt);
         w.wall_u.resize(n, z);
         w.wall_slip.resize(n, z);
@@ -696,7 +731,7 @@ where
     fn walls(&mut self, particles: &mut ModelParticles<T, D>) -> Result<(), Error> {
         let b = self.physics.body().acceleration();
         let sph = &self.sph;
-        let cells = &self.cells;
+        let nb = &self.pairs;
         let eos = self.eos;
         let (x, p, rho, u, tag) = (
             particles.x(),
@@ -739,7 +774,7 @@ where
         );
         let w = &mut self.work;
         let outs = (&mut w.wall_p[..], &mut w.wall_u[..], &mut w.wall_slip[..]);
-        sph.gather(self.par, cells, x, &op, outs)?;
+        sph.gather(self.par, nb, x, &op, outs)?;
         let c = particles.columns_mut();
         for i in 0..c.x.len() {
             if c.extra[i].wall {
@@ -753,6 +788,7 @@ where
 
     /// Rates dρ/dt, dp/dt, du/dt of every fluid particle at the current state.
     fn evaluate(&mut self, particles: &mut ModelParticles<T, D>) -> Result<(), Error> {
+        self.refresh_pairs(particles.x())?;
         self.walls(particles)?;
         {
             let c = particles.columns_mut();
@@ -760,7 +796,7 @@ where
                 *v = m / rho;
             }
         }
-        let (sph, cells, par) = (&self.sph, &self.cells, self.par);
+        let (sph, nb, par) = (&self.sph, &self.pairs, self.par);
         let c2 = self.eos.c0 * self.eos.c0;
         // FIT (or its textbook replacement).
         {
@@ -784,7 +820,7 @@ where
                     p: c.p_f,
                     u: c.u_f,
                 };
-                sph.fit(par, cells, self.params.fit_form, &f, out)?;
+                sph.fit(par, nb, self.params.fit_form, &f, out)?;
                 if slip {
                     for i in 0..c.x.len() {
                         if c.extra[i].wall {
@@ -809,7 +845,7 @@ where
                 },
                 |_, d| d,
             );
-            sph.gather(par, cells, x, &op, &mut self.work.near[..])?;
+            sph.gather(par, nb, x, &op, &mut self.work.near[..])?;
         }
         if let Some(degree) = S::SURFACE_CORRECTED {
             let (x, vol, tag) = (particles.x(), particles.vol(), particles.extra());
@@ -827,13 +863,13 @@ where
                     },
                     |_, m| m,
                 );
-                sph.gather(par, cells, x, &op, &mut self.work.surface_reach[..])?;
+                sph.gather(par, nb, x, &op, &mut self.work.surface_reach[..])?;
             }
             let near = &self.work.surface_reach;
             let truncated = |i: usize| !tag[i].wall && near[i] < bound;
             let (c, uncorrected) = sph.corrections_where(
                 par,
-                cells,
+                nb,
                 x,
                 vol,
                 degree,
@@ -859,12 +895,12 @@ where
                 w.inv_rho_f.copy_from_slice(&w.inv_rho);
             } else {
                 let form = self.params.fit_form;
-                sph.fit_scalar(par, cells, form, &fields, &w.kappa, &mut w.kappa_f)?;
-                sph.fit_scalar(par, cells, form, &fields, &w.inv_rho, &mut w.inv_rho_f)?;
+                sph.fit_scalar(par, nb, form, &fields, &w.kappa, &mut w.kappa_f)?;
+                sph.fit_scalar(par, nb, form, &fields, &w.inv_rho, &mut w.inv_rho_f)?;
             }
         }
         if P::Viscosity::ON && !P::Viscosity::LAPLACIAN {
-            sph.velocity_gradient(par, cells, &fields, &mut w.grad_u)?;
+            sph.velocity_gradient(par, nb, &fields, &mut w.grad_u)?;
             let mu = self.physics.viscosity().mu();
             let third = T::of(2.0 / D as f64);
             for (s, g) in w.sigma.iter_mut().zip(&w.grad_u) {
@@ -889,6 +925,17 @@ where
             p_f,
             u_f,
         } = fields;
+        for (a, (&pi, &ri)) in w.p_over_rho.iter_mut().zip(p.iter().zip(rho)) {
+            let pm = if <P::Tensile as Tensile>::ON {
+                pi.max(T::zero())
+            } else {
+                pi
+            };
+            *a = pm / ri;
+        }
+        let a_col = &w.p_over_rho;
+        // Read per pair only where a wall is free-slip.
+        let any_slip = tag.iter().any(|t| t.slip);
         let sigma = &w.sigma;
         let near = &w.near;
         let reach = &w.surface_reach;
@@ -932,7 +979,7 @@ where
         };
         // t = T/ρ with T = −pI + σ: the adjoint momentum of both terms in one tensor.
         let t_of = move |i: usize| {
-            let pt = SMatrix::<T, D, D>::identity() * (-pm(i) / rho[i]);
+            let pt = SMatrix::<T, D, D>::identity() * -a_col[i];
             if P::Viscosity::ON && !P::Viscosity::LAPLACIAN {
                 pt + sigma[i] / rho[i]
             } else {
@@ -943,7 +990,7 @@ where
             // The adjoint needs Q of the walls too.
             move |i| (tag[i].wall && !adjoint).then(|| (T::zero(), T::zero(), zero, zero)),
             |i| Pair {
-                ai: pm(i) / rho[i],
+                ai: a_col[i],
                 bi: rho_f[i],
                 ui: u[i],
                 ufi: u_f[i],
@@ -953,7 +1000,7 @@ where
                 // The dissipative pair sums, with gd = ∇-factor × V_j.
                 let dissipate = |s: &mut Pair<T, D>, gd: T| {
                     // A free-slip wall exerts no viscous force (Adami et al. 2012).
-                    if P::Viscosity::ON && P::Viscosity::LAPLACIAN && !tag[j].slip {
+                    if P::Viscosity::ON && P::Viscosity::LAPLACIAN && !(any_slip && tag[j].slip) {
                         // constant μ: ⟨μ⟩ = μ, so the pair term is 2μ[(u_i−u_j) + (ũ_i−ũ_j)]/2
                         s.lap_u += ((s.ui - u[j]) + (s.ufi - u_f[j])) * gd;
                     }
@@ -990,7 +1037,7 @@ where
                         if P::Viscosity::ON && !P::Viscosity::LAPLACIAN {
                             s.q -= t_of(j) * gj;
                         } else {
-                            s.q += gj * (pm(j) / rho[j]);
+                            s.q += gj * a_col[j];
                         }
                         if r > T::zero() {
                             let gd = if on_w {
@@ -1022,10 +1069,10 @@ where
                         if P::Viscosity::ON && !P::Viscosity::LAPLACIAN {
                             s.q -= t_of(j) * (rij * gv);
                         } else {
-                            s.q += rij * (gv * (pm(j) / rho[j]));
+                            s.q += rij * (gv * a_col[j]);
                         }
                     } else {
-                        s.grad += gradient_term(s.ai, s.bi, pm(j) / rho[j], rho_f[j], rij, gv);
+                        s.grad += gradient_term(s.ai, s.bi, a_col[j], rho_f[j], rij, gv);
                         if P::Viscosity::ON && !P::Viscosity::LAPLACIAN {
                             s.stress += stress_term(
                                 &(sigma[i] / rho[i]),
@@ -1086,7 +1133,7 @@ where
             },
         );
         let outs = (&mut w.drho[..], &mut w.dp[..], &mut w.du[..], &mut w.q[..]);
-        sph.gather(par, cells, x, &op, outs)?;
+        sph.gather(par, nb, x, &op, outs)?;
         if S::ADJOINT {
             // du −= ⟨Q⟩ (the FIT of Q; Q itself for textbook SPH).
             let (q, du) = (&w.q, &mut w.du);
@@ -1107,7 +1154,7 @@ where
                         move |s, i, j, _, r| *s += (q[j] - q[i]) * (sph.w(r) * vol[j]),
                         move |i, s| q[i] + s,
                     );
-                    sph.gather(par, cells, x, &op, &mut w.q_f[..])?;
+                    sph.gather(par, nb, x, &op, &mut w.q_f[..])?;
                 } else {
                     let op = sph.sum_skipping(
                         move |i| tag[i].wall.then_some(zero),
@@ -1115,7 +1162,7 @@ where
                         move |s, _, j, _, r| *s += q[j] * (sph.w(r) * vol[j]),
                         |_, s| s,
                     );
-                    sph.gather(par, cells, x, &op, &mut w.q_f[..])?;
+                    sph.gather(par, nb, x, &op, &mut w.q_f[..])?;
                 }
                 for (i, (d, qf)) in du.iter_mut().zip(&w.q_f).enumerate() {
                     if !tag[i].wall && !consistent_row(i) {
@@ -1142,7 +1189,7 @@ where
                 |_, (div, force, _)| (div, force),
             );
             let outs = (&mut w.surface_div[..], &mut w.surface_force[..]);
-            sph.gather(par, cells, x, &op, outs)?;
+            sph.gather(par, nb, x, &op, outs)?;
             for i in 0..x.len() {
                 if consistent_row(i) {
                     let div = w.surface_div[i];
@@ -1168,7 +1215,7 @@ where
                         },
                         move |i, (s, d)| v[i] - s / d,
                     );
-                    sph.gather(par, cells, x, &op, &mut w.relax_next[..])?;
+                    sph.gather(par, nb, x, &op, &mut w.relax_next[..])?;
                 }
                 core::mem::swap(&mut w.relax, &mut w.relax_next);
             }
@@ -1228,6 +1275,7 @@ where
     /// [`Shifting::SURFACE`], projected onto the tangent where ∇·r_i = −Σ_j V_j r_ij·∇w_ij is
     /// below the threshold (the same pass computes both sums).
     fn shift(&mut self, particles: &mut ModelParticles<T, D>) -> Result<(), Error> {
+        self.refresh_pairs(particles.x())?;
         let h = self.sph.h();
         let a = self.physics.shifting().coefficient() * h * h;
         let threshold = self.physics.shifting().surface_threshold();
@@ -1262,7 +1310,7 @@ where
                 d
             },
         );
-        sph.gather(self.par, &self.cells, x, &op, &mut self.work.shift[..])?;
+        sph.gather(self.par, &self.pairs, x, &op, &mut self.work.shift[..])?;
         let c = particles.columns_mut();
         for (x, d) in c.x.iter_mut().zip(&self.work.shift) {
             *x += d;

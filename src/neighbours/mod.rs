@@ -1,15 +1,19 @@
 //! Neighbour search: which particles lie within the support radius of each particle.
 //!
 //! [`CellList`] finds neighbours on the fly from a grid of cells; [`PairList`] caches the pairs
-//! (index, r_ij, |r_ij|) it found, for schemes that make several passes per step. Both visit
+//! (index, r_ij, |r_ij|) it found, for schemes that make several passes per step, and
+//! [`VerletList`] keeps the indices only and recomputes r_ij, so that it stays valid while the
+//! particles move by less than half its skin. All three visit
 //! the neighbours of a particle (itself included, at r = 0) in a fixed order, so every gather
 //! built on them is deterministic and bit-identical between sequential and parallel runs.
 
 mod cell;
 mod pairs;
+mod verlet;
 
 pub use cell::CellList;
 pub use pairs::PairList;
+pub use verlet::VerletList;
 
 use crate::error::Error;
 use crate::math::real::Real;
@@ -39,7 +43,8 @@ pub trait Neighbours<T: Real, const D: usize>: Sync {
     /// radius `support`: every pair closer than `support` in `x` is among the pairs it visits.
     /// Positions may change after a rebuild by what the structure allows: a [`CellList`] up to
     /// half of what its cells' edge leaves beyond `support` (particles move between the stages
-    /// of a time step), a [`PairList`] not at all (it replays the separations it stored).
+    /// of a time step), a [`VerletList`] by half of what its radius leaves beyond `support`, a
+    /// [`PairList`] not at all (it replays the separations it stored).
     ///
     /// Every operator ([`Sph::gather`](crate::Sph::gather) and the interpolation) calls it once
     /// per call, before anything is summed: one pass over the positions, against a gather's pass

@@ -124,45 +124,12 @@ impl<T: Real, const D: usize, S: Store, P: Store> PairList<T, D, S, P> {
             .iter()
             .any(|&m| m != usize::MAX);
         if fixed {
-            let mut total = 0usize;
-            for i in 0..n {
-                source.for_each(x, i, |_, _, _| total += 1)?;
-            }
-            if total > pair_cap {
-                return Err(Error::CapacityExceeded {
-                    storage: Storage::Pairs,
-                    capacity: pair_cap,
-                    required: total,
-                });
-            }
+            check_pair_capacity(source, x, pair_cap)?;
         }
         self.j.clear();
         self.r_vec.clear();
         self.r.clear();
-        self.offsets
-            .try_resize(n + 1, 0)
-            .map_err(|c| Error::CapacityExceeded {
-                storage: Storage::Particles,
-                capacity: c,
-                required: n + 1,
-            })?;
-        // Pass 1: count.
-        for_blocks(par, &mut self.offsets[1..], |start, block: &mut [u32]| {
-            for (k, o) in block.iter_mut().enumerate() {
-                let mut c = 0u32;
-                // Cannot be refused: `x` is the source's set and start + k < n (checked above).
-                let visited = source.for_each(x, start + k, |_, _, _| c += 1);
-                debug_assert!(visited.is_ok());
-                *o = c;
-            }
-        });
-        self.offsets[0] = 0;
-        let mut total: u64 = 0;
-        for o in self.offsets.iter_mut().skip(1) {
-            total += *o as u64;
-            *o = total.min(u32::MAX as u64) as u32;
-        }
-        let total = total as usize;
+        let total = count_rows(par, source, x, &mut self.offsets)?;
         let fit = self.j.try_resize(total, 0).is_ok()
             && self.r_vec.try_resize(total, SVector::zeros()).is_ok()
             && self.r.try_resize(total, T::zero()).is_ok();
@@ -210,6 +177,68 @@ impl<T: Real, const D: usize, S: Store, P: Store> PairList<T, D, S, P> {
         self.radius = source.radius();
         Ok(())
     }
+}
+
+/// Refuses, before anything changes, a set whose pairs (counted with `source`) exceed `cap`:
+/// the extra counting pass that fixed-capacity pair columns need.
+pub(super) fn check_pair_capacity<T: Real, const D: usize, N: Neighbours<T, D>>(
+    source: &N,
+    x: &[SVector<T, D>],
+    cap: usize,
+) -> Result<(), Error> {
+    let mut total = 0usize;
+    for i in 0..x.len() {
+        source.for_each(x, i, |_, _, _| total += 1)?;
+    }
+    if total > cap {
+        return Err(Error::CapacityExceeded {
+            storage: Storage::Pairs,
+            capacity: cap,
+            required: total,
+        });
+    }
+    Ok(())
+}
+
+/// The first pass of a compressed-row build: `offsets[i]..offsets[i + 1]` becomes the range of
+/// particle i's pairs as `source` visits them (checked by the caller against `x`); returns the
+/// number of pairs.
+pub(super) fn count_rows<T, const D: usize, N, C>(
+    par: Par,
+    source: &N,
+    x: &[SVector<T, D>],
+    offsets: &mut C,
+) -> Result<usize, Error>
+where
+    T: Real,
+    N: Neighbours<T, D>,
+    C: Column<u32>,
+{
+    let n = x.len();
+    offsets
+        .try_resize(n + 1, 0)
+        .map_err(|c| Error::CapacityExceeded {
+            storage: Storage::Particles,
+            capacity: c,
+            required: n + 1,
+        })?;
+    for_blocks(par, &mut offsets[1..], |start, block: &mut [u32]| {
+        for (k, o) in block.iter_mut().enumerate() {
+            let mut c = 0u32;
+            // Cannot be refused: `x` is the source's set and start + k < n (checked by the
+            // caller).
+            let visited = source.for_each(x, start + k, |_, _, _| c += 1);
+            debug_assert!(visited.is_ok());
+            *o = c;
+        }
+    });
+    offsets[0] = 0;
+    let mut total: u64 = 0;
+    for o in offsets.iter_mut().skip(1) {
+        total += *o as u64;
+        *o = total.min(u32::MAX as u64) as u32;
+    }
+    Ok(total as usize)
 }
 
 impl<T: Real, const D: usize, S: Store, P: Store> Neighbours<T, D> for PairList<T, D, S, P> {

@@ -1,11 +1,13 @@
-//! The cell list against brute-force O(N²) search; the pair list against the cell list;
-//! reordering, periodic images, and rejected input.
+//! The cell list against brute-force O(N²) search; the pair and Verlet lists against the cell
+//! list (and the Verlet list against brute force after moves); reordering, periodic images, and
+//! rejected input.
 
 use nalgebra::SVector;
 use proptest::prelude::*;
 use sphi::particles::Fixed;
 use sphi::{
     CellList, Domain, Error, Neighbours, PairList, Par, Particles, PointNeighbours, Quantity,
+    VerletList,
 };
 
 /// Brute force with the minimum-image convention (unique for L ≥ 2R).
@@ -97,6 +99,56 @@ fn check<const D: usize>(
                 "r_ij of ({i}, {})",
                 g.0
             );
+        }
+    }
+    check_verlet(&cells, p.x(), &dom, radius);
+}
+
+/// The Verlet list replays the cell list (same pairs, same order, same r_ij to the bit) where
+/// it was built, and after moves of up to half its skin finds every pair within the support
+/// (brute force at the moved positions), with their separations.
+fn check_verlet<const D: usize>(
+    cells: &CellList<f64, D>,
+    x: &[SVector<f64, D>],
+    dom: &Domain<f64, D>,
+    radius: f64,
+) {
+    let mut verlet = VerletList::<f64, D>::new();
+    verlet.rebuild(Par::Seq, cells, x, dom).unwrap();
+    assert!(verlet.built_at(x));
+    for i in 0..x.len() {
+        assert_eq!(
+            visits(cells, x, i),
+            visits(&verlet, x, i),
+            "particle {i}: the cell list's pairs, in its order"
+        );
+    }
+    let support = 0.8 * radius;
+    let allowed = verlet.allowed_move(support);
+    assert!((allowed - 0.1 * radius).abs() <= 1e-15 * radius);
+    // Moves of length just under `allowed`, in directions that vary from particle to particle.
+    let moved: Vec<SVector<f64, D>> = x
+        .iter()
+        .enumerate()
+        .map(|(k, xk)| {
+            let d = SVector::<f64, D>::from_fn(|a, _| (1.7 * k as f64 + 2.3 * a as f64).sin());
+            xk + d * (0.999 * allowed / d.norm().max(1e-300))
+        })
+        .collect();
+    verlet.check_positions(&moved, support).unwrap();
+    for i in 0..x.len() {
+        let mut got = Vec::new();
+        verlet
+            .for_each(&moved, i, |j, r, d| {
+                assert_eq!(d, r.dot(&r).sqrt());
+                assert!(d < radius);
+                got.push((j, r));
+            })
+            .unwrap();
+        for (j, r) in brute(&moved, dom, i, support) {
+            let found = got.iter().find(|g| g.0 == j);
+            let found = found.unwrap_or_else(|| panic!("pair ({i}, {j}) within the support"));
+            assert!((found.1 - r).norm() <= 1e-12 * radius, "r_ij of ({i}, {j})");
         }
     }
 }
@@ -370,4 +422,148 @@ fn cell_ranges_cover_the_particles_once_and_refuse_other_cells() {
     assert_eq!(next, p.len());
     assert_eq!(cells.cell_range(total), None);
     assert_eq!(cells.cell_range(usize::MAX), None);
+}
+
+/// Every (j, r_ij, |r_ij|) that `nb` visits for particle i, in its order.
+fn visits<const D: usize>(
+    nb: &impl Neighbours<f64, D>,
+    x: &[SVector<f64, D>],
+    i: usize,
+) -> Vec<(usize, SVector<f64, D>, f64)> {
+    let mut v = Vec::new();
+    nb.for_each(x, i, |j, r, d| v.push((j, r, d))).unwrap();
+    v
+}
+
+/// The Verlet list refuses what it cannot answer for: a particle moved farther than half its
+/// skin (naming the first one), a source built for another set, a periodic axis shorter than
+/// twice its radius, and more pairs than a fixed store holds; a refused rebuild leaves the list
+/// as it was. Its one-pass (one thread) and two-pass (parallel blocks, fixed store) builds store
+/// the same candidates.
+#[test]
+fn a_verlet_list_refuses_moves_beyond_its_skin_and_bad_sources() {
+    let dom = Domain::<f64, 2>::unit_periodic();
+    let mut p = Particles::<f64, 2>::new();
+    for k in 0..100 {
+        let x = nalgebra::Vector2::new((k % 10) as f64 + 0.5, (k / 10) as f64 + 0.5) / 10.0;
+        p.push(x, SVector::zeros(), 1.0, 1.0, 0.0).unwrap();
+    }
+    let mut cells = CellList::<f64, 2>::new();
+    cells.rebuild(&mut p, &dom, 0.22).unwrap();
+    let mut verlet = VerletList::<f64, 2>::new();
+    verlet.rebuild(Par::Seq, &cells, p.x(), &dom).unwrap();
+    let built = verlet.pairs();
+    // Support 0.2: half the skin is 0.01.
+    let mut x = p.x().to_vec();
+    x[37].x += 0.0099;
+    verlet.check_positions(&x, 0.2).unwrap();
+    x[61].y -= 0.0101;
+    x[80].y -= 0.05;
+    match verlet.check_positions(&x, 0.2) {
+        Err(Error::MovedSinceRebuild { index: 61, allowed }) => {
+            assert!((allowed - 0.01).abs() < 1e-12)
+        }
+        other => panic!("{other:?}"),
+    }
+    // A support beyond the radius, and a NaN position, are refused too.
+    assert!(verlet.check_positions(p.x(), 0.23).is_err());
+    let mut nan = p.x().to_vec();
+    nan[5].x = f64::NAN;
+    assert!(matches!(
+        verlet.check_positions(&nan, 0.2),
+        Err(Error::MovedSinceRebuild { index: 5, .. })
+    ));
+    // A source built for another set.
+    assert!(matches!(
+        verlet.rebuild(Par::Seq, &cells, &p.x()[..99], &dom),
+        Err(Error::StaleNeighbours {
+            built_for: 100,
+            given: 99
+        })
+    ));
+    // A domain whose periodic axis is too short for the radius (the nearest image would be
+    // ambiguous).
+    let short = Domain::new([0.0, 0.0], [0.4, 1.0], [true, true]).unwrap();
+    assert!(matches!(
+        verlet.rebuild(Par::Seq, &cells, p.x(), &short),
+        Err(Error::PeriodicAxisTooShort { axis: 0, .. })
+    ));
+    assert_eq!(verlet.pairs(), built, "refusals leave the list as it was");
+    verlet.check_positions(p.x(), 0.2).unwrap();
+    // A fixed store: too small is refused before anything changes; large enough, the same
+    // candidates as the one-pass build; parallel blocks too.
+    let mut fixed = VerletList::<f64, 2, Fixed<101>, Fixed<2048>>::default();
+    fixed.rebuild(Par::Seq, &cells, p.x(), &dom).unwrap();
+    let mut tiny = VerletList::<f64, 2, Fixed<101>, Fixed<64>>::default();
+    assert!(matches!(
+        tiny.rebuild(Par::Seq, &cells, p.x(), &dom),
+        Err(Error::CapacityExceeded { capacity: 64, .. })
+    ));
+    assert_eq!(tiny.pairs(), 0);
+    #[cfg(feature = "rayon")]
+    let mut par = VerletList::<f64, 2>::new();
+    #[cfg(feature = "rayon")]
+    par.rebuild(Par::Rayon { block: 7 }, &cells, p.x(), &dom)
+        .unwrap();
+    for i in 0..p.len() {
+        let one = visits(&verlet, p.x(), i);
+        assert_eq!(one, visits(&fixed, p.x(), i), "particle {i}");
+        #[cfg(feature = "rayon")]
+        assert_eq!(one, visits(&par, p.x(), i), "particle {i}, parallel build");
+    }
+    assert_eq!(fixed.pairs(), built);
+}
+
+/// What the model relies on: a gather over the Verlet list equals the same gather over the cell
+/// list it was built from, bit for bit, after moves of up to half the skin (the pairs the Verlet
+/// list no longer sees lie beyond the support, where the kernel is exactly zero).
+#[test]
+fn gathers_over_a_verlet_list_equal_those_over_its_cell_list_to_the_bit() {
+    use sphi::ops::FluidOutputs;
+    use sphi::{FitForm, Rational, Sph};
+    let n = 24;
+    let dx = 1.0 / n as f64;
+    let dom = Domain::<f64, 2>::unit_periodic();
+    let mut p = Particles::<f64, 2>::new();
+    for k in 0..n * n {
+        let (i, j) = ((k % n) as f64, (k / n) as f64);
+        let jitter = nalgebra::Vector2::new((3.1 * k as f64).sin(), (1.3 * k as f64).cos());
+        let x = nalgebra::Vector2::new(i + 0.5, j + 0.5) * dx + jitter * (0.25 * dx);
+        let u = nalgebra::Vector2::new((6.0 * x.y).sin(), (5.0 * x.x).cos());
+        p.push(x, u, dx * dx, 1.0 + 0.01 * x.x, 0.1 * x.y).unwrap();
+    }
+    let sph = Sph::<Rational<9>, 2, 1, f64>::new(3.0 * dx).unwrap();
+    let support = sph.radius();
+    let mut cells = CellList::<f64, 2>::new();
+    cells.rebuild(&mut p, &dom, support * 1.1).unwrap();
+    let mut verlet = VerletList::<f64, 2>::new();
+    verlet.rebuild(Par::Seq, &cells, p.x(), &dom).unwrap();
+    let allowed = verlet.allowed_move(support);
+    let run = |p: &Particles<f64, 2>, par: Par, on_cells: bool| {
+        let m = p.len();
+        let (mut r, mut q, mut u) = (vec![0.0; m], vec![0.0; m], vec![SVector::zeros(); m]);
+        let out = FluidOutputs {
+            rho: &mut r,
+            p: &mut q,
+            u: &mut u,
+        };
+        let f = p.fields();
+        if on_cells {
+            sph.fit(par, &cells, FitForm::Direct, &f, out).unwrap();
+        } else {
+            sph.fit(par, &verlet, FitForm::Direct, &f, out).unwrap();
+        }
+        (r, q, u)
+    };
+    let at_rest = run(&p, Par::Seq, true);
+    for (k, x) in p.columns_mut().x.iter_mut().enumerate() {
+        let a = 0.7 * k as f64;
+        *x += nalgebra::Vector2::new(a.cos(), a.sin()) * (0.99 * allowed);
+    }
+    let by_verlet = run(&p, Par::Seq, false);
+    assert_eq!(run(&p, Par::Seq, true), by_verlet);
+    #[cfg(feature = "rayon")]
+    assert_eq!(run(&p, Par::rayon(), false), by_verlet);
+    // The sums are not trivially equal: the moves changed them.
+    assert_ne!(at_rest.0, by_verlet.0);
 }

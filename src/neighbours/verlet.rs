@@ -1,0 +1,350 @@
+//! Neighbour candidates kept for several passes: a Verlet list with a skin.
+
+use super::pairs::{check_pair_capacity, count_rows};
+use super::{Neighbours, check_call};
+use crate::error::{Error, Storage};
+use crate::math::real::Real;
+use crate::par::{Par, Split, for_blocks};
+use crate::particles::{Column, DefaultStore, Domain, Store};
+use nalgebra::SVector;
+
+/// The neighbour candidates of every particle, found once by another [`Neighbours`] at its
+/// radius and replayed, with the separations recomputed from the current positions, by every
+/// pass until a particle has moved too far (a Verlet list; compressed rows of indices).
+///
+/// A source built at radius R + s answers every pass whose support is at most R while no
+/// particle has moved more than s/2 from where it was at the rebuild
+/// ([`Neighbours::check_positions`] measures it). It visits a particle's candidates in the
+/// source's order and skips those now beyond the radius, so a sum over it is the sum over the
+/// source, bit for bit, whenever the terms vanish beyond the support: the pairs it cannot see
+/// lie beyond R. It replaces the cell list's candidate test of three (2D) to six (3D) times as
+/// many particles by one of about (1 + s/R)^ν times the neighbours, for
+/// `4 + size_of::<SVector<T, D>>() / (pairs per particle)` bytes per pair.
+///
+/// Periodic images are the nearest ones, which is what the source visits: a periodic axis must
+/// be at least twice the radius long.
+///
+/// ```
+/// use nalgebra::Vector2;
+/// use sphi::{CellList, Domain, Neighbours, Par, Particles, VerletList};
+///
+/// let mut p = Particles::<f64, 2>::new();
+/// for k in 0..400 {
+///     let x = Vector2::new((k % 20) as f64 + 0.5, (k / 20) as f64 + 0.5) / 20.0;
+///     p.push(x, Vector2::zeros(), 1.0 / 400.0, 1.0, 0.0)?;
+/// }
+/// let domain = Domain::unit_periodic();
+/// let mut cells = CellList::new();
+/// cells.rebuild(&mut p, &domain, 0.11)?; // support 0.1, skin 0.01
+/// let mut verlet = VerletList::new();
+/// verlet.rebuild(Par::Seq, &cells, p.x(), &domain)?;
+/// // Moves of up to half the skin keep it valid for a support of 0.1 ...
+/// p.columns_mut().x[7].x += 0.004;
+/// assert!(verlet.check_positions(p.x(), 0.1).is_ok());
+/// // ... farther, it asks for a rebuild.
+/// p.columns_mut().x[7].x += 0.002;
+/// assert!(verlet.check_positions(p.x(), 0.1).is_err());
+/// # Ok::<(), sphi::Error>(())
+/// ```
+pub struct VerletList<T: Real, const D: usize, S: Store = DefaultStore, P: Store = S> {
+    offsets: S::Col<u32>,
+    j: P::Col<u32>,
+    /// The positions at the rebuild, against which moves are measured.
+    x0: S::Col<SVector<T, D>>,
+    radius: T,
+    radius2: T,
+    /// The period of each axis (zero where it is not periodic) and half of it.
+    period: [T; D],
+    half: [T; D],
+}
+
+impl<T: Real, const D: usize, S: Store, P: Store> Default for VerletList<T, D, S, P> {
+    fn default() -> Self {
+        VerletList {
+            offsets: Default::default(),
+            j: Default::default(),
+            x0: Default::default(),
+            radius: T::zero(),
+            radius2: T::zero(),
+            period: [T::zero(); D],
+            half: [T::zero(); D],
+        }
+    }
+}
+
+impl<T: Real, const D: usize> VerletList<T, D> {
+    /// An empty list with the default store; call [`VerletList::rebuild`] before use. Other
+    /// stores start from `Default::default()`.
+    pub fn new() -> Self {
+        Self::default()
+    }
+}
+
+/// One block of particles' candidate rows, for parallel filling.
+struct Rows<'a> {
+    offsets: &'a [u32],
+    j: &'a mut [u32],
+}
+
+impl Split for Rows<'_> {
+    fn len(&self) -> usize {
+        self.offsets.len() - 1
+    }
+    fn split_at(self, mid: usize) -> (Self, Self) {
+        let (j0, j1) = self
+            .j
+            .split_at_mut((self.offsets[mid] - self.offsets[0]) as usize);
+        (
+            Rows {
+                offsets: &self.offsets[..=mid],
+                j: j0,
+            },
+            Rows {
+                offsets: &self.offsets[mid..],
+                j: j1,
+            },
+        )
+    }
+}
+
+impl<T: Real, const D: usize, S: Store, P: Store> VerletList<T, D, S, P> {
+    /// Number of stored candidate pairs.
+    pub fn pairs(&self) -> usize {
+        self.j.len()
+    }
+
+    /// Whether `x` are exactly (to the bit) the positions of the last rebuild. A rebuild from
+    /// the same source, rebuilt for the same set in the same domain at the same radius, would
+    /// then store the same candidates in the same order, so it can be skipped: a remeshed run
+    /// starts every step on the same lattice.
+    pub fn built_at(&self, x: &[SVector<T, D>]) -> bool {
+        x.len() == self.built_for() && x.iter().zip(self.x0.iter()).all(|(a, b)| a == b)
+    }
+
+    /// How far a particle may move from its position at the rebuild before the list stops
+    /// answering for a support of radius `support`: half of what the radius leaves beyond it.
+    pub fn allowed_move(&self, support: T) -> T {
+        (self.radius - support) * T::of(0.5)
+    }
+
+    /// Stores the candidates of every particle as `source` visits them, at `source`'s radius,
+    /// for the particles at `x` in `domain` (the source's domain: its periodic axes decide the
+    /// images). One pass over the source with growable columns on one thread; two (count,
+    /// fill) in parallel blocks, three with fixed-capacity columns. Refused when `source` was
+    /// not built for `x` or a periodic axis is shorter than twice the radius (the list left as it
+    /// was), or when a capacity is exceeded (fixed columns: left as it was; growable ones, an
+    /// allocation that failed: left empty).
+    pub fn rebuild<N: Neighbours<T, D>>(
+        &mut self,
+        par: Par,
+        source: &N,
+        x: &[SVector<T, D>],
+        domain: &Domain<T, D>,
+    ) -> Result<(), Error> {
+        let n = x.len();
+        if source.built_for() != n {
+            return Err(Error::StaleNeighbours {
+                built_for: source.built_for(),
+                given: n,
+            });
+        }
+        source.check_positions(x, source.radius())?;
+        let radius = source.radius();
+        for a in 0..D {
+            if domain.periodic()[a] && domain.length(a) < radius + radius {
+                return Err(Error::PeriodicAxisTooShort {
+                    axis: a,
+                    length: domain.length(a).as_f64(),
+                    radius: radius.as_f64(),
+                });
+            }
+        }
+        if n + 1 > self.offsets.max_len() || n > self.x0.max_len() {
+            return Err(Error::CapacityExceeded {
+                storage: Storage::Particles,
+                capacity: self
+                    .offsets
+                    .max_len()
+                    .saturating_sub(1)
+                    .min(self.x0.max_len()),
+                required: n,
+            });
+        }
+        let pair_cap = self.j.max_len().min(u32::MAX as usize);
+        if self.j.max_len() == usize::MAX && matches!(par, Par::Seq) {
+            self.fill_in_one_pass(source, x)?;
+        } else {
+            self.fill_in_two_passes(par, source, x, pair_cap)?;
+        }
+        self.x0
+            .try_resize(n, SVector::zeros())
+            .map_err(|c| Error::CapacityExceeded {
+                storage: Storage::Particles,
+                capacity: c,
+                required: n,
+            })?;
+        self.x0.copy_from_slice(x);
+        self.radius = radius;
+        self.radius2 = radius * radius;
+        for a in 0..D {
+            let l = if domain.periodic()[a] {
+                domain.length(a)
+            } else {
+                T::zero()
+            };
+            self.period[a] = l;
+            self.half[a] = l * T::of(0.5);
+        }
+        Ok(())
+    }
+
+    /// Growable columns, one thread: the candidates appended as the source visits them, one
+    /// traversal (their capacity is kept, so a steady run does not allocate).
+    fn fill_in_one_pass<N: Neighbours<T, D>>(
+        &mut self,
+        source: &N,
+        x: &[SVector<T, D>],
+    ) -> Result<(), Error> {
+        let n = x.len();
+        self.j.clear();
+        self.offsets.clear();
+        let mut full = false;
+        let push = |o: &mut S::Col<u32>, v: u32| o.try_push(v).is_ok();
+        if !push(&mut self.offsets, 0) {
+            full = true;
+        }
+        for i in 0..n {
+            if full {
+                break;
+            }
+            let j = &mut self.j;
+            // Cannot be refused: `x` is the source's set (checked by the caller).
+            let visited = source.for_each(x, i, |k, _, _| {
+                full |= j.try_push(k as u32).is_err();
+            });
+            debug_assert!(visited.is_ok());
+            full |=
+                self.j.len() > u32::MAX as usize || !push(&mut self.offsets, self.j.len() as u32);
+        }
+        if full {
+            let required = self.j.len();
+            self.j.clear();
+            self.offsets.clear();
+            return Err(Error::CapacityExceeded {
+                storage: Storage::Pairs,
+                capacity: u32::MAX as usize,
+                required,
+            });
+        }
+        Ok(())
+    }
+
+    /// Fixed-capacity columns or parallel blocks: count, then fill, each pass in blocks.
+    fn fill_in_two_passes<N: Neighbours<T, D>>(
+        &mut self,
+        par: Par,
+        source: &N,
+        x: &[SVector<T, D>],
+        pair_cap: usize,
+    ) -> Result<(), Error> {
+        if self.j.max_len() != usize::MAX {
+            check_pair_capacity(source, x, pair_cap)?;
+        }
+        self.j.clear();
+        let total = count_rows(par, source, x, &mut self.offsets)?;
+        if total > pair_cap || self.j.try_resize(total, 0).is_err() {
+            self.j.clear();
+            self.offsets.clear();
+            return Err(Error::CapacityExceeded {
+                storage: Storage::Pairs,
+                capacity: pair_cap,
+                required: total,
+            });
+        }
+        let rows = Rows {
+            offsets: &self.offsets,
+            j: &mut self.j,
+        };
+        for_blocks(par, rows, |start, rows: Rows<'_>| {
+            let base = rows.offsets[0] as usize;
+            let jj = rows.j;
+            for k in 0..rows.offsets.len() - 1 {
+                let mut p = rows.offsets[k] as usize - base;
+                // Cannot be refused: `x` is the source's set (checked by the caller).
+                let visited = source.for_each(x, start + k, |j, _, _| {
+                    jj[p] = j as u32;
+                    p += 1;
+                });
+                debug_assert!(visited.is_ok());
+            }
+        });
+        Ok(())
+    }
+}
+
+impl<T: Real, const D: usize, S: Store, P: Store> Neighbours<T, D> for VerletList<T, D, S, P> {
+    fn radius(&self) -> T {
+        self.radius
+    }
+
+    fn built_for(&self) -> usize {
+        self.offsets.len().saturating_sub(1)
+    }
+
+    #[inline(always)]
+    fn for_each<F: FnMut(usize, SVector<T, D>, T)>(
+        &self,
+        x: &[SVector<T, D>],
+        i: usize,
+        mut f: F,
+    ) -> Result<(), Error> {
+        check_call(self.built_for(), x.len(), i)?;
+        let xi = x[i];
+        let (lo, hi) = (self.offsets[i] as usize, self.offsets[i + 1] as usize);
+        for &j in &self.j[lo..hi] {
+            let j = j as usize;
+            let mut r = xi - x[j];
+            // The nearest image, as the source chose it: x_i − x_j ∓ L is what a cell list
+            // computes for a neighbour across the boundary, to the bit.
+            for a in 0..D {
+                let l = self.period[a];
+                if l > T::zero() {
+                    if r[a] > self.half[a] {
+                        r[a] -= l;
+                    } else if r[a] < -self.half[a] {
+                        r[a] += l;
+                    }
+                }
+            }
+            let r2 = r.dot(&r);
+            if r2 < self.radius2 {
+                f(j, r, r2.sqrt());
+            }
+        }
+        Ok(())
+    }
+
+    /// Every particle within [`VerletList::allowed_move`] of its position at the rebuild, so
+    /// that no pair closer than `support` can be missing from the candidates.
+    fn check_positions(&self, x: &[SVector<T, D>], support: T) -> Result<(), Error> {
+        if x.len() != self.built_for() {
+            return Err(Error::StaleNeighbours {
+                built_for: self.built_for(),
+                given: x.len(),
+            });
+        }
+        let allowed = self.allowed_move(support);
+        let allowed2 = allowed * allowed;
+        // `!(d² <= a²)` also refuses a NaN position and a support beyond the radius.
+        match x.iter().zip(self.x0.iter()).position(|(a, b)| {
+            let d = a - b;
+            !(allowed >= T::zero() && d.dot(&d) <= allowed2)
+        }) {
+            Some(index) => Err(Error::MovedSinceRebuild {
+                index,
+                allowed: allowed.max(T::zero()).as_f64(),
+            }),
+            None => Ok(()),
+        }
+    }
+}

@@ -47,6 +47,7 @@ fn defaults_are_the_documented_ones() {
     assert_eq!(c.shifting, 0.3);
     let c = parse("poiseuille").unwrap();
     assert_eq!((c.resolution, c.t_end, c.shifting), (20, 1.0, 0.0));
+    assert_eq!((c.filter.as_str(), c.order), ("wendland-c6", 1));
     // The dam break: textbook SPH unless an order is given, then SPH-i with the difference
     // FIT; δ = 0.1, 64 outputs, no tensile treatment, no shifting.
     let c = parse("dam-break").unwrap();
@@ -282,4 +283,24 @@ fn the_shear_layer_writes_vorticity_and_spectra_at_its_snapshot_times() {
         .max_by(|a, b| a[1].total_cmp(&b[1]))
         .unwrap();
     assert_eq!(peak[0], 1.0, "{spectrum:?}");
+}
+
+/// Poiseuille's SPH-i default runs where the general SPH-i default, G₉ at n = 1, goes unstable
+/// within ten steps (the fluid rows beside the walls accelerating to 20 times the exact speed),
+/// and stays within 5 % of the series solution's peak (RMS error over u_max measured at t = 0.1:
+/// 6.8e-3, textbook SPH 3.2e-3; at t = 1: 2.1e-2 and 9.9e-3).
+#[test]
+fn poiseuille_runs_at_its_default_where_rational_9_fails() {
+    let args = "poiseuille --t-end 0.1 --outputs 1 --serial --quiet";
+    let s = sph2d::run(&parse(args).unwrap()).unwrap_or_else(|e| panic!("{e}"));
+    let l2: f64 = s
+        .line
+        .split("profile L2 ")
+        .nth(1)
+        .and_then(|t| t.split(',').next())
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("no profile error in '{}'", s.line));
+    assert!(l2 < 0.05, "{}", s.line);
+    let e = sph2d::run(&parse(&format!("{args} --filter rational-9")).unwrap()).unwrap_err();
+    assert!(e.contains("unstable"), "{e}");
 }

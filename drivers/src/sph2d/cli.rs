@@ -132,7 +132,7 @@ pub struct Cli {
     scene: SceneName,
     /// Filter: gaussian (cut at 4h), wendland-c2, wendland-c4, wendland-c6, cubic-spline,
     /// quintic-spline, polynomial-7, rational-9 (default rational-9 for SPH-i, wendland-c6 for
-    /// --baseline and the dam break).
+    /// --baseline, Poiseuille and the dam break).
     #[arg(long)]
     filter: Option<String>,
     /// Deconvolution order n (0 up to the filter's maximum; default 1; on the dam break, giving
@@ -276,8 +276,12 @@ pub fn config(cli: Cli) -> Result<Config, String> {
     // SPH, and an explicit --order asks for SPH-i.
     let baseline = cli.baseline || (free_surface && cli.order.is_none());
     let cli = Cli { baseline, ..cli };
+    // G₉ at n = 1 goes unstable in the Poiseuille channel within ten steps (the fluid rows
+    // beside the walls accelerate to 20 times the exact speed; docs/boundaries.md), Wendland C6
+    // at n = 1 does not.
+    let walled_channel = matches!(cli.scene, SceneName::Poiseuille);
     let filter = cli.filter.unwrap_or_else(|| {
-        if cli.baseline || free_surface {
+        if cli.baseline || free_surface || walled_channel {
             "wendland-c6".into()
         } else {
             "rational-9".into()

@@ -56,6 +56,19 @@ pub struct VerletList<T: Real, const D: usize, S: Store = DefaultStore, P: Store
     /// The period of each axis (zero where it is not periodic) and half of it.
     period: [T; D],
     half: [T; D],
+    /// Per-task candidate buffers of the parallel one-pass build (kept for their capacity).
+    #[cfg(feature = "rayon")]
+    chunks: alloc::vec::Vec<Chunk>,
+}
+
+/// The candidates of one block of particles, and how many each has.
+#[cfg(feature = "rayon")]
+#[derive(Default)]
+struct Chunk {
+    j: alloc::vec::Vec<u32>,
+    count: alloc::vec::Vec<u32>,
+    /// An allocation failed.
+    full: bool,
 }
 
 impl<T: Real, const D: usize, S: Store, P: Store> Default for VerletList<T, D, S, P> {
@@ -68,6 +81,8 @@ impl<T: Real, const D: usize, S: Store, P: Store> Default for VerletList<T, D, S
             radius2: T::zero(),
             period: [T::zero(); D],
             half: [T::zero(); D],
+            #[cfg(feature = "rayon")]
+            chunks: alloc::vec::Vec::new(),
         }
     }
 }
@@ -129,8 +144,9 @@ impl<T: Real, const D: usize, S: Store, P: Store> VerletList<T, D, S, P> {
 
     /// Stores the candidates of every particle as `source` visits them, at `source`'s radius,
     /// for the particles at `x` in `domain` (the source's domain: its periodic axes decide the
-    /// images). One pass over the source with growable columns on one thread; two (count,
-    /// fill) in parallel blocks, three with fixed-capacity columns. Refused when `source` was
+    /// images). One pass over the source with growable columns (in parallel blocks, each
+    /// block into a buffer of its own, then copied in order); three (check, count, fill) with
+    /// fixed-capacity columns. Refused when `source` was
     /// not built for `x` or a periodic axis is shorter than twice the radius (the list left as it
     /// was), or when a capacity is exceeded (fixed columns: left as it was; growable ones, an
     /// allocation that failed: left empty).
@@ -171,10 +187,13 @@ impl<T: Real, const D: usize, S: Store, P: Store> VerletList<T, D, S, P> {
             });
         }
         let pair_cap = self.j.max_len().min(u32::MAX as usize);
-        if self.j.max_len() == usize::MAX && matches!(par, Par::Seq) {
-            self.fill_in_one_pass(source, x)?;
-        } else {
-            self.fill_in_two_passes(par, source, x, pair_cap)?;
+        match par {
+            Par::Seq if self.j.max_len() == usize::MAX => self.fill_in_one_pass(source, x)?,
+            #[cfg(feature = "rayon")]
+            Par::Rayon { block } if self.j.max_len() == usize::MAX => {
+                self.fill_in_parallel(block.max(1), source, x)?
+            }
+            _ => self.fill_in_two_passes(par, source, x, pair_cap)?,
         }
         self.x0
             .try_resize(n, SVector::zeros())
@@ -239,7 +258,71 @@ impl<T: Real, const D: usize, S: Store, P: Store> VerletList<T, D, S, P> {
         Ok(())
     }
 
-    /// Fixed-capacity columns or parallel blocks: count, then fill, each pass in blocks.
+    /// Growable columns, parallel blocks: each block appends its candidates to its own buffer
+    /// in one traversal, then the buffers are copied in order (4 bytes per pair).
+    #[cfg(feature = "rayon")]
+    fn fill_in_parallel<N: Neighbours<T, D>>(
+        &mut self,
+        block: usize,
+        source: &N,
+        x: &[SVector<T, D>],
+    ) -> Result<(), Error> {
+        let n = x.len();
+        let blocks = n.div_ceil(block);
+        self.chunks.resize_with(blocks, Chunk::default);
+        // One task per chunk: the split goes down to single chunks.
+        for_blocks(
+            Par::Rayon { block: 1 },
+            &mut self.chunks[..],
+            |first, chunks: &mut [Chunk]| {
+                for (k, c) in chunks.iter_mut().enumerate() {
+                    let start = (first + k) * block;
+                    c.j.clear();
+                    c.count.clear();
+                    c.full = false;
+                    for i in start..(start + block).min(n) {
+                        let before = c.j.len();
+                        let (j, full) = (&mut c.j, &mut c.full);
+                        // Cannot be refused: `x` is the source's set (checked by the caller).
+                        let visited = source.for_each(x, i, |k, _, _| {
+                            *full |= j.try_push(k as u32).is_err();
+                        });
+                        debug_assert!(visited.is_ok());
+                        c.full |= c.count.try_push((c.j.len() - before) as u32).is_err();
+                    }
+                }
+            },
+        );
+        let total: usize = self.chunks.iter().map(|c| c.j.len()).sum();
+        let refuse = |required| Error::CapacityExceeded {
+            storage: Storage::Pairs,
+            capacity: u32::MAX as usize,
+            required,
+        };
+        self.j.clear();
+        self.offsets.clear();
+        if total > u32::MAX as usize
+            || self.chunks.iter().any(|c| c.full)
+            || self.j.try_resize(total, 0).is_err()
+            || self.offsets.try_resize(n + 1, 0).is_err()
+        {
+            self.j.clear();
+            self.offsets.clear();
+            return Err(refuse(total));
+        }
+        let (mut p, mut i) = (0usize, 0usize);
+        for c in &self.chunks {
+            self.j[p..p + c.j.len()].copy_from_slice(&c.j);
+            for &k in &c.count {
+                self.offsets[i + 1] = self.offsets[i] + k;
+                i += 1;
+            }
+            p += c.j.len();
+        }
+        Ok(())
+    }
+
+    /// Fixed-capacity columns: count, then fill, each pass in blocks.
     fn fill_in_two_passes<N: Neighbours<T, D>>(
         &mut self,
         par: Par,

@@ -528,3 +528,57 @@ fn strong_thermal_diffusion_is_stable_at_the_reported_time_step() {
     let ke = model.diagnostics(&p).unwrap().kinetic_energy;
     assert!(ke < ke0 && ke > 0.5 * ke0, "{ke} vs {ke0}");
 }
+
+/// The Poiseuille channel's wall instability (`docs/boundaries.md`, last section), G₉ at n = 1,
+/// h/Δx = 3, 20 across, the symplectic integrator: with the viscous Laplacian on ∇φ₁ (the
+/// `Adjoint` scheme) the fluid rows beside the walls run away within ten steps; with the same
+/// Laplacian on ∇w (`AdjointOnW`, the dissipative sums on w, which has no negative lobe) the
+/// run stays on the series solution.
+#[test]
+fn the_viscous_laplacian_on_phi_runs_away_at_walls_and_on_w_does_not() {
+    use sphi::Rational;
+    use sphi::model::{Adjoint, AdjointOnW, Integrator, Scheme};
+    fn run<S: Scheme<f64> + Default>(t_end: f64) -> Result<(usize, f64), Error> {
+        let pf = Poiseuille::default();
+        let (n, hdx) = (20, 3.0);
+        let layers = sphi::scene::wall_layers(hdx * Rational::<9>::SUPPORT).unwrap();
+        let mut p = pf.particles(n, layers).unwrap();
+        let terms = Terms {
+            viscosity: LaplacianViscosity {
+                mu: pf.nu * pf.rho0,
+            },
+            diffusion: NoDiffusion,
+            body: UniformBody {
+                b: Vector2::new(pf.force, 0.0),
+            },
+            shifting: NoShifting,
+            tensile: NoTensileTreatment,
+        };
+        let params = Params {
+            integrator: Integrator::Symplectic,
+            ..Params::default()
+        };
+        let dx = pf.width / n as f64;
+        let domain = pf.domain(n, layers).unwrap();
+        let mut model = Model::<Rational<9>, 2, 1, f64, _, S>::new(
+            hdx * dx,
+            pf.eos(),
+            terms,
+            params,
+            domain,
+            Par::Seq,
+        )?;
+        while model.time() < t_end * (1.0 - 1e-12) {
+            let dt = model.dt(&p)?.min(t_end - model.time());
+            model.step(&mut p, dt)?;
+        }
+        Ok((model.steps(), pf.errors(n, t_end, &p)?.l2))
+    }
+    match run::<Adjoint>(0.1) {
+        Err(Error::Unstable { step, .. }) => assert!(step < 20, "unstable only at step {step}"),
+        other => panic!("the Laplacian on ∇φ₁ should run away at the walls: {other:?}"),
+    }
+    let (steps, l2) = run::<AdjointOnW>(0.1).unwrap();
+    eprintln!("Poiseuille, G9 n = 1 on w: {steps} steps to t = 0.1, L2/u_max {l2:.3e}");
+    assert!(l2 < 0.02, "{l2}");
+}

@@ -661,14 +661,23 @@ where
     }
 
     /// Rebuilds the Verlet list from the cell list if a particle has moved more than half the
-    /// skin since the start of the step (the cell list, whose cells are at least as wide, may
-    /// still hold; if it does not, its refusal is the step's). Same pairs, same order: the sums
-    /// do not change.
+    /// skin since the start of the step: at the cell list's radius if its cells still answer
+    /// for it, else at the support alone (valid for this evaluation's positions; what the cell
+    /// list itself allowed before the Verlet list). If the cell list cannot answer for the
+    /// support either, its refusal is the step's. The pairs inside the support and their order
+    /// are the cell list's: the sums do not change.
     fn refresh_pairs(&mut self, x: &[SVector<T, D>]) -> Result<(), Error> {
-        if self.pairs.check_positions(x, self.sph.radius()).is_err() {
-            self.pairs.rebuild(self.par, &self.cells, x, &self.domain)?;
+        let support = self.sph.radius();
+        if self.pairs.check_positions(x, support).is_ok() {
+            return Ok(());
         }
-        Ok(())
+        match self.pairs.rebuild(self.par, &self.cells, x, &self.domain) {
+            Err(Error::MovedSinceRebuild { .. }) => {
+                self.pairs
+                    .rebuild_within(self.par, &self.cells, x, &self.domain, support)
+            }
+            other => other,
+        }
     }
 
     fn resize(&mut self, n: usize) {

@@ -124,12 +124,12 @@ impl<T: Real, const D: usize, S: Store, P: Store> PairList<T, D, S, P> {
             .iter()
             .any(|&m| m != usize::MAX);
         if fixed {
-            check_pair_capacity(source, x, pair_cap)?;
+            check_pair_capacity(source, x, |_| true, pair_cap)?;
         }
         self.j.clear();
         self.r_vec.clear();
         self.r.clear();
-        let total = count_rows(par, source, x, &mut self.offsets)?;
+        let total = count_rows(par, source, x, |_| true, &mut self.offsets)?;
         let fit = self.j.try_resize(total, 0).is_ok()
             && self.r_vec.try_resize(total, SVector::zeros()).is_ok()
             && self.r.try_resize(total, T::zero()).is_ok();
@@ -184,11 +184,12 @@ impl<T: Real, const D: usize, S: Store, P: Store> PairList<T, D, S, P> {
 pub(super) fn check_pair_capacity<T: Real, const D: usize, N: Neighbours<T, D>>(
     source: &N,
     x: &[SVector<T, D>],
+    keep: impl Fn(&SVector<T, D>) -> bool,
     cap: usize,
 ) -> Result<(), Error> {
     let mut total = 0usize;
     for i in 0..x.len() {
-        source.for_each(x, i, |_, _, _| total += 1)?;
+        source.for_each(x, i, |_, r, _| total += keep(&r) as usize)?;
     }
     if total > cap {
         return Err(Error::CapacityExceeded {
@@ -201,12 +202,13 @@ pub(super) fn check_pair_capacity<T: Real, const D: usize, N: Neighbours<T, D>>(
 }
 
 /// The first pass of a compressed-row build: `offsets[i]..offsets[i + 1]` becomes the range of
-/// particle i's pairs as `source` visits them (checked by the caller against `x`); returns the
-/// number of pairs.
+/// particle i's pairs as `source` visits them, those with `keep(r_ij)` (checked by the caller
+/// against `x`); returns the number of pairs.
 pub(super) fn count_rows<T, const D: usize, N, C>(
     par: Par,
     source: &N,
     x: &[SVector<T, D>],
+    keep: impl Fn(&SVector<T, D>) -> bool + Sync,
     offsets: &mut C,
 ) -> Result<usize, Error>
 where
@@ -227,7 +229,7 @@ where
             let mut c = 0u32;
             // Cannot be refused: `x` is the source's set and start + k < n (checked by the
             // caller).
-            let visited = source.for_each(x, start + k, |_, _, _| c += 1);
+            let visited = source.for_each(x, start + k, |_, r, _| c += keep(&r) as u32);
             debug_assert!(visited.is_ok());
             *o = c;
         }

@@ -144,18 +144,35 @@ impl<T: Real, const D: usize, S: Store, P: Store> VerletList<T, D, S, P> {
 
     /// Stores the candidates of every particle as `source` visits them, at `source`'s radius,
     /// for the particles at `x` in `domain` (the source's domain: its periodic axes decide the
-    /// images). One pass over the source with growable columns (in parallel blocks, each
-    /// block into a buffer of its own, then copied in order); three (check, count, fill) with
-    /// fixed-capacity columns. Refused when `source` was
-    /// not built for `x` or a periodic axis is shorter than twice the radius (the list left as it
-    /// was), or when a capacity is exceeded (fixed columns: left as it was; growable ones, an
-    /// allocation that failed: left empty).
+    /// images): [`VerletList::rebuild_within`] at that radius.
     pub fn rebuild<N: Neighbours<T, D>>(
         &mut self,
         par: Par,
         source: &N,
         x: &[SVector<T, D>],
         domain: &Domain<T, D>,
+    ) -> Result<(), Error> {
+        self.rebuild_within(par, source, x, domain, source.radius())
+    }
+
+    /// Stores the candidates closer than `radius` (at most the source's radius) of every
+    /// particle as `source` visits them, for the particles at `x` in `domain` (the source's
+    /// domain: its periodic axes decide the images). A smaller radius than the source's asks
+    /// less of it: a cell list whose particles have left their cells too far for its own radius
+    /// may still answer for a smaller one. One pass over the source with growable columns (in
+    /// parallel blocks, each block into a buffer of its own, then copied in order); three
+    /// (check, count, fill) with fixed-capacity columns. Refused when `source` was not built
+    /// for `x` or cannot answer at `radius` ([`Neighbours::check_positions`]), when `radius` is
+    /// not positive or exceeds the source's, or when a periodic axis is shorter than twice it
+    /// (the list left as it was), or when a capacity is exceeded (fixed columns: left as it was;
+    /// growable ones, an allocation that failed: left empty).
+    pub fn rebuild_within<N: Neighbours<T, D>>(
+        &mut self,
+        par: Par,
+        source: &N,
+        x: &[SVector<T, D>],
+        domain: &Domain<T, D>,
+        radius: T,
     ) -> Result<(), Error> {
         let n = x.len();
         if source.built_for() != n {
@@ -164,8 +181,14 @@ impl<T: Real, const D: usize, S: Store, P: Store> VerletList<T, D, S, P> {
                 given: n,
             });
         }
-        source.check_positions(x, source.radius())?;
-        let radius = source.radius();
+        if !(radius > T::zero() && radius <= source.radius()) {
+            return Err(Error::InvalidParameter {
+                name: "radius",
+                value: radius.as_f64(),
+                requirement: "positive and at most the source's radius",
+            });
+        }
+        source.check_positions(x, radius)?;
         for a in 0..D {
             if domain.periodic()[a] && domain.length(a) < radius + radius {
                 return Err(Error::PeriodicAxisTooShort {
@@ -187,13 +210,16 @@ impl<T: Real, const D: usize, S: Store, P: Store> VerletList<T, D, S, P> {
             });
         }
         let pair_cap = self.j.max_len().min(u32::MAX as usize);
+        // The same test as `for_each`'s, on the same r_ij.
+        let radius2 = radius * radius;
+        let keep = move |r: &SVector<T, D>| r.dot(r) < radius2;
         match par {
-            Par::Seq if self.j.max_len() == usize::MAX => self.fill_in_one_pass(source, x)?,
+            Par::Seq if self.j.max_len() == usize::MAX => self.fill_in_one_pass(source, x, keep)?,
             #[cfg(feature = "rayon")]
             Par::Rayon { block } if self.j.max_len() == usize::MAX => {
-                self.fill_in_parallel(block.max(1), source, x)?
+                self.fill_in_parallel(block.max(1), source, x, keep)?
             }
-            _ => self.fill_in_two_passes(par, source, x, pair_cap)?,
+            _ => self.fill_in_two_passes(par, source, x, keep, pair_cap)?,
         }
         self.x0
             .try_resize(n, SVector::zeros())
@@ -223,6 +249,7 @@ impl<T: Real, const D: usize, S: Store, P: Store> VerletList<T, D, S, P> {
         &mut self,
         source: &N,
         x: &[SVector<T, D>],
+        keep: impl Fn(&SVector<T, D>) -> bool,
     ) -> Result<(), Error> {
         let n = x.len();
         self.j.clear();
@@ -238,8 +265,10 @@ impl<T: Real, const D: usize, S: Store, P: Store> VerletList<T, D, S, P> {
             }
             let j = &mut self.j;
             // Cannot be refused: `x` is the source's set (checked by the caller).
-            let visited = source.for_each(x, i, |k, _, _| {
-                full |= j.try_push(k as u32).is_err();
+            let visited = source.for_each(x, i, |k, r, _| {
+                if keep(&r) {
+                    full |= j.try_push(k as u32).is_err();
+                }
             });
             debug_assert!(visited.is_ok());
             full |=
@@ -266,6 +295,7 @@ impl<T: Real, const D: usize, S: Store, P: Store> VerletList<T, D, S, P> {
         block: usize,
         source: &N,
         x: &[SVector<T, D>],
+        keep: impl Fn(&SVector<T, D>) -> bool + Sync,
     ) -> Result<(), Error> {
         let n = x.len();
         let blocks = n.div_ceil(block);
@@ -284,8 +314,10 @@ impl<T: Real, const D: usize, S: Store, P: Store> VerletList<T, D, S, P> {
                         let before = c.j.len();
                         let (j, full) = (&mut c.j, &mut c.full);
                         // Cannot be refused: `x` is the source's set (checked by the caller).
-                        let visited = source.for_each(x, i, |k, _, _| {
-                            *full |= j.try_push(k as u32).is_err();
+                        let visited = source.for_each(x, i, |k, r, _| {
+                            if keep(&r) {
+                                *full |= j.try_push(k as u32).is_err();
+                            }
                         });
                         debug_assert!(visited.is_ok());
                         c.full |= c.count.try_push((c.j.len() - before) as u32).is_err();
@@ -328,13 +360,14 @@ impl<T: Real, const D: usize, S: Store, P: Store> VerletList<T, D, S, P> {
         par: Par,
         source: &N,
         x: &[SVector<T, D>],
+        keep: impl Fn(&SVector<T, D>) -> bool + Sync,
         pair_cap: usize,
     ) -> Result<(), Error> {
         if self.j.max_len() != usize::MAX {
-            check_pair_capacity(source, x, pair_cap)?;
+            check_pair_capacity(source, x, &keep, pair_cap)?;
         }
         self.j.clear();
-        let total = count_rows(par, source, x, &mut self.offsets)?;
+        let total = count_rows(par, source, x, &keep, &mut self.offsets)?;
         if total > pair_cap || self.j.try_resize(total, 0).is_err() {
             self.j.clear();
             self.offsets.clear();
@@ -354,9 +387,11 @@ impl<T: Real, const D: usize, S: Store, P: Store> VerletList<T, D, S, P> {
             for k in 0..rows.offsets.len() - 1 {
                 let mut p = rows.offsets[k] as usize - base;
                 // Cannot be refused: `x` is the source's set (checked by the caller).
-                let visited = source.for_each(x, start + k, |j, _, _| {
-                    jj[p] = j as u32;
-                    p += 1;
+                let visited = source.for_each(x, start + k, |j, r, _| {
+                    if keep(&r) {
+                        jj[p] = j as u32;
+                        p += 1;
+                    }
                 });
                 debug_assert!(visited.is_ok());
             }

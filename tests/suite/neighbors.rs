@@ -567,3 +567,58 @@ fn gathers_over_a_verlet_list_equal_those_over_its_cell_list_to_the_bit() {
     // The sums are not trivially equal: the moves changed them.
     assert_ne!(at_rest.0, by_verlet.0);
 }
+
+/// A cell list whose cells are exactly as wide as its radius cannot answer for that radius once
+/// a particle leaves its cell, but can for a smaller support: `rebuild_within` then gives a
+/// Verlet list at the support (what the model falls back to within a step), whose gather is the
+/// cell list's to the bit; radii outside (0, the source's] are refused.
+#[test]
+fn a_verlet_list_within_a_smaller_radius_asks_less_of_its_source() {
+    use sphi::{Sph, WendlandC4};
+    let dom = Domain::<f64, 2>::unit_periodic();
+    let mut p = Particles::<f64, 2>::new();
+    for k in 0..24 * 24 {
+        let x = nalgebra::Vector2::new((k % 24) as f64 + 0.5, (k / 24) as f64 + 0.5) / 24.0;
+        p.push(x, SVector::zeros(), 1.0 / 576.0, 1.0 + 0.1 * x.y, 0.0)
+            .unwrap();
+    }
+    let mut cells = CellList::<f64, 2>::new();
+    cells.rebuild(&mut p, &dom, 0.125).unwrap(); // 8 cells of edge 0.125 per axis
+    assert_eq!(cells.cells(), [8, 8]);
+    let sph = Sph::<WendlandC4, 2, 0, f64>::new(0.03).unwrap(); // support 0.06
+    // Every particle 0.022 along x: those 0.021 below a cell's edge leave it.
+    for x in p.columns_mut().x.iter_mut() {
+        x.x += 0.022;
+    }
+    let mut verlet = VerletList::<f64, 2>::new();
+    assert!(matches!(
+        verlet.rebuild(Par::Seq, &cells, p.x(), &dom),
+        Err(Error::MovedSinceRebuild { .. })
+    ));
+    verlet
+        .rebuild_within(Par::Seq, &cells, p.x(), &dom, sph.radius())
+        .unwrap();
+    assert_eq!(verlet.allowed_move(sph.radius()), 0.0);
+    let density = |nb: &dyn Fn(&mut [f64])| {
+        let mut out = vec![0.0; p.len()];
+        nb(&mut out);
+        out
+    };
+    let f = p.fields();
+    let m = p.m().to_vec();
+    let on_cells = density(&|o| {
+        sph.fit_scalar(Par::Seq, &cells, sphi::FitForm::Direct, &f, &m, o)
+            .unwrap()
+    });
+    let on_verlet = density(&|o| {
+        sph.fit_scalar(Par::Seq, &verlet, sphi::FitForm::Direct, &f, &m, o)
+            .unwrap()
+    });
+    assert_eq!(on_cells, on_verlet);
+    for bad in [0.0, -1.0, 0.13, f64::NAN] {
+        assert!(matches!(
+            verlet.rebuild_within(Par::Seq, &cells, p.x(), &dom, bad),
+            Err(Error::InvalidParameter { name: "radius", .. })
+        ));
+    }
+}

@@ -317,16 +317,7 @@ where
         let sph = Sph::new(h)?;
         eos.check()?;
         // The neighbour search of every step covers the support and its skin.
-        let search = sph.radius() * T::of(1.0 + SKIN);
-        for a in 0..D {
-            if domain.periodic()[a] && domain.length(a) < search + search {
-                return Err(Error::PeriodicAxisTooShort {
-                    axis: a,
-                    length: domain.length(a).as_f64(),
-                    radius: search.as_f64(),
-                });
-            }
-        }
+        domain.check_radius(sph.radius() * T::of(1.0 + SKIN))?;
         if !(params.cfl > T::zero() && params.cfl <= T::one()) {
             return Err(bad("cfl", params.cfl, "in (0, 1]"));
         }

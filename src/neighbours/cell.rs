@@ -108,15 +108,9 @@ impl<T: Real, const D: usize, S: Store, C: Store> CellList<T, D, S, C> {
         let mut ncell = [1usize; D];
         let budget = (CELLS_PER_PARTICLE * n + 64) as f64;
         let per_axis_cap = libm_pow(budget, 1.0 / D as f64).max(1.0);
+        domain.check_radius(radius)?;
         for a in 0..D {
             let l = domain.length(a);
-            if domain.periodic()[a] && l < radius + radius {
-                return Err(Error::PeriodicAxisTooShort {
-                    axis: a,
-                    length: l.as_f64(),
-                    radius: radius.as_f64(),
-                });
-            }
             let fit = (l / radius).floor().as_f64().clamp(1.0, per_axis_cap);
             ncell[a] = fit as usize;
         }

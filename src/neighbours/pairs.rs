@@ -93,27 +93,11 @@ impl<T: Real, const D: usize, S: Store, P: Store> PairList<T, D, S, P> {
         source: &N,
         x: &[SVector<T, D>],
     ) -> Result<(), Error> {
-        let n = x.len();
-        if source.built_for() != n {
-            return Err(Error::StaleNeighbours {
-                built_for: source.built_for(),
-                given: n,
-            });
-        }
         // Every capacity before anything changes, so that a refusal leaves the previous list
         // usable. Fixed-capacity pair columns cost one more counting pass for that.
+        check_source(source, x)?;
         source.check_positions(x, source.radius())?;
-        if n + 1 > self.offsets.max_len() || n > self.x0.max_len() {
-            return Err(Error::CapacityExceeded {
-                storage: Storage::Particles,
-                capacity: self
-                    .offsets
-                    .max_len()
-                    .saturating_sub(1)
-                    .min(self.x0.max_len()),
-                required: n,
-            });
-        }
+        check_row_capacity(&self.offsets, &self.x0, x.len())?;
         let pair_cap = self
             .j
             .max_len()
@@ -166,17 +150,56 @@ impl<T: Real, const D: usize, S: Store, P: Store> PairList<T, D, S, P> {
                 debug_assert!(visited.is_ok());
             }
         });
-        self.x0
-            .try_resize(n, SVector::zeros())
-            .map_err(|c| Error::CapacityExceeded {
-                storage: Storage::Particles,
-                capacity: c,
-                required: n,
-            })?;
-        self.x0.copy_from_slice(x);
+        store_positions(&mut self.x0, x)?;
         self.radius = source.radius();
         Ok(())
     }
+}
+
+/// Refuses a source that was not built for the particles at `x`.
+pub(super) fn check_source<T: Real, const D: usize, N: Neighbours<T, D>>(
+    source: &N,
+    x: &[SVector<T, D>],
+) -> Result<(), Error> {
+    if source.built_for() != x.len() {
+        return Err(Error::StaleNeighbours {
+            built_for: source.built_for(),
+            given: x.len(),
+        });
+    }
+    Ok(())
+}
+
+/// Refuses, before anything changes, `n` particles that the row offsets (n + 1 entries) or the
+/// stored positions (n) cannot hold.
+pub(super) fn check_row_capacity<T: Real, const D: usize>(
+    offsets: &impl Column<u32>,
+    x0: &impl Column<SVector<T, D>>,
+    n: usize,
+) -> Result<(), Error> {
+    if n + 1 > offsets.max_len() || n > x0.max_len() {
+        return Err(Error::CapacityExceeded {
+            storage: Storage::Particles,
+            capacity: offsets.max_len().saturating_sub(1).min(x0.max_len()),
+            required: n,
+        });
+    }
+    Ok(())
+}
+
+/// Keeps a copy of the positions a list was built for (capacity checked before).
+pub(super) fn store_positions<T: Real, const D: usize>(
+    x0: &mut impl Column<SVector<T, D>>,
+    x: &[SVector<T, D>],
+) -> Result<(), Error> {
+    x0.try_resize(x.len(), SVector::zeros())
+        .map_err(|c| Error::CapacityExceeded {
+            storage: Storage::Particles,
+            capacity: c,
+            required: x.len(),
+        })?;
+    x0.copy_from_slice(x);
+    Ok(())
 }
 
 /// Refuses, before anything changes, a set whose pairs (counted with `source`) exceed `cap`:

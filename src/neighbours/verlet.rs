@@ -1,6 +1,8 @@
 //! Neighbour candidates kept for several passes: a Verlet list with a skin.
 
-use super::pairs::{check_pair_capacity, count_rows};
+use super::pairs::{
+    check_pair_capacity, check_row_capacity, check_source, count_rows, store_positions,
+};
 use super::{Neighbours, check_call};
 use crate::error::{Error, Storage};
 use crate::math::real::Real;
@@ -174,13 +176,7 @@ impl<T: Real, const D: usize, S: Store, P: Store> VerletList<T, D, S, P> {
         domain: &Domain<T, D>,
         radius: T,
     ) -> Result<(), Error> {
-        let n = x.len();
-        if source.built_for() != n {
-            return Err(Error::StaleNeighbours {
-                built_for: source.built_for(),
-                given: n,
-            });
-        }
+        check_source(source, x)?;
         if !(radius > T::zero() && radius <= source.radius()) {
             return Err(Error::InvalidParameter {
                 name: "radius",
@@ -189,26 +185,8 @@ impl<T: Real, const D: usize, S: Store, P: Store> VerletList<T, D, S, P> {
             });
         }
         source.check_positions(x, radius)?;
-        for a in 0..D {
-            if domain.periodic()[a] && domain.length(a) < radius + radius {
-                return Err(Error::PeriodicAxisTooShort {
-                    axis: a,
-                    length: domain.length(a).as_f64(),
-                    radius: radius.as_f64(),
-                });
-            }
-        }
-        if n + 1 > self.offsets.max_len() || n > self.x0.max_len() {
-            return Err(Error::CapacityExceeded {
-                storage: Storage::Particles,
-                capacity: self
-                    .offsets
-                    .max_len()
-                    .saturating_sub(1)
-                    .min(self.x0.max_len()),
-                required: n,
-            });
-        }
+        domain.check_radius(radius)?;
+        check_row_capacity(&self.offsets, &self.x0, x.len())?;
         let pair_cap = self.j.max_len().min(u32::MAX as usize);
         // The same test as `for_each`'s, on the same r_ij.
         let radius2 = radius * radius;
@@ -221,14 +199,7 @@ impl<T: Real, const D: usize, S: Store, P: Store> VerletList<T, D, S, P> {
             }
             _ => self.fill_in_two_passes(par, source, x, keep, pair_cap)?,
         }
-        self.x0
-            .try_resize(n, SVector::zeros())
-            .map_err(|c| Error::CapacityExceeded {
-                storage: Storage::Particles,
-                capacity: c,
-                required: n,
-            })?;
-        self.x0.copy_from_slice(x);
+        store_positions(&mut self.x0, x)?;
         self.radius = radius;
         self.radius2 = radius * radius;
         for a in 0..D {

@@ -54,6 +54,22 @@ impl<T: Real, const D: usize> Domain<T, D> {
         self.hi[a] - self.lo[a]
     }
 
+    /// `Ok` when every periodic axis is at least twice `radius` long, so that a neighbour
+    /// within `radius` has one nearest image; [`Error::PeriodicAxisTooShort`] naming the first
+    /// axis that is not.
+    pub fn check_radius(&self, radius: T) -> Result<(), Error> {
+        for a in 0..D {
+            if self.periodic[a] && self.length(a) < radius + radius {
+                return Err(Error::PeriodicAxisTooShort {
+                    axis: a,
+                    length: self.length(a).as_f64(),
+                    radius: radius.as_f64(),
+                });
+            }
+        }
+        Ok(())
+    }
+
     /// Checks a position: finite, and inside on non-periodic axes.
     pub fn check(&self, index: usize, x: &SVector<T, D>) -> Result<(), Error> {
         for a in 0..D {

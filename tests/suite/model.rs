@@ -163,12 +163,9 @@ fn mass_and_momentum_are_conserved_in_periodic_taylor_green() {
     );
 }
 
-/// Poiseuille flow from rest at `n` across the channel: profile errors at `t`.
-fn poiseuille<const N: usize>(n: usize, hdx: f64, textbook: bool, t: f64) -> f64 {
-    let pf = Poiseuille::default();
-    let layers = sphi::scene::wall_layers(hdx * WendlandC6::SUPPORT).unwrap();
-    let mut p = pf.particles(n, layers).unwrap();
-    let terms = Terms {
+/// The channel's physics: Laplacian viscosity and the driving body force.
+fn poiseuille_terms(pf: &Poiseuille) -> sphi::model::Driven<f64, 2> {
+    Terms {
         viscosity: LaplacianViscosity {
             mu: pf.nu * pf.rho0,
         },
@@ -178,7 +175,15 @@ fn poiseuille<const N: usize>(n: usize, hdx: f64, textbook: bool, t: f64) -> f64
         },
         shifting: NoShifting,
         tensile: NoTensileTreatment,
-    };
+    }
+}
+
+/// Poiseuille flow from rest at `n` across the channel: profile errors at `t`.
+fn poiseuille<const N: usize>(n: usize, hdx: f64, textbook: bool, t: f64) -> f64 {
+    let pf = Poiseuille::default();
+    let layers = sphi::scene::wall_layers(hdx * WendlandC6::SUPPORT).unwrap();
+    let mut p = pf.particles(n, layers).unwrap();
+    let terms = poiseuille_terms(&pf);
     let dx = pf.width / n as f64;
     let mut model = M::<N, _>::new(
         hdx * dx,
@@ -543,17 +548,7 @@ fn the_viscous_laplacian_on_phi_runs_away_at_walls_and_on_w_does_not() {
         let (n, hdx) = (20, 3.0);
         let layers = sphi::scene::wall_layers(hdx * Rational::<9>::SUPPORT).unwrap();
         let mut p = pf.particles(n, layers).unwrap();
-        let terms = Terms {
-            viscosity: LaplacianViscosity {
-                mu: pf.nu * pf.rho0,
-            },
-            diffusion: NoDiffusion,
-            body: UniformBody {
-                b: Vector2::new(pf.force, 0.0),
-            },
-            shifting: NoShifting,
-            tensile: NoTensileTreatment,
-        };
+        let terms = poiseuille_terms(&pf);
         let params = Params {
             integrator: Integrator::Symplectic,
             ..Params::default()

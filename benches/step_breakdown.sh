@@ -31,8 +31,8 @@ inclusive() { # file, pattern → the inclusive count of the first matching func
     grep -E "$2" "$1" | head -1 | awk '{gsub(",", "", $1); print $1}'
 }
 
-echo "| configuration | steps | per step, M instr. | of which: evaluations | FIT | remeshing | per evaluation | ratio to the baseline step |"
-echo "|---|---|---|---|---|---|---|---|"
+echo "| configuration | steps | per step, M instr. | of which: evaluations | weights w_ij V_j | FIT | remeshing | per evaluation | ratio to the baseline step |"
+echo "|---|---|---|---|---|---|---|---|---|"
 base=""
 for v in "${variants[@]}"; do
     IFS='|' read -r name label evals args <<<"$v"
@@ -43,14 +43,16 @@ for v in "${variants[@]}"; do
     steps=$(grep -oE '[0-9]+ steps' "$work/$name.txt" | head -1 | awk '{print $1}')
     step=$(inclusive "$work/$name.ann" 'Stepper>::step \[')
     eval_=$(inclusive "$work/$name.ann" '::evaluate \[')
-    fit=$(inclusive "$work/$name.ann" 'src/ops/filtering.rs:.*>::fit$' || true)
+    weigh=$(inclusive "$work/$name.ann" 'src/ops/weights.rs:.*>::weigh$' || true)
+    fit=$(inclusive "$work/$name.ann" 'src/ops/filtering.rs:.*>::fit_weighted$' || true)
     remesh=$(inclusive "$work/$name.ann" 'remesh::remesh \[')
-    awk -v label="$label" -v steps="$steps" -v step="$step" -v ev="$eval_" -v fit="${fit:-0}" \
+    awk -v label="$label" -v steps="$steps" -v step="$step" -v ev="$eval_" -v fit="${fit:-0}" -v weigh="${weigh:-0}" \
         -v rm="$remesh" -v evals="$evals" -v base="$base" 'BEGIN {
         s = (step + rm) / steps / 1e6
         if (base == "") base = s
-        printf "| %s | %d | %.1f | %.1f | %.1f | %.1f | %.1f | %.2f |\n", label, steps, s,
-            ev / steps / 1e6, fit / steps / 1e6, rm / steps / 1e6, ev / steps / evals / 1e6, s / base
+        printf "| %s | %d | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.2f |\n", label, steps, s,
+            ev / steps / 1e6, weigh / steps / 1e6, fit / steps / 1e6, rm / steps / 1e6,
+            ev / steps / evals / 1e6, s / base
     }'
     if [ -z "$base" ]; then
         base=$(awk -v step="$step" -v rm="$remesh" -v steps="$steps" 'BEGIN { print (step + rm) / steps / 1e6 }')

@@ -9,7 +9,7 @@ use crate::math::real::Real;
 use crate::neighbours::{CellList, Neighbours, VerletList};
 use crate::ops::corrected::{Corrections, MAX_SIDE, Targets};
 use crate::ops::defiltered::{divergence_term, gradient_term, laplacian_pair, stress_term};
-use crate::ops::{FitForm, FluidOutputs, LaplacianInputs, Sph};
+use crate::ops::{FitForm, FluidOutputs, LaplacianInputs, Sph, Weights};
 use crate::par::Par;
 use crate::particles::{Domain, Fields};
 use alloc::vec::Vec;
@@ -91,6 +91,17 @@ enum Stage {
     Full,
     /// Full step of u and x only.
     Kick,
+}
+
+/// What an evaluation of the right-hand side produces.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Want {
+    /// dρ/dt, dp/dt and du/dt.
+    All,
+    /// dρ/dt and dp/dt only, for the last evaluation of [`Integrator::Symplectic`], whose
+    /// du/dt no update reads: no momentum sums, no ⟨Q⟩ pass, no velocity gradient, no
+    /// relaxation, du/dt left zero.
+    Fields,
 }
 
 /// The right-hand side of the model at one state, per particle (zero for wall particles).
@@ -183,6 +194,9 @@ struct Work<T, const D: usize> {
     /// The consistent rows' ∇·u and pressure (and stress) force (`SURFACE_CONSISTENT`).
     surface_div: Vec<T>,
     surface_force: Vec<SVector<T, D>>,
+    /// w_ij V_j on the Verlet list's slots at this evaluation's positions and volumes, for
+    /// every sum with w of the evaluation (the FITs, ⟨Q⟩, the relaxation).
+    weights: Weights<T>,
 }
 
 impl<T: Real, const D: usize> Default for Work<T, D> {
@@ -217,6 +231,7 @@ impl<T: Real, const D: usize> Default for Work<T, D> {
             uncorrected: 0,
             surface_div: Vec::new(),
             surface_force: Vec::new(),
+            weights: Weights::default(),
         }
     }
 }
@@ -530,7 +545,7 @@ where
     ) -> Result<Rates<'_, T, D>, Error> {
         self.rebuild_neighbours(particles)?;
         self.resize(particles.len());
-        self.evaluate(particles)?;
+        self.evaluate(particles, Want::All)?;
         Ok(Rates {
             density: &self.work.drho,
             pressure: &self.work.dp,
@@ -615,19 +630,20 @@ where
         let half = dt * T::of(0.5);
         match self.params.integrator {
             Integrator::Midpoint => {
-                self.evaluate(particles)?;
+                self.evaluate(particles, Want::All)?;
                 self.advance(particles, half, Stage::Half);
-                self.evaluate(particles)?;
+                self.evaluate(particles, Want::All)?;
                 self.advance(particles, dt, Stage::Full);
             }
             Integrator::Symplectic => {
                 // (x, ρ, p) drift half a step, u kicks with the rates there, (x, ρ, p) drift
-                // again with the new u: Störmer–Verlet for the acoustic pair as well.
-                self.evaluate(particles)?;
+                // again with the new u: Störmer–Verlet for the acoustic pair as well. The
+                // second drift reads dρ/dt and dp/dt only.
+                self.evaluate(particles, Want::All)?;
                 self.advance(particles, half, Stage::Half);
-                self.evaluate(particles)?;
+                self.evaluate(particles, Want::All)?;
                 self.advance(particles, dt, Stage::Kick);
-                self.evaluate(particles)?;
+                self.evaluate(particles, Want::Fields)?;
                 self.drift_fields(particles, half);
             }
         }
@@ -787,7 +803,12 @@ where
     }
 
     /// Rates dρ/dt, dp/dt, du/dt of every fluid particle at the current state.
-    fn evaluate(&mut self, particles: &mut ModelParticles<T, D>) -> Result<(), Error> {
+    /// The rates at the particles' state into the work columns, all of them or only dρ/dt and
+    /// dp/dt ([`Want`]); those two come from the same sums, term for term, either way. (A run-time
+    /// test, not a const parameter: the per-pair tests cost nothing measurable in instructions,
+    /// and a second instance of this function costs about a quarter more build time.)
+    fn evaluate(&mut self, particles: &mut ModelParticles<T, D>, want: Want) -> Result<(), Error> {
+        let momentum = want == Want::All;
         self.refresh_pairs(particles.x())?;
         self.walls(particles)?;
         {
@@ -798,6 +819,17 @@ where
         }
         let (sph, nb, par) = (&self.sph, &self.pairs, self.par);
         let c2 = self.eos.c0 * self.eos.c0;
+        // The weights of every sum with w below: one pass of kernel evaluations for all of them.
+        let relax = <S::Relaxation as Relaxation<T>>::ON && momentum;
+        if !self.params.textbook || relax {
+            sph.weigh(
+                par,
+                nb,
+                particles.x(),
+                particles.vol(),
+                &mut self.work.weights,
+            )?;
+        }
         // FIT (or its textbook replacement).
         {
             let c = particles.columns_mut();
@@ -820,7 +852,8 @@ where
                     p: c.p_f,
                     u: c.u_f,
                 };
-                sph.fit(par, nb, self.params.fit_form, &f, out)?;
+                let form = self.params.fit_form;
+                sph.fit_weighted(par, nb, &self.work.weights, form, &f, out)?;
                 if slip {
                     for i in 0..c.x.len() {
                         if c.extra[i].wall {
@@ -895,11 +928,12 @@ where
                 w.inv_rho_f.copy_from_slice(&w.inv_rho);
             } else {
                 let form = self.params.fit_form;
-                sph.fit_scalar(par, nb, form, &fields, &w.kappa, &mut w.kappa_f)?;
-                sph.fit_scalar(par, nb, form, &fields, &w.inv_rho, &mut w.inv_rho_f)?;
+                let ws = &w.weights;
+                sph.fit_scalar_weighted(par, nb, ws, form, &w.kappa, &mut w.kappa_f)?;
+                sph.fit_scalar_weighted(par, nb, ws, form, &w.inv_rho, &mut w.inv_rho_f)?;
             }
         }
-        if P::Viscosity::ON && !P::Viscosity::LAPLACIAN {
+        if P::Viscosity::ON && !P::Viscosity::LAPLACIAN && momentum {
             sph.velocity_gradient(par, nb, &fields, &mut w.grad_u)?;
             let mu = self.physics.viscosity().mu();
             let third = T::of(2.0 / D as f64);
@@ -987,8 +1021,10 @@ where
             }
         };
         let op = sph.sum_skipping(
-            // The adjoint needs Q of the walls too.
-            move |i| (tag[i].wall && !adjoint).then(|| (T::zero(), T::zero(), zero, zero)),
+            // The adjoint's momentum needs Q of the walls too.
+            move |i| {
+                (tag[i].wall && !(adjoint && momentum)).then(|| (T::zero(), T::zero(), zero, zero))
+            },
             |i| Pair {
                 ai: a_col[i],
                 bi: rho_f[i],
@@ -1000,7 +1036,11 @@ where
                 // The dissipative pair sums, with gd = ∇-factor × V_j.
                 let dissipate = |s: &mut Pair<T, D>, gd: T| {
                     // A free-slip wall exerts no viscous force (Adami et al. 2012).
-                    if P::Viscosity::ON && P::Viscosity::LAPLACIAN && !(any_slip && tag[j].slip) {
+                    if P::Viscosity::ON
+                        && P::Viscosity::LAPLACIAN
+                        && momentum
+                        && !(any_slip && tag[j].slip)
+                    {
                         // constant μ: ⟨μ⟩ = μ, so the pair term is 2μ[(u_i−u_j) + (ũ_i−ũ_j)]/2
                         s.lap_u += ((s.ui - u[j]) + (s.ufi - u_f[j])) * gd;
                     }
@@ -1064,7 +1104,9 @@ where
                         gv
                     };
                     s.div += divergence_term(s.ui, u_f[j], rho_f[j], rij, gv);
-                    if adjoint {
+                    if !momentum {
+                        // dρ/dt and dp/dt only.
+                    } else if adjoint {
                         s.grad += rij * (gv * rho_f[j]);
                         if P::Viscosity::ON && !P::Viscosity::LAPLACIAN {
                             s.q -= t_of(j) * (rij * gv);
@@ -1103,7 +1145,9 @@ where
                     pr += gamma * alpha * half * s.lap_p - alpha * half * s.lap_rho;
                 }
                 let dp = rho[i] * c2 * pr;
-                let mut a = if adjoint {
+                let mut a = if !momentum {
+                    zero
+                } else if adjoint {
                     // D'(T)/ρ without its −⟨Q⟩ part, which the next pass subtracts.
                     let first = if consistent_row(i) {
                         zero
@@ -1134,7 +1178,7 @@ where
         );
         let outs = (&mut w.drho[..], &mut w.dp[..], &mut w.du[..], &mut w.q[..]);
         sph.gather(par, nb, x, &op, outs)?;
-        if S::ADJOINT {
+        if S::ADJOINT && momentum {
             // du −= ⟨Q⟩ (the FIT of Q; Q itself for textbook SPH).
             let (q, du) = (&w.q, &mut w.du);
             if self.params.textbook {
@@ -1148,21 +1192,21 @@ where
                     // With the difference FIT, ⟨ρ⟩ũ = Σ_j w_ij m_j u_j + (1 − s_i)ρ_i u_i
                     // (s_i = Σ_j w_ij V_j), so the adjoint takes Q in the same form:
                     // ⟨Q⟩_i = Q_i − Σ_j (Q_i − Q_j) w_ij V_j.
-                    let op = sph.sum_skipping(
+                    let op = sph.weighted(
                         move |i| tag[i].wall.then_some(zero),
                         |_| zero,
-                        move |s, i, j, _, r| *s += (q[j] - q[i]) * (sph.w(r) * vol[j]),
+                        move |s, i, j, wv| *s += (q[j] - q[i]) * wv,
                         move |i, s| q[i] + s,
                     );
-                    sph.gather(par, nb, x, &op, &mut w.q_f[..])?;
+                    sph.replay(par, nb, &w.weights, &op, &mut w.q_f[..])?;
                 } else {
-                    let op = sph.sum_skipping(
+                    let op = sph.weighted(
                         move |i| tag[i].wall.then_some(zero),
                         |_| zero,
-                        move |s, _, j, _, r| *s += q[j] * (sph.w(r) * vol[j]),
+                        move |s, _, j, wv| *s += q[j] * wv,
                         |_, s| s,
                     );
-                    sph.gather(par, nb, x, &op, &mut w.q_f[..])?;
+                    sph.replay(par, nb, &w.weights, &op, &mut w.q_f[..])?;
                 }
                 for (i, (d, qf)) in du.iter_mut().zip(&w.q_f).enumerate() {
                     if !tag[i].wall && !consistent_row(i) {
@@ -1199,23 +1243,23 @@ where
                 }
             }
         }
-        if <S::Relaxation as Relaxation<T>>::ON {
+        if relax {
             // v = (I − S)^{N+1} u by N + 1 Shepard passes, then du −= χ v.
             let chi = self.scheme.relaxation().chi();
             w.relax.copy_from_slice(u);
             for _ in 0..=N {
                 {
                     let v = &w.relax;
-                    let op = sph.sum(
+                    let op = sph.weighted(
+                        |_| None,
                         |_| (zero, T::zero()),
-                        move |(s, d), _, j, _, r| {
-                            let wv = sph.w(r) * vol[j];
+                        move |(s, d), _, j, wv| {
                             *s += v[j] * wv;
                             *d += wv;
                         },
                         move |i, (s, d)| v[i] - s / d,
                     );
-                    sph.gather(par, nb, x, &op, &mut w.relax_next[..])?;
+                    sph.replay(par, nb, &w.weights, &op, &mut w.relax_next[..])?;
                 }
                 core::mem::swap(&mut w.relax, &mut w.relax_next);
             }

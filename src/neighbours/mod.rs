@@ -13,6 +13,8 @@ mod verlet;
 
 pub use cell::CellList;
 pub use pairs::PairList;
+#[cfg(feature = "alloc")]
+pub(crate) use verlet::SlotRows;
 pub use verlet::VerletList;
 
 use crate::error::Error;

@@ -97,34 +97,71 @@ impl<T: Real, const D: usize> VerletList<T, D> {
     }
 }
 
-/// One block of particles' candidate rows, for parallel filling.
-struct Rows<'a> {
-    offsets: &'a [u32],
-    j: &'a mut [u32],
+/// One value per candidate slot for a block of particles' rows (their offsets, the block's first
+/// and one past its last included), for filling in parallel blocks.
+pub(crate) struct SlotRows<'a, E> {
+    pub(crate) offsets: &'a [u32],
+    pub(crate) slots: &'a mut [E],
 }
 
-impl Split for Rows<'_> {
+impl<E: Send> Split for SlotRows<'_, E> {
     fn len(&self) -> usize {
         self.offsets.len() - 1
     }
     fn split_at(self, mid: usize) -> (Self, Self) {
-        let (j0, j1) = self
-            .j
+        let (s0, s1) = self
+            .slots
             .split_at_mut((self.offsets[mid] - self.offsets[0]) as usize);
         (
-            Rows {
+            SlotRows {
                 offsets: &self.offsets[..=mid],
-                j: j0,
+                slots: s0,
             },
-            Rows {
+            SlotRows {
                 offsets: &self.offsets[mid..],
-                j: j1,
+                slots: s1,
             },
         )
     }
 }
 
 impl<T: Real, const D: usize, S: Store, P: Store> VerletList<T, D, S, P> {
+    /// x_i − x_j at the nearest image, as the source chose it: x_i − x_j ∓ L is what a cell list
+    /// computes for a neighbour across the boundary, to the bit.
+    #[inline(always)]
+    pub(crate) fn separation(&self, xi: &SVector<T, D>, xj: &SVector<T, D>) -> SVector<T, D> {
+        let mut r = xi - xj;
+        for a in 0..D {
+            let l = self.period[a];
+            if l > T::zero() {
+                if r[a] > self.half[a] {
+                    r[a] -= l;
+                } else if r[a] < -self.half[a] {
+                    r[a] += l;
+                }
+            }
+        }
+        r
+    }
+
+    /// The rows' offsets into [`VerletList::candidates`] (one more than the particles).
+    #[cfg(feature = "alloc")]
+    pub(crate) fn offsets(&self) -> &[u32] {
+        &self.offsets
+    }
+
+    /// Every particle's candidates, row after row.
+    #[cfg(feature = "alloc")]
+    pub(crate) fn candidates(&self) -> &[u32] {
+        &self.j
+    }
+
+    /// The square of the radius the list answers for.
+    #[cfg(feature = "alloc")]
+    pub(crate) fn radius2(&self) -> T {
+        self.radius2
+    }
+
     /// Number of stored candidate pairs.
     pub fn pairs(&self) -> usize {
         self.j.len()
@@ -348,13 +385,13 @@ impl<T: Real, const D: usize, S: Store, P: Store> VerletList<T, D, S, P> {
                 required: total,
             });
         }
-        let rows = Rows {
+        let rows = SlotRows {
             offsets: &self.offsets,
-            j: &mut self.j,
+            slots: &mut self.j,
         };
-        for_blocks(par, rows, |start, rows: Rows<'_>| {
+        for_blocks(par, rows, |start, rows: SlotRows<'_, u32>| {
             let base = rows.offsets[0] as usize;
-            let jj = rows.j;
+            let jj = rows.slots;
             for k in 0..rows.offsets.len() - 1 {
                 let mut p = rows.offsets[k] as usize - base;
                 // Cannot be refused: `x` is the source's set (checked by the caller).
@@ -392,19 +429,7 @@ impl<T: Real, const D: usize, S: Store, P: Store> Neighbours<T, D> for VerletLis
         let (lo, hi) = (self.offsets[i] as usize, self.offsets[i + 1] as usize);
         for &j in &self.j[lo..hi] {
             let j = j as usize;
-            let mut r = xi - x[j];
-            // The nearest image, as the source chose it: x_i − x_j ∓ L is what a cell list
-            // computes for a neighbour across the boundary, to the bit.
-            for a in 0..D {
-                let l = self.period[a];
-                if l > T::zero() {
-                    if r[a] > self.half[a] {
-                        r[a] -= l;
-                    } else if r[a] < -self.half[a] {
-                        r[a] += l;
-                    }
-                }
-            }
+            let r = self.separation(&xi, &x[j]);
             let r2 = r.dot(&r);
             if r2 < self.radius2 {
                 f(j, r, r2.sqrt());

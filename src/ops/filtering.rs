@@ -2,11 +2,17 @@
 //! φ_N) and Shepard interpolation at arbitrary points.
 
 use super::Sph;
+#[cfg(feature = "alloc")]
+use super::Weights;
 use crate::error::{Error, Quantity};
 use crate::kernel::Filter;
 use crate::math::real::Real;
+#[cfg(feature = "alloc")]
+use crate::neighbours::VerletList;
 use crate::neighbours::{Neighbours, PointNeighbours};
 use crate::par::Par;
+#[cfg(feature = "alloc")]
+use crate::particles::Store;
 use crate::particles::{Fields, check_len};
 use nalgebra::SVector;
 
@@ -23,6 +29,45 @@ pub struct FluidOutputs<'a, T, const D: usize> {
 impl<'a, T, const D: usize> FluidOutputs<'a, T, D> {
     fn rows(self) -> (&'a mut [T], &'a mut [T], &'a mut [SVector<T, D>]) {
         (self.rho, self.p, self.u)
+    }
+}
+
+/// The FIT's pair term with the weight wv = w_ij V_j (one place for the gather and the
+/// replay of [`Weights`], so that both sum the same products).
+#[inline(always)]
+fn fit_term<const DIFF: bool, T: Real, const D: usize>(
+    f: &Fields<'_, T, D>,
+    (sr, sp, su): &mut (T, T, SVector<T, D>),
+    i: usize,
+    j: usize,
+    wv: T,
+) {
+    let (rho, p, u) = (f.rho, f.p, f.u);
+    let mj = rho[j] * wv;
+    if DIFF {
+        *sr += (rho[i] - rho[j]) * wv;
+        *sp += (p[i] - p[j]) * wv;
+        *su += (u[i] - u[j]) * mj;
+    } else {
+        *sr += mj;
+        *sp += p[j] * wv;
+        *su += u[j] * mj;
+    }
+}
+
+/// The FIT's output row from its sums.
+#[inline(always)]
+fn fit_finish<const DIFF: bool, T: Real, const D: usize>(
+    f: &Fields<'_, T, D>,
+    i: usize,
+    (sr, sp, su): (T, T, SVector<T, D>),
+) -> (T, T, SVector<T, D>) {
+    let (rho, p, u) = (f.rho, f.p, f.u);
+    if DIFF {
+        let rf = rho[i] - sr;
+        (rf, p[i] - sp, u[i] - su / rf)
+    } else {
+        (sr, sp, su / sr)
     }
 }
 
@@ -62,34 +107,82 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         f: &Fields<'_, T, D>,
         out: FluidOutputs<'_, T, D>,
     ) -> Result<(), Error> {
-        let Fields {
-            x, vol, rho, p, u, ..
-        } = *f;
+        let Fields { x, vol, .. } = *f;
         let op = self.sum(
             |_| (T::zero(), T::zero(), SVector::<T, D>::zeros()),
-            move |(sr, sp, su), i, j, _, r| {
-                let wv = self.w(r) * vol[j];
-                let mj = rho[j] * wv;
-                if DIFF {
-                    *sr += (rho[i] - rho[j]) * wv;
-                    *sp += (p[i] - p[j]) * wv;
-                    *su += (u[i] - u[j]) * mj;
-                } else {
-                    *sr += mj;
-                    *sp += p[j] * wv;
-                    *su += u[j] * mj;
-                }
-            },
-            |i, (sr, sp, su)| {
-                if DIFF {
-                    let rf = rho[i] - sr;
-                    (rf, p[i] - sp, u[i] - su / rf)
-                } else {
-                    (sr, sp, su / sr)
-                }
-            },
+            move |acc, i, j, _, r| fit_term::<DIFF, T, D>(f, acc, i, j, self.w(r) * vol[j]),
+            |i, acc| fit_finish::<DIFF, T, D>(f, i, acc),
         );
         self.gather(par, nb, x, &op, out.rows())
+    }
+
+    /// [`Sph::fit`] from the weights of `nb` at these fields' positions and volumes.
+    #[cfg(feature = "alloc")]
+    pub(crate) fn fit_weighted<S: Store, P: Store>(
+        &self,
+        par: Par,
+        nb: &VerletList<T, D, S, P>,
+        weights: &Weights<T>,
+        form: FitForm,
+        f: &Fields<'_, T, D>,
+        out: FluidOutputs<'_, T, D>,
+    ) -> Result<(), Error> {
+        f.check_lengths()?;
+        let zero = |_| (T::zero(), T::zero(), SVector::<T, D>::zeros());
+        match form {
+            FitForm::Direct => {
+                let op = self.weighted(
+                    |_| None,
+                    zero,
+                    |acc, i, j, wv| fit_term::<false, T, D>(f, acc, i, j, wv),
+                    |i, acc| fit_finish::<false, T, D>(f, i, acc),
+                );
+                self.replay(par, nb, weights, &op, out.rows())
+            }
+            FitForm::Difference => {
+                let op = self.weighted(
+                    |_| None,
+                    zero,
+                    |acc, i, j, wv| fit_term::<true, T, D>(f, acc, i, j, wv),
+                    |i, acc| fit_finish::<true, T, D>(f, i, acc),
+                );
+                self.replay(par, nb, weights, &op, out.rows())
+            }
+        }
+    }
+
+    /// [`Sph::fit_scalar`] from the weights of `nb` at these fields' positions and volumes.
+    #[cfg(feature = "alloc")]
+    pub(crate) fn fit_scalar_weighted<S: Store, P: Store>(
+        &self,
+        par: Par,
+        nb: &VerletList<T, D, S, P>,
+        weights: &Weights<T>,
+        form: FitForm,
+        field: &[T],
+        out: &mut [T],
+    ) -> Result<(), Error> {
+        check_len(Quantity::Coefficient, out.len(), field.len())?;
+        match form {
+            FitForm::Direct => {
+                let op = self.weighted(
+                    |_| None,
+                    |_| T::zero(),
+                    move |s, _, j, wv| *s += field[j] * wv,
+                    |_, s| s,
+                );
+                self.replay(par, nb, weights, &op, out)
+            }
+            FitForm::Difference => {
+                let op = self.weighted(
+                    |_| None,
+                    |_| T::zero(),
+                    move |s, i, j, wv| *s += (field[i] - field[j]) * wv,
+                    |i, s| field[i] - s,
+                );
+                self.replay(par, nb, weights, &op, out)
+            }
+        }
     }
 
     /// The FIT of one scalar field (a coefficient such as κ): ⟨f⟩_i = Σ_j f_j w_ij V_j, or the

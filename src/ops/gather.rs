@@ -144,10 +144,10 @@ rows_tuple!(A 0, B 1, C 2, E 3);
 /// A [`PairSum`] from closures (skip, init, pair, finish): how the crate's own operators are
 /// written (see [`Sph::sum`]).
 pub(crate) struct Sum<K, I, P, F> {
-    skip: K,
-    init: I,
-    pair: P,
-    finish: F,
+    pub(super) skip: K,
+    pub(super) init: I,
+    pub(super) pair: P,
+    pub(super) finish: F,
 }
 
 impl<T, const D: usize, A, R, K, I, P, F> PairSum<T, D> for Sum<K, I, P, F>
@@ -178,6 +178,32 @@ where
     }
 }
 
+/// Writes `row(i)` for every particle of `out` in parallel blocks; refused with the first
+/// particle whose row is not finite, whatever the order the blocks ran in.
+pub(super) fn fill_rows<O: Rows>(
+    par: Par,
+    out: O,
+    row: impl Fn(usize) -> O::Row + Sync + Send,
+) -> Result<(), Error> {
+    let bad = AtomicUsize::new(usize::MAX);
+    for_blocks(par, out, |start, mut block: O| {
+        for k in 0..block.len() {
+            let r = row(start + k);
+            if !O::finite(&r) {
+                bad.fetch_min(start + k, Ordering::Relaxed);
+            }
+            block.set(k, r);
+        }
+    });
+    match bad.into_inner() {
+        usize::MAX => Ok(()),
+        index => Err(Error::NonFinite {
+            quantity: Quantity::Output,
+            index,
+        }),
+    }
+}
+
 impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
     /// Runs the operator `op` for every particle: checks that `out` has one row per particle
     /// of `x` and that `nb` was built for these particles at a radius that covers the support,
@@ -204,27 +230,9 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         O: Rows,
         P: PairSum<T, D, Row = O::Row>,
     {
-        let n = x.len();
-        out.check(n)?;
+        out.check(x.len())?;
         self.check_neighbours(nb, x)?;
-        // The first particle with a non-finite row, whatever the order the blocks ran in.
-        let bad = AtomicUsize::new(usize::MAX);
-        for_blocks(par, out, |start, mut block: O| {
-            for k in 0..block.len() {
-                let row = Self::row(nb, x, op, start + k);
-                if !O::finite(&row) {
-                    bad.fetch_min(start + k, Ordering::Relaxed);
-                }
-                block.set(k, row);
-            }
-        });
-        match bad.into_inner() {
-            usize::MAX => Ok(()),
-            index => Err(Error::NonFinite {
-                quantity: Quantity::Output,
-                index,
-            }),
-        }
+        fill_rows(par, out, |i| Self::row(nb, x, op, i))
     }
 
     /// The operator with accumulator `init(i)`, pair term `pair(acc, i, j, r_ij, |r_ij|)` and

@@ -62,11 +62,15 @@ pub mod filtering;
 mod gather;
 mod subparticle;
 mod volume;
+#[cfg(feature = "alloc")]
+mod weights;
 
 pub use defiltered::{LaplacianInputs, OperatorOutputs};
 pub use filtering::{FitForm, FluidOutputs};
 pub use gather::{Finite, PairSum, Rows};
 pub use volume::VolumeElement;
+#[cfg(feature = "alloc")]
+pub(crate) use weights::Weights;
 
 use crate::error::Error;
 use crate::kernel::{Adf, Filter};

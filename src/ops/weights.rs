@@ -1,0 +1,280 @@
+//! The filter as a sparse matrix: w_ij V_j on the candidate slots of a [`VerletList`], computed
+//! in one pass over the pairs and replayed by every sum with the same weights at the same
+//! positions and volumes (in a model's evaluation: the FIT of ρ, p and u, the scalar FITs of
+//! the thermal diffusion, ⟨Q⟩ of the adjoint momentum and the relaxation's Shepard passes).
+//! A replayed pair costs a load of its weight instead of a separation, a square root and a
+//! kernel evaluation, and its term is the same product as in the gather, so the sums are the
+//! same to the bit.
+
+use super::Sph;
+use super::gather::{Rows, Sum, fill_rows};
+use crate::error::{Error, Quantity};
+use crate::kernel::Filter;
+use crate::math::real::Real;
+use crate::neighbours::{SlotRows, VerletList};
+use crate::par::{Par, for_blocks};
+use crate::particles::{Store, check_len};
+use alloc::vec::Vec;
+use nalgebra::SVector;
+
+/// w_ij V_j for every candidate slot of a [`VerletList`], in its order: zero for a candidate
+/// beyond the list's radius (and w itself is zero beyond the support), whose term then adds an
+/// exact zero to a finite sum, which leaves it unchanged. Valid for the positions and volumes
+/// it was computed from; its owner recomputes it when either changes.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Weights<T> {
+    w: Vec<T>,
+    built_for: usize,
+}
+
+impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
+    /// w_ij V_j on the slots of `nb` for the particles at `x` with volumes `vol`. Refused like
+    /// a gather over `nb` (a list that no longer answers for the support at `x`, a volume
+    /// column of another length), leaving `out` as it was.
+    pub(crate) fn weigh<S: Store, P: Store>(
+        &self,
+        par: Par,
+        nb: &VerletList<T, D, S, P>,
+        x: &[SVector<T, D>],
+        vol: &[T],
+        out: &mut Weights<T>,
+    ) -> Result<(), Error> {
+        check_len(Quantity::Volume, x.len(), vol.len())?;
+        self.check_neighbours(nb, x)?;
+        out.w.resize(nb.pairs(), T::zero());
+        out.built_for = x.len();
+        let (cand, radius2) = (nb.candidates(), nb.radius2());
+        let rows = SlotRows {
+            offsets: nb.offsets(),
+            slots: &mut out.w[..],
+        };
+        for_blocks(par, rows, |start, rows: SlotRows<'_, T>| {
+            let base = rows.offsets[0] as usize;
+            for k in 0..rows.offsets.len() - 1 {
+                let xi = x[start + k];
+                let (lo, hi) = (rows.offsets[k] as usize, rows.offsets[k + 1] as usize);
+                for (slot, &j) in rows.slots[lo - base..hi - base]
+                    .iter_mut()
+                    .zip(&cand[lo..hi])
+                {
+                    let j = j as usize;
+                    let r = nb.separation(&xi, &x[j]);
+                    let r2 = r.dot(&r);
+                    // What the gather's `self.w(r) * vol[j]` is, for the pairs it visits.
+                    *slot = if r2 < radius2 {
+                        self.w(r2.sqrt()) * vol[j]
+                    } else {
+                        T::zero()
+                    };
+                }
+            }
+        });
+        Ok(())
+    }
+
+    /// The operator of [`Sph::replay`]: `skip(i)` as in a gather, accumulator `init(i)`, pair
+    /// term `pair(acc, i, j, w_ij V_j)`, output `finish(i, acc)`.
+    #[inline(always)]
+    pub(crate) fn weighted<A, R, K, I, Pr, Fin>(
+        &self,
+        skip: K,
+        init: I,
+        pair: Pr,
+        finish: Fin,
+    ) -> Sum<K, I, Pr, Fin>
+    where
+        K: Fn(usize) -> Option<R> + Sync,
+        I: Fn(usize) -> A + Sync,
+        Pr: Fn(&mut A, usize, usize, T) + Sync,
+        Fin: Fn(usize, A) -> R + Sync,
+    {
+        Sum {
+            skip,
+            init,
+            pair,
+            finish,
+        }
+    }
+
+    /// The weighted sum `op` over the slots of `nb`: for each particle not skipped,
+    /// `finish(i, acc)` after `pair(acc, i, j, w_ij V_j)` for its candidates in the list's
+    /// order. Refused with [`Error::StaleNeighbours`] when `weights` were not computed for this
+    /// list's particles and slots, and like a gather for the output columns and a non-finite
+    /// row.
+    pub(crate) fn replay<S, P, O, A, K, I, Pr, Fin>(
+        &self,
+        par: Par,
+        nb: &VerletList<T, D, S, P>,
+        weights: &Weights<T>,
+        op: &Sum<K, I, Pr, Fin>,
+        out: O,
+    ) -> Result<(), Error>
+    where
+        S: Store,
+        P: Store,
+        O: Rows,
+        K: Fn(usize) -> Option<O::Row> + Sync,
+        I: Fn(usize) -> A + Sync,
+        Pr: Fn(&mut A, usize, usize, T) + Sync,
+        Fin: Fn(usize, A) -> O::Row + Sync,
+    {
+        let n = nb.offsets().len().saturating_sub(1);
+        if weights.built_for != n || weights.w.len() != nb.pairs() {
+            return Err(Error::StaleNeighbours {
+                built_for: weights.built_for,
+                given: n,
+            });
+        }
+        out.check(n)?;
+        let (offsets, cand, w) = (nb.offsets(), nb.candidates(), &weights.w[..]);
+        fill_rows(par, out, |i| {
+            if let Some(row) = (op.skip)(i) {
+                return row;
+            }
+            let mut acc = (op.init)(i);
+            let (lo, hi) = (offsets[i] as usize, offsets[i + 1] as usize);
+            for (&j, &wv) in cand[lo..hi].iter().zip(&w[lo..hi]) {
+                (op.pair)(&mut acc, i, j as usize, wv);
+            }
+            (op.finish)(i, acc)
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Weights;
+    use crate::error::Error;
+    use crate::neighbours::{CellList, VerletList};
+    use crate::ops::{FitForm, FluidOutputs, Sph};
+    use crate::par::Par;
+    use crate::particles::{Domain, Particles};
+    use crate::{Rational, WendlandC6};
+    use alloc::vec;
+    use alloc::vec::Vec;
+    use nalgebra::{SVector, Vector2};
+
+    type Fit = (Vec<f64>, Vec<f64>, Vec<SVector<f64, 2>>);
+
+    /// A jittered periodic lattice, its cell list at the support and a 10 % skin, the Verlet
+    /// list of it, and every particle then moved by 0.99 of what the list allows, so that some
+    /// candidates have left its radius and some pairs have entered the support.
+    fn moved_set(sph_radius: f64, n: usize) -> (Particles<f64, 2>, VerletList<f64, 2>) {
+        let dx = 1.0 / n as f64;
+        let dom = Domain::<f64, 2>::unit_periodic();
+        let mut p = Particles::<f64, 2>::new();
+        for k in 0..n * n {
+            let (i, j) = ((k % n) as f64, (k / n) as f64);
+            let jitter = Vector2::new(libm::sin(3.1 * k as f64), libm::cos(1.3 * k as f64));
+            let x = Vector2::new(i + 0.5, j + 0.5) * dx + jitter * (0.25 * dx);
+            let u = Vector2::new(libm::sin(6.0 * x.y), libm::cos(5.0 * x.x));
+            let vol = dx * dx * (1.0 + 0.1 * libm::sin(7.0 * x.x));
+            p.push(x, u, vol, 1.0 + 0.01 * x.x, 0.1 * x.y).unwrap();
+        }
+        let mut cells = CellList::<f64, 2>::new();
+        cells.rebuild(&mut p, &dom, sph_radius * 1.1).unwrap();
+        let mut verlet = VerletList::<f64, 2>::new();
+        verlet.rebuild(Par::Seq, &cells, p.x(), &dom).unwrap();
+        let allowed = verlet.allowed_move(sph_radius);
+        for (k, x) in p.columns_mut().x.iter_mut().enumerate() {
+            let a = 0.7 * k as f64;
+            *x += Vector2::new(libm::cos(a), libm::sin(a)) * (0.99 * allowed);
+        }
+        (p, verlet)
+    }
+
+    fn outputs(m: usize) -> Fit {
+        (vec![0.0; m], vec![0.0; m], vec![SVector::zeros(); m])
+    }
+
+    /// The replayed FIT (both forms) and scalar FIT equal the gathers over the same list to the
+    /// bit, on one thread and in parallel blocks, for a rational and a polynomial filter.
+    #[test]
+    fn replayed_sums_equal_the_gathers_to_the_bit() {
+        fn check<F: crate::kernel::Filter>() {
+            let n = 24;
+            let sph = Sph::<F, 2, 1, f64>::new(3.0 / n as f64).unwrap();
+            let (p, verlet) = moved_set(sph.radius(), n);
+            let f = p.fields();
+            let pars = [
+                Par::Seq,
+                #[cfg(feature = "rayon")]
+                Par::rayon(),
+            ];
+            for form in [FitForm::Direct, FitForm::Difference] {
+                let mut gathered = outputs(p.len());
+                let out = FluidOutputs {
+                    rho: &mut gathered.0,
+                    p: &mut gathered.1,
+                    u: &mut gathered.2,
+                };
+                sph.fit(Par::Seq, &verlet, form, &f, out).unwrap();
+                let mut scalar = vec![0.0; p.len()];
+                sph.fit_scalar(Par::Seq, &verlet, form, &f, f.p, &mut scalar)
+                    .unwrap();
+                for par in pars {
+                    let mut w = Weights::default();
+                    sph.weigh(par, &verlet, f.x, f.vol, &mut w).unwrap();
+                    let mut replayed = outputs(p.len());
+                    let out = FluidOutputs {
+                        rho: &mut replayed.0,
+                        p: &mut replayed.1,
+                        u: &mut replayed.2,
+                    };
+                    sph.fit_weighted(par, &verlet, &w, form, &f, out).unwrap();
+                    assert_eq!(replayed, gathered);
+                    let mut s = vec![0.0; p.len()];
+                    sph.fit_scalar_weighted(par, &verlet, &w, form, f.p, &mut s)
+                        .unwrap();
+                    assert_eq!(s, scalar);
+                }
+            }
+            // Not trivially equal: the FIT of a varying density is not the density.
+            let mut fit = outputs(p.len());
+            let out = FluidOutputs {
+                rho: &mut fit.0,
+                p: &mut fit.1,
+                u: &mut fit.2,
+            };
+            sph.fit(Par::Seq, &verlet, FitForm::Direct, &f, out)
+                .unwrap();
+            assert_ne!(&fit.0[..], f.rho);
+        }
+        check::<Rational<9>>();
+        check::<WendlandC6>();
+    }
+
+    /// Weights for another set, or a set moved beyond the list's skin, are refused.
+    #[test]
+    fn stale_weights_and_moved_particles_are_refused() {
+        let n = 16;
+        let sph = Sph::<Rational<9>, 2, 1, f64>::new(3.0 / n as f64).unwrap();
+        let (mut p, verlet) = moved_set(sph.radius(), n);
+        let (other, other_verlet) = moved_set(sph.radius(), n + 1);
+        let mut w = Weights::default();
+        {
+            let f = other.fields();
+            sph.weigh(Par::Seq, &other_verlet, f.x, f.vol, &mut w)
+                .unwrap();
+        }
+        let f = p.fields();
+        let mut out = vec![0.0; p.len()];
+        let err = sph
+            .fit_scalar_weighted(Par::Seq, &verlet, &w, FitForm::Direct, f.p, &mut out)
+            .unwrap_err();
+        assert!(matches!(err, Error::StaleNeighbours { .. }), "{err:?}");
+        // Moved by twice the skin's allowance: the list no longer answers for the support.
+        let allowed = verlet.allowed_move(sph.radius());
+        p.columns_mut().x[5] += Vector2::new(2.0 * allowed, 0.0);
+        let f = p.fields();
+        let before = w.w.clone();
+        let err = sph
+            .weigh(Par::Seq, &verlet, f.x, f.vol, &mut w)
+            .unwrap_err();
+        assert!(matches!(err, Error::MovedSinceRebuild { .. }), "{err:?}");
+        assert_eq!(
+            w.w, before,
+            "a refused weighing leaves the weights as they were"
+        );
+    }
+}

@@ -6,7 +6,9 @@
 //! ```
 //!
 //! Writes to `--out` (default `out/taylor-green-3d`): `diagnostics.csv` (time, step, kinetic
-//! energy K, enstrophy Ω from the scheme's velocity gradient, 2νΩ, momentum), `dissipation.csv`
+//! energy K, enstrophy Ω from the scheme's velocity gradient, 2νΩ, momentum, the internal energy
+//! and what the remeshing alone has changed of K and of the internal energy since t = 0, all per
+//! unit mass), `dissipation.csv`
 //! (between consecutive outputs: ε = −ΔK/Δt, the mean 2νΩ and the numerical dissipation
 //! ε − 2νΩ), `dissipation.png` (ε and 2νΩ against time with the workshop's DNS points),
 //! `kinetic_energy.png`, and `particles.pvd` + `frame_*.vtp` every `--vtk-every` outputs.
@@ -20,9 +22,9 @@ use crate::defaults::default_hdx;
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
 use sphi::model::{
-    Adjoint, FickianShifting, Integrator, Lambda42, LaplacianViscosity, Model, ModelParticles,
-    NoBodyForce, NoDiffusion, NoShifting, Paper, Params, Physics, Scheme, Shifting, Terms,
-    Viscosity, remesh,
+    Adjoint, Diagnostics, FickianShifting, Integrator, Lambda42, LaplacianViscosity, Model,
+    ModelParticles, NoBodyForce, NoDiffusion, NoShifting, Paper, Params, Physics, Scheme, Shifting,
+    Terms, Viscosity, remesh,
 };
 use sphi::scene::{Sample, TGV_RE1600, TaylorGreen3d, energy_budget, enstrophy};
 use sphi::{Filter, FitForm, Par};
@@ -314,8 +316,8 @@ trait Stepper {
     fn steps(&self) -> usize;
     fn dt(&self, p: &ModelParticles<f64, 3>) -> Result<f64, sphi::Error>;
     fn step(&mut self, p: &mut ModelParticles<f64, 3>, dt: f64) -> Result<(), sphi::Error>;
-    /// Σ ½m|u|² and Σ m u.
-    fn energy_momentum(&self, p: &ModelParticles<f64, 3>) -> Result<(f64, [f64; 3]), sphi::Error>;
+    /// Mass, momentum, kinetic and internal energy of the fluid.
+    fn diagnostics(&self, p: &ModelParticles<f64, 3>) -> Result<Diagnostics<f64, 3>, sphi::Error>;
     /// The scheme's velocity gradient of `q`, sorted by a cell list of its own: the de-filtered
     /// one of SPH-i from a fresh FIT, the textbook one for the baseline.
     fn velocity_gradient(
@@ -340,9 +342,8 @@ impl<F: Filter, const N: usize, P: Physics<f64, 3>, S: Scheme<f64>> Stepper
     fn step(&mut self, p: &mut ModelParticles<f64, 3>, dt: f64) -> Result<(), sphi::Error> {
         Model::step(self, p, dt)
     }
-    fn energy_momentum(&self, p: &ModelParticles<f64, 3>) -> Result<(f64, [f64; 3]), sphi::Error> {
-        let d = self.diagnostics(p)?;
-        Ok((d.kinetic_energy, d.momentum.into()))
+    fn diagnostics(&self, p: &ModelParticles<f64, 3>) -> Result<Diagnostics<f64, 3>, sphi::Error> {
+        Model::diagnostics(self, p)
     }
     fn velocity_gradient(
         &self,
@@ -371,6 +372,9 @@ fn simulate(
         "momentum_x",
         "momentum_y",
         "momentum_z",
+        "internal_energy",
+        "kinetic_energy_by_remeshing",
+        "internal_energy_by_remeshing",
     ];
     let mut csv = Csv::create(&cfg.out.join("diagnostics.csv"), &header).map_err(io)?;
     let mut vtk = VtkSeries::new(&cfg.out);
@@ -381,12 +385,18 @@ fn simulate(
     let mut samples = Vec::new();
     let mut momentum = Vec::new();
     let mut outputs = 0usize;
-    let mut record = |model: &dyn Stepper, p: &ModelParticles<f64, 3>| -> Result<(), String> {
+    // What the remeshing alone changed of the energies (per unit mass, summed since t = 0).
+    let mut by_remeshing = [0.0; 2];
+    let mut record = |model: &dyn Stepper,
+                      p: &ModelParticles<f64, 3>,
+                      by_remeshing: [f64; 2]|
+     -> Result<(), String> {
         let mut q = p.clone();
         let grad = model.velocity_gradient(cfg.par, &mut q).map_err(io)?;
         let omega = enstrophy(&q, &grad).map_err(io)?;
-        let (ke, mom) = model.energy_momentum(p).map_err(io)?;
-        let k = ke / mass;
+        let d = model.diagnostics(p).map_err(io)?;
+        let mom: [f64; 3] = d.momentum.into();
+        let k = d.kinetic_energy / mass;
         csv.row(&[
             model.time(),
             model.steps() as f64,
@@ -396,6 +406,9 @@ fn simulate(
             mom[0],
             mom[1],
             mom[2],
+            d.internal_energy / mass,
+            by_remeshing[0],
+            by_remeshing[1],
         ])
         .map_err(io)?;
         samples.push([model.time(), k, omega]);
@@ -430,7 +443,7 @@ fn simulate(
         outputs += 1;
         Ok(())
     };
-    record(model, &p)?;
+    record(model, &p, by_remeshing)?;
     let bar = if cfg.cli.quiet {
         ProgressBar::hidden()
     } else {
@@ -453,15 +466,30 @@ fn simulate(
             stopped = Some(e.to_string());
             break;
         }
-        if cfg.remesh > 0
-            && model.steps().is_multiple_of(cfg.remesh)
-            && let Err(e) = remesh::<Lambda42, f64, 3>(&mut p, lattice)
-        {
-            stopped = Some(format!("remeshing failed: {e}"));
-            break;
+        if cfg.remesh > 0 && model.steps().is_multiple_of(cfg.remesh) {
+            let energies = |p: &ModelParticles<f64, 3>| {
+                model
+                    .diagnostics(p)
+                    .map(|d| [d.kinetic_energy / mass, d.internal_energy / mass])
+            };
+            let before = energies(&p);
+            if let Err(e) = remesh::<Lambda42, f64, 3>(&mut p, lattice) {
+                stopped = Some(format!("remeshing failed: {e}"));
+                break;
+            }
+            match (before, energies(&p)) {
+                (Ok(b), Ok(a)) => {
+                    by_remeshing[0] += a[0] - b[0];
+                    by_remeshing[1] += a[1] - b[1];
+                }
+                (Err(e), _) | (_, Err(e)) => {
+                    stopped = Some(e.to_string());
+                    break;
+                }
+            }
         }
         if model.time() >= target * (1.0 - 1e-12) {
-            record(model, &p)?;
+            record(model, &p, by_remeshing)?;
             next += 1;
         }
         bar.set_position((1000.0 * model.time() / t_end) as u64);

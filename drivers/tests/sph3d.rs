@@ -90,6 +90,30 @@ fn a_short_run_keeps_momentum_and_loses_energy() {
                 "{args}: no {f}"
             );
         }
+        // The remeshing's own share of the energies: exactly zero without remeshing, not zero
+        // with it (an interpolation onto the lattice changes K), and small over t = 0.3.
+        let csv = std::fs::read_to_string(c.out.join("diagnostics.csv")).unwrap();
+        let mut lines = csv.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+        let (k, e) = (
+            col("kinetic_energy_by_remeshing"),
+            col("internal_energy_by_remeshing"),
+        );
+        let rows: Vec<Vec<f64>> = lines
+            .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+            .collect();
+        assert_eq!((rows[0][k], rows[0][e]), (0.0, 0.0), "{args}");
+        let end = rows.last().unwrap();
+        if c.remesh == 0 {
+            assert!(rows.iter().all(|r| r[k] == 0.0 && r[e] == 0.0), "{args}");
+        } else {
+            assert!(
+                end[k] != 0.0 && end[k].abs() < 1e-3 * 0.125,
+                "{args}: {end:?}"
+            );
+            assert!(end[e].is_finite(), "{args}: {end:?}");
+        }
         assert!(
             c.out.join("frame_0001.vtp").exists(),
             "{args}: no second VTK frame"

@@ -8,7 +8,7 @@
 //! Writes to `--out` (default `out/taylor-green-3d`): `diagnostics.csv` (time, step, kinetic
 //! energy K, enstrophy Ω from the scheme's velocity gradient, 2νΩ, momentum, the internal energy
 //! and what the remeshing alone has changed of K and of the internal energy since t = 0, all per
-//! unit mass), `dissipation.csv`
+//! unit mass, and the mass over its initial value), `dissipation.csv`
 //! (between consecutive outputs: ε = −ΔK/Δt, the mean 2νΩ and the numerical dissipation
 //! ε − 2νΩ), `dissipation.png` (ε and 2νΩ against time with the workshop's DNS points),
 //! `kinetic_energy.png`, and `particles.pvd` + `frame_*.vtp` every `--vtk-every` outputs.
@@ -19,12 +19,13 @@
 //! n ≤ 2, without shifting for SPH-i and with or without it for the baseline.
 
 use crate::defaults::default_hdx;
+use crate::sph2d::cli::RemeshDensityName;
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
 use sphi::model::{
-    Adjoint, Diagnostics, FickianShifting, Integrator, Lambda42, LaplacianViscosity, Model,
-    ModelParticles, NoBodyForce, NoDiffusion, NoShifting, Paper, Params, Physics, Scheme, Shifting,
-    Terms, Viscosity, remesh,
+    Adjoint, Diagnostics, Eos, FickianShifting, Integrator, Lambda42, LaplacianViscosity, Model,
+    ModelParticles, NoBodyForce, NoDiffusion, NoShifting, NodeDensity, Paper, Params, Physics,
+    Scheme, Shifting, Terms, Viscosity, remesh_with,
 };
 use sphi::scene::{Sample, TGV_RE1600, TaylorGreen3d, energy_budget, enstrophy};
 use sphi::{Filter, FitForm, Par};
@@ -68,6 +69,10 @@ pub struct Cli {
     /// Remesh onto the lattice every k steps (0: never; default 1 for SPH-i, 0 for --baseline).
     #[arg(long)]
     pub remesh: Option<usize>,
+    /// The remeshed nodes' density: their remeshed mass over the cell volume (mass exact), or
+    /// ρ(p) of their remeshed pressure (ρ and p agree; mass no longer exact).
+    #[arg(long, value_enum, default_value_t = RemeshDensityName::Mass)]
+    pub remesh_density: RemeshDensityName,
     /// Fickian shifting coefficient (--baseline only; default 0).
     #[arg(long, default_value_t = 0.0)]
     pub shifting: f64,
@@ -286,7 +291,7 @@ fn model<F: Filter, const N: usize, Sh: Shifting<f64>, S: Scheme<f64> + Default>
         Model::<F, 3, N, f64, _, S>::new(h, setup.eos, physics, params, setup.domain, cfg.par)
             .map_err(io)?;
     let label = format!(
-        "{} n={}{} h/dx={} remesh={}{}",
+        "{} n={}{} h/dx={} remesh={}{}{}",
         F::NAME,
         N,
         if cfg.cli.baseline {
@@ -296,6 +301,11 @@ fn model<F: Filter, const N: usize, Sh: Shifting<f64>, S: Scheme<f64> + Default>
         },
         cfg.hdx,
         cfg.remesh,
+        if cfg.cli.remesh_density == RemeshDensityName::Pressure {
+            "/density-from-pressure"
+        } else {
+            ""
+        },
         if cfg.cli.shifting > 0.0 {
             format!(" shifting={}", cfg.cli.shifting)
         } else {
@@ -316,6 +326,7 @@ trait Stepper {
     fn steps(&self) -> usize;
     fn dt(&self, p: &ModelParticles<f64, 3>) -> Result<f64, sphi::Error>;
     fn step(&mut self, p: &mut ModelParticles<f64, 3>, dt: f64) -> Result<(), sphi::Error>;
+    fn eos(&self) -> Eos<f64>;
     /// Mass, momentum, kinetic and internal energy of the fluid.
     fn diagnostics(&self, p: &ModelParticles<f64, 3>) -> Result<Diagnostics<f64, 3>, sphi::Error>;
     /// The scheme's velocity gradient of `q`, sorted by a cell list of its own: the de-filtered
@@ -341,6 +352,9 @@ impl<F: Filter, const N: usize, P: Physics<f64, 3>, S: Scheme<f64>> Stepper
     }
     fn step(&mut self, p: &mut ModelParticles<f64, 3>, dt: f64) -> Result<(), sphi::Error> {
         Model::step(self, p, dt)
+    }
+    fn eos(&self) -> Eos<f64> {
+        *Model::eos(self)
     }
     fn diagnostics(&self, p: &ModelParticles<f64, 3>) -> Result<Diagnostics<f64, 3>, sphi::Error> {
         Model::diagnostics(self, p)
@@ -375,6 +389,7 @@ fn simulate(
         "internal_energy",
         "kinetic_energy_by_remeshing",
         "internal_energy_by_remeshing",
+        "mass_over_initial",
     ];
     let mut csv = Csv::create(&cfg.out.join("diagnostics.csv"), &header).map_err(io)?;
     let mut vtk = VtkSeries::new(&cfg.out);
@@ -409,6 +424,7 @@ fn simulate(
             d.internal_energy / mass,
             by_remeshing[0],
             by_remeshing[1],
+            d.mass / mass,
         ])
         .map_err(io)?;
         samples.push([model.time(), k, omega]);
@@ -473,7 +489,11 @@ fn simulate(
                     .map(|d| [d.kinetic_energy / mass, d.internal_energy / mass])
             };
             let before = energies(&p);
-            if let Err(e) = remesh::<Lambda42, f64, 3>(&mut p, lattice) {
+            let density = match cfg.cli.remesh_density {
+                RemeshDensityName::Mass => NodeDensity::Mass,
+                RemeshDensityName::Pressure => NodeDensity::Pressure(model.eos()),
+            };
+            if let Err(e) = remesh_with::<Lambda42, f64, 3>(&mut p, lattice, density) {
                 stopped = Some(format!("remeshing failed: {e}"));
                 break;
             }

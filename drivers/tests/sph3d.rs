@@ -1,6 +1,7 @@
 //! The 3D driver through the code its executable runs: its defaults, its refusals, and a short
 //! run whose outputs keep the periodic box's momentum and lose kinetic energy.
 
+use sphi_drivers::sph2d::cli::RemeshDensityName;
 use sphi_drivers::sph3d::{self, Config};
 
 fn parse(args: &str, out: &str) -> Result<Config, String> {
@@ -20,6 +21,9 @@ fn defaults_and_refusals() {
         (c.cli.resolution, c.cli.t_end, c.cli.outputs),
         (32, 20.0, 40)
     );
+    assert_eq!(c.cli.remesh_density, RemeshDensityName::Mass);
+    let c = parse("taylor-green --remesh-density pressure", "d").unwrap();
+    assert_eq!(c.cli.remesh_density, RemeshDensityName::Pressure);
     let c = parse("taylor-green --baseline", "d").unwrap();
     assert_eq!(
         (c.filter.as_str(), c.order, c.hdx, c.remesh),
@@ -104,6 +108,9 @@ fn a_short_run_keeps_momentum_and_loses_energy() {
             .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
             .collect();
         assert_eq!((rows[0][k], rows[0][e]), (0.0, 0.0), "{args}");
+        // The default remeshing conserves mass.
+        let m = col("mass_over_initial");
+        assert!(rows.iter().all(|r| (r[m] - 1.0).abs() < 1e-12), "{args}");
         let end = rows.last().unwrap();
         if c.remesh == 0 {
             assert!(rows.iter().all(|r| r[k] == 0.0 && r[e] == 0.0), "{args}");

@@ -5,7 +5,9 @@
 //! Poulikakos & Koumoutsakos, J. Comput. Phys. 182 (2002) 67–90): every `k` steps the particles'
 //! mass, momentum and pressure (as p V) are scattered to the lattice nodes with a tensor-product
 //! interpolation kernel and the nodes become the new particles. Because the kernels are
-//! partitions of unity, mass and momentum are conserved to round-off.
+//! partitions of unity, mass and momentum are conserved to round-off. [`remesh_with`] can give
+//! the nodes the density of their remeshed pressure instead ([`NodeDensity::Pressure`]), which
+//! keeps ρ and p consistent at the price of exact mass conservation.
 //!
 //! The kernel sets the order of the remeshing: with particles displaced by d from the nodes, a
 //! kernel that reproduces polynomials of degree q interpolates with an error of order
@@ -18,7 +20,7 @@
 #[cfg(not(feature = "std"))]
 use num_traits::Float;
 
-use super::{ModelParticles, Tag};
+use super::{Eos, ModelParticles, Tag};
 use crate::error::{Error, Quantity};
 use crate::math::real::Real;
 use crate::neighbours::{CellList, PointNeighbours};
@@ -171,8 +173,24 @@ impl<T: Real, const D: usize> Lattice<T, D> {
     }
 }
 
+/// What a remeshed node's density is.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum NodeDensity<T> {
+    /// Its remeshed mass over the cell volume: mass and momentum conserved to round-off, but the
+    /// node's ρ and its remeshed p are interpolated separately and drift apart under grid-scale
+    /// motion (`docs/stability.md`; in 3D the drift grows until a density hole ends the run,
+    /// `docs/turbulence.md`).
+    Mass,
+    /// ρ(p) of its remeshed pressure by this equation of state, and the mass ρ(p) times the cell
+    /// volume: ρ and p agree at every node and the remeshing's mass noise is dropped instead of
+    /// being fed into p. The velocity is the remeshed one, so total mass and momentum are no
+    /// longer exact: they change by what the pressure and the mass disagreed on.
+    Pressure(Eos<T>),
+}
+
 /// Replaces the fluid particles by the lattice nodes, carrying mass, momentum and p V with the
 /// kernel `K` (see the [module docs](self)); wall particles are kept as they are.
+/// [`remesh_with`] with [`NodeDensity::Mass`].
 ///
 /// Where a particle's stencil reaches past a non-periodic side of the fluid box (next to a
 /// wall) its weights are renormalised over the nodes inside, so that mass and momentum are
@@ -182,6 +200,15 @@ impl<T: Real, const D: usize> Lattice<T, D> {
 pub fn remesh<K: RemeshKernel, T: Real, const D: usize>(
     particles: &mut ModelParticles<T, D>,
     lattice: &Lattice<T, D>,
+) -> Result<(), Error> {
+    remesh_with::<K, T, D>(particles, lattice, NodeDensity::Mass)
+}
+
+/// [`remesh`] with the nodes' density chosen by `density`.
+pub fn remesh_with<K: RemeshKernel, T: Real, const D: usize>(
+    particles: &mut ModelParticles<T, D>,
+    lattice: &Lattice<T, D>,
+    density: NodeDensity<T>,
 ) -> Result<(), Error> {
     let dx = lattice.spacing;
     let inv = dx.recip();
@@ -257,7 +284,22 @@ pub fn remesh<K: RemeshKernel, T: Real, const D: usize>(
                 value: m.as_f64(),
             });
         }
-        nodes.push((xk, mom / m, m, m / cell_volume, pv / cell_volume));
+        let p = pv / cell_volume;
+        let (mass, rho) = match density {
+            NodeDensity::Mass => (m, m / cell_volume),
+            NodeDensity::Pressure(eos) => {
+                let rho = eos.density(p);
+                (rho * cell_volume, rho)
+            }
+        };
+        if !(rho.is_finite() && rho > T::zero()) {
+            return Err(Error::NonPositive {
+                quantity: Quantity::Density,
+                index: k,
+                value: rho.as_f64(),
+            });
+        }
+        nodes.push((xk, mom / m, mass, rho, p));
     }
     let mut out = ModelParticles::<T, D>::default();
     for (x, u, m, rho, p) in nodes {

@@ -8,7 +8,8 @@ use nalgebra::Vector2;
 use sphi::model::{
     Adjoint, AdmRelaxation, Diagnostics, Eos, Euler, FickianShifting, Integrator, Lambda42,
     LaplacianViscosity, Lattice, M4Prime, Model, ModelParticles, NoBodyForce, NoDiffusion,
-    NoShifting, Operators, Paper, Params, RemeshKernel, Scheme, Terms, remesh,
+    NoShifting, NodeDensity, Operators, Paper, Params, RemeshKernel, Scheme, Terms, remesh,
+    remesh_with,
 };
 use sphi::scene::TaylorGreen;
 use sphi::{Error, Filter, Par, Rational, WendlandC6};
@@ -225,6 +226,63 @@ fn remeshing_conserves_mass_and_momentum_and_keeps_a_lattice() {
     assert!((m1 - m0).abs() < 1e-14 * m0, "mass {m0} -> {m1}");
     assert!((p1 - p0).norm() < 1e-15, "momentum {p0} -> {p1}");
     assert_eq!(q.len(), n * n);
+}
+
+/// With the nodes' density from their pressure, every node's ρ and p satisfy the equation of
+/// state (checked the other way round: p(ρ) against the remeshed p), its mass is ρ times the
+/// cell volume, and its velocity is what the mass-conserving remeshing gives it; total mass
+/// changes by what the particles' ρ and p disagreed on. The control: the mass-conserving
+/// remeshing of the same particles leaves ρ and p apart.
+#[test]
+fn remeshing_with_the_density_from_the_pressure_keeps_them_consistent() {
+    let tg = TaylorGreen::default();
+    let n = 16;
+    let dx = 1.0 / n as f64;
+    let lattice = Lattice::new(tg.domain(), dx).unwrap();
+    let eos = Eos {
+        rho0: 1.0,
+        c0: 10.0,
+        p_background: 5.0,
+    };
+    let mut q = tg.particles(n).unwrap();
+    {
+        let c = q.columns_mut();
+        for (k, x) in c.x.iter_mut().enumerate() {
+            let s = (k as f64 * 0.618).fract() - 0.5;
+            *x += Vector2::new(s, -0.7 * s) * (0.3 * dx);
+            // Densities that disagree with the pressures by up to 1 %.
+            c.p[k] = eos.pressure(c.rho[k]) + eos.c0 * eos.c0 * 0.01 * (1.7 * k as f64).sin();
+        }
+    }
+    let (m0, _) = sums(&q);
+    let (mut by_mass, mut by_pressure) = (q.clone(), q.clone());
+    remesh::<Lambda42, f64, 2>(&mut by_mass, &lattice).unwrap();
+    remesh_with::<Lambda42, f64, 2>(&mut by_pressure, &lattice, NodeDensity::Pressure(eos))
+        .unwrap();
+    let scale = eos.c0 * eos.c0 * eos.rho0;
+    let mismatch = |p: &ModelParticles<f64, 2>| {
+        (0..p.len())
+            .map(|i| (eos.pressure(p.rho()[i]) - p.p()[i]).abs() / scale)
+            .fold(0.0, f64::max)
+    };
+    assert!(mismatch(&by_pressure) < 1e-14, "{}", mismatch(&by_pressure));
+    assert!(
+        mismatch(&by_mass) > 1e-4,
+        "the control: {}",
+        mismatch(&by_mass)
+    );
+    for i in 0..by_pressure.len() {
+        assert!((by_pressure.m()[i] - by_pressure.rho()[i] * dx * dx).abs() < 1e-17);
+        // The same nodes in the same order, the same remeshed velocity and pressure.
+        assert_eq!(by_pressure.x()[i], by_mass.x()[i]);
+        assert_eq!(by_pressure.u()[i], by_mass.u()[i]);
+        assert_eq!(by_pressure.p()[i], by_mass.p()[i]);
+    }
+    let (m1, _) = sums(&by_pressure);
+    assert!(
+        (m1 - m0).abs() > 1e-8 * m0 && (m1 - m0).abs() < 1e-2 * m0,
+        "{m0} -> {m1}"
+    );
 }
 
 /// SPH-i G₉ n = 1 on the Taylor–Green vortex without remeshing loses its particle order and

@@ -53,6 +53,16 @@ pub enum RemeshKernelName {
     M4prime,
 }
 
+/// What a remeshed node's density is (`sphi::model::NodeDensity`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum RemeshDensityName {
+    /// Its remeshed mass over the cell volume: mass and momentum exact, ρ and p drift apart.
+    Mass,
+    /// ρ(p) of its remeshed pressure, the mass that density times the cell volume: ρ and p agree,
+    /// total mass is no longer exact.
+    Pressure,
+}
+
 /// The scenes the driver runs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum SceneName {
@@ -186,6 +196,9 @@ pub struct Cli {
     /// The remeshing kernel.
     #[arg(long, value_enum, default_value_t = RemeshKernelName::Lambda42)]
     remesh_kernel: RemeshKernelName,
+    /// The remeshed nodes' density.
+    #[arg(long, value_enum, default_value_t = RemeshDensityName::Mass)]
+    remesh_density: RemeshDensityName,
     /// Mach number U/c₀ of the scene (default 0.1).
     #[arg(long)]
     mach: Option<f64>,
@@ -245,6 +258,8 @@ pub struct Config {
     pub remesh: usize,
     /// Remeshing kernel.
     pub remesh_kernel: RemeshKernelName,
+    /// The remeshed nodes' density.
+    pub remesh_density: RemeshDensityName,
     /// Mach number, where given.
     pub mach: Option<f64>,
     /// Output times.
@@ -422,6 +437,7 @@ pub fn config(cli: Cli) -> Result<Config, String> {
         }),
         remesh,
         remesh_kernel: cli.remesh_kernel,
+        remesh_density: cli.remesh_density,
         mach: cli.mach,
         outputs,
         out,

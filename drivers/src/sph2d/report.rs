@@ -2,11 +2,11 @@
 //! runs, then the scene's tables, a snapshot and a diagnostics plot, and the summary line.
 
 use super::budget::{self, Estimate};
-use super::cli::{Config, FitName, IntegratorName, RemeshKernelName};
+use super::cli::{Config, FitName, IntegratorName, RemeshDensityName, RemeshKernelName};
 use indicatif::{ProgressBar, ProgressStyle};
 use sphi::model::{
-    Integrator, Lambda42, Lattice, M4Prime, Model, ModelParticles, Params, Physics, Scheme,
-    TimeStepLimits, remesh,
+    Eos, Integrator, Lambda42, Lattice, M4Prime, Model, ModelParticles, NodeDensity, Params,
+    Physics, Scheme, TimeStepLimits, remesh_with,
 };
 use sphi::scene::{Sample, Scene, Setup};
 use sphi::{CellList, Filter, FitForm, Real};
@@ -38,7 +38,7 @@ trait Stepper {
     fn worst_limits(&self) -> TimeStepLimits<f64>;
     fn step(&mut self, p: &mut ModelParticles<f64, 2>, dt: f64) -> Result<(), sphi::Error>;
     fn kinetic_energy(&self, p: &ModelParticles<f64, 2>) -> Result<f64, sphi::Error>;
-    fn rho0(&self) -> f64;
+    fn eos(&self) -> Eos<f64>;
     /// The sub-particle stress (2.13) of `q`, which it sorts by a cell list of its own.
     fn sub_particle_stress(
         &self,
@@ -83,8 +83,8 @@ impl<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64>> Stepper
     fn kinetic_energy(&self, p: &ModelParticles<f64, 2>) -> Result<f64, sphi::Error> {
         Ok(self.diagnostics(p)?.kinetic_energy)
     }
-    fn rho0(&self) -> f64 {
-        self.eos().rho0
+    fn eos(&self) -> Eos<f64> {
+        *Model::eos(self)
     }
     fn sub_particle_stress(
         &self,
@@ -326,7 +326,7 @@ fn simulate(
         // list, which the rebuild keeps), so that every column of a frame is in one order.
         let mut q = qg;
         let stress = model.sub_particle_stress(cfg.par, &mut q).map_err(io)?;
-        let rho0 = model.rho0();
+        let rho0 = model.eos().rho0;
         let norm: Vec<f64> = stress.iter().map(|f| f.norm() / rho0).collect();
         let fluid: Vec<f64> = norm
             .iter()
@@ -391,9 +391,17 @@ fn simulate(
             break;
         }
         if cfg.remesh > 0 && model.steps().is_multiple_of(cfg.remesh) {
+            let density = match cfg.remesh_density {
+                RemeshDensityName::Mass => NodeDensity::Mass,
+                RemeshDensityName::Pressure => NodeDensity::Pressure(model.eos()),
+            };
             let remeshed = match cfg.remesh_kernel {
-                RemeshKernelName::Lambda42 => remesh::<Lambda42, f64, 2>(&mut p, lattice),
-                RemeshKernelName::M4prime => remesh::<M4Prime, f64, 2>(&mut p, lattice),
+                RemeshKernelName::Lambda42 => {
+                    remesh_with::<Lambda42, f64, 2>(&mut p, lattice, density)
+                }
+                RemeshKernelName::M4prime => {
+                    remesh_with::<M4Prime, f64, 2>(&mut p, lattice, density)
+                }
             };
             if let Err(e) = remeshed {
                 stopped = Some(format!("remeshing failed: {e}"));

@@ -19,13 +19,14 @@
 //! n ≤ 2, without shifting for SPH-i and with or without it for the baseline.
 
 use crate::defaults::default_hdx;
-use crate::sph2d::cli::RemeshDensityName;
+use crate::sph2d::cli::{RemeshDensityName, RemeshKernelName};
+use crate::sph2d::report::remesh_named;
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
 use sphi::model::{
-    Adjoint, Diagnostics, Eos, FickianShifting, Integrator, Lambda42, LaplacianViscosity, Model,
+    Adjoint, Diagnostics, Eos, FickianShifting, Integrator, LaplacianViscosity, Model,
     ModelParticles, NoBodyForce, NoDiffusion, NoShifting, NodeDensity, Paper, Params, Physics,
-    Scheme, Shifting, Terms, Viscosity, remesh_with,
+    Scheme, Shifting, Terms, Viscosity,
 };
 use sphi::scene::{Sample, TGV_RE1600, TaylorGreen3d, energy_budget, enstrophy};
 use sphi::{Filter, FitForm, Par};
@@ -69,6 +70,9 @@ pub struct Cli {
     /// Remesh onto the lattice every k steps (0: never; default 1 for SPH-i, 0 for --baseline).
     #[arg(long)]
     pub remesh: Option<usize>,
+    /// The remeshing kernel.
+    #[arg(long, value_enum, default_value_t = RemeshKernelName::Lambda42)]
+    pub remesh_kernel: RemeshKernelName,
     /// The remeshed nodes' density: their remeshed mass over the cell volume (mass exact), or
     /// ρ(p) of their remeshed pressure (ρ and p agree; mass no longer exact).
     #[arg(long, value_enum, default_value_t = RemeshDensityName::Mass)]
@@ -291,7 +295,7 @@ fn model<F: Filter, const N: usize, Sh: Shifting<f64>, S: Scheme<f64> + Default>
         Model::<F, 3, N, f64, _, S>::new(h, setup.eos, physics, params, setup.domain, cfg.par)
             .map_err(io)?;
     let label = format!(
-        "{} n={}{} h/dx={} remesh={}{}{}",
+        "{} n={}{} h/dx={} remesh={}/{}{}{}",
         F::NAME,
         N,
         if cfg.cli.baseline {
@@ -301,6 +305,7 @@ fn model<F: Filter, const N: usize, Sh: Shifting<f64>, S: Scheme<f64> + Default>
         },
         cfg.hdx,
         cfg.remesh,
+        format!("{:?}", cfg.cli.remesh_kernel).to_lowercase(),
         if cfg.cli.remesh_density == RemeshDensityName::Pressure {
             "/density-from-pressure"
         } else {
@@ -493,7 +498,7 @@ fn simulate(
                 RemeshDensityName::Mass => NodeDensity::Mass,
                 RemeshDensityName::Pressure => NodeDensity::Pressure(model.eos()),
             };
-            if let Err(e) = remesh_with::<Lambda42, f64, 3>(&mut p, lattice, density) {
+            if let Err(e) = remesh_named(cfg.cli.remesh_kernel, &mut p, lattice, density) {
                 stopped = Some(format!("remeshing failed: {e}"));
                 break;
             }

@@ -61,6 +61,31 @@ impl RemeshKernel for M4Prime {
     }
 }
 
+/// The cubic B-spline M4 (Monaghan 1985): C², non-negative, reproduces only linear functions
+/// and does not interpolate (a particle on a node spreads over its neighbours); support 2Δx.
+/// Non-negative weights make the remeshed velocity a mass-weighted mean, so with the
+/// mass-conserving remeshing K can only fall (Jensen's inequality): a sink at the lattice scale,
+/// at the price of smoothing every field by its second moment Δx²/3 per remeshing.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct M4;
+
+impl RemeshKernel for M4 {
+    const SUPPORT: usize = 2;
+    const DEGREE: usize = 1;
+    const NAME: &'static str = "m4";
+    fn weight(x: f64) -> f64 {
+        let x = x.abs();
+        if x < 1.0 {
+            2.0 / 3.0 - x * x * (1.0 - 0.5 * x)
+        } else if x < 2.0 {
+            let y = 2.0 - x;
+            y * y * y / 6.0
+        } else {
+            0.0
+        }
+    }
+}
+
 /// Λ₄,₂ of Cottet, Etancelin, Perignon & Picard (ESAIM: M2AN 48 (2014) 1029–1060): C²,
 /// interpolating, reproduces polynomials up to degree 4 (the degree-4 moment vanishes by
 /// symmetry of the construction); support 3Δx.

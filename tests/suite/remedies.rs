@@ -7,7 +7,7 @@
 use nalgebra::Vector2;
 use sphi::model::{
     Adjoint, AdmRelaxation, Diagnostics, Eos, Euler, FickianShifting, Integrator, Lambda42,
-    LaplacianViscosity, Lattice, M4Prime, Model, ModelParticles, NoBodyForce, NoDiffusion,
+    LaplacianViscosity, Lattice, M4, M4Prime, Model, ModelParticles, NoBodyForce, NoDiffusion,
     NoShifting, NodeDensity, Operators, Paper, Params, RemeshKernel, Scheme, Terms, remesh,
     remesh_with,
 };
@@ -178,6 +178,64 @@ fn reproduces<K: RemeshKernel>() {
 fn remeshing_kernels_reproduce_their_degree() {
     reproduces::<M4Prime>();
     reproduces::<Lambda42>();
+}
+
+/// The cubic B-spline M4: non-negative, a partition of unity with zero first moment and second
+/// moment 1/3 (the variance of four unit boxes convolved, 4 × 1/12), so it reproduces linear
+/// functions and smooths quadratics.
+#[test]
+fn the_b_spline_is_positive_and_smooths_by_its_variance() {
+    for t in 0..50 {
+        let x = t as f64 / 50.0 - 0.37;
+        let moment = |m: i32| -> f64 {
+            (-3..=3)
+                .map(|j| (x - j as f64).powi(m) * M4::weight(x - j as f64))
+                .sum()
+        };
+        assert!((moment(0) - 1.0).abs() < 1e-15, "{x}");
+        assert!(moment(1).abs() < 1e-15, "{x}");
+        assert!((moment(2) - 1.0 / 3.0).abs() < 1e-14, "{x}");
+        assert!((-3..=3).all(|j| M4::weight(x - j as f64) >= 0.0));
+    }
+    assert_eq!(M4::weight(2.0), 0.0);
+}
+
+/// Jensen's inequality on the remeshing: with non-negative weights (M4) and the mass-conserving
+/// density, a node's velocity is a mass-weighted mean, so K cannot grow, for any field; the
+/// interpolating Λ₄,₂, with negative lobes, raises it for a field with a jump (its overshoot on
+/// either side; measured +0.1 %; M4′ happens to lower it for this field, −0.1 %).
+#[test]
+fn a_positive_remeshing_kernel_cannot_raise_the_kinetic_energy() {
+    let tg = TaylorGreen::default();
+    let n = 16;
+    let lattice = Lattice::new(tg.domain(), 1.0 / n as f64).unwrap();
+    let mut q = tg.particles(n).unwrap();
+    {
+        let c = q.columns_mut();
+        for (k, (x, u)) in c.x.iter_mut().zip(c.u.iter_mut()).enumerate() {
+            let s = (k as f64 * 0.618).fract() - 0.5;
+            *x += Vector2::new(s, -0.7 * s) * (0.3 / n as f64);
+            // A velocity jump across y = 1/2 (a vortex sheet thinner than the lattice).
+            *u = Vector2::new(if x.y < 0.5 { -1.0 } else { 1.0 }, 0.0);
+        }
+    }
+    let ke = |p: &ModelParticles<f64, 2>| -> f64 {
+        p.m()
+            .iter()
+            .zip(p.u())
+            .map(|(m, u)| 0.5 * m * u.norm_squared())
+            .sum()
+    };
+    let k0 = ke(&q);
+    let after = |f: fn(&mut ModelParticles<f64, 2>, &Lattice<f64, 2>)| {
+        let mut p = q.clone();
+        f(&mut p, &lattice);
+        ke(&p)
+    };
+    let by_m4 = after(|p, l| remesh::<M4, f64, 2>(p, l).unwrap());
+    let by_lambda = after(|p, l| remesh::<Lambda42, f64, 2>(p, l).unwrap());
+    assert!(by_m4 < k0, "M4: {k0} -> {by_m4}");
+    assert!(by_lambda > k0, "the control: {k0} -> {by_lambda} (Λ₄,₂)");
 }
 
 fn sums(p: &ModelParticles<f64, 2>) -> (f64, Vector2<f64>) {

@@ -51,6 +51,9 @@ pub enum RemeshKernelName {
     Lambda42,
     /// Monaghan's M4′: reproduces quadratics.
     M4prime,
+    /// The cubic B-spline M4: non-negative, reproduces linear functions (smooths by Δx²/3 per
+    /// remeshing; cannot raise the kinetic energy).
+    M4,
 }
 
 /// What a remeshed node's density is (`sphi::model::NodeDensity`).

@@ -5,7 +5,7 @@ use super::budget::{self, Estimate};
 use super::cli::{Config, FitName, IntegratorName, RemeshDensityName, RemeshKernelName};
 use indicatif::{ProgressBar, ProgressStyle};
 use sphi::model::{
-    Eos, Integrator, Lambda42, Lattice, M4Prime, Model, ModelParticles, NodeDensity, Params,
+    Eos, Integrator, Lambda42, Lattice, M4, M4Prime, Model, ModelParticles, NodeDensity, Params,
     Physics, Scheme, TimeStepLimits, remesh_with,
 };
 use sphi::scene::{Sample, Scene, Setup};
@@ -31,6 +31,20 @@ fn io(e: impl std::fmt::Display) -> String {
 
 /// What the run loop needs from a model. Object safe: the loop, the outputs and the summary
 /// are compiled once, not once per model type (each of which costs compile time).
+/// The remeshing with the kernel named on the command line (both drivers).
+pub(crate) fn remesh_named<const D: usize>(
+    kernel: RemeshKernelName,
+    p: &mut ModelParticles<f64, D>,
+    lattice: &Lattice<f64, D>,
+    density: NodeDensity<f64>,
+) -> Result<(), sphi::Error> {
+    match kernel {
+        RemeshKernelName::Lambda42 => remesh_with::<Lambda42, f64, D>(p, lattice, density),
+        RemeshKernelName::M4prime => remesh_with::<M4Prime, f64, D>(p, lattice, density),
+        RemeshKernelName::M4 => remesh_with::<M4, f64, D>(p, lattice, density),
+    }
+}
+
 trait Stepper {
     fn time(&self) -> f64;
     fn steps(&self) -> usize;
@@ -395,15 +409,7 @@ fn simulate(
                 RemeshDensityName::Mass => NodeDensity::Mass,
                 RemeshDensityName::Pressure => NodeDensity::Pressure(model.eos()),
             };
-            let remeshed = match cfg.remesh_kernel {
-                RemeshKernelName::Lambda42 => {
-                    remesh_with::<Lambda42, f64, 2>(&mut p, lattice, density)
-                }
-                RemeshKernelName::M4prime => {
-                    remesh_with::<M4Prime, f64, 2>(&mut p, lattice, density)
-                }
-            };
-            if let Err(e) = remeshed {
+            if let Err(e) = remesh_named(cfg.remesh_kernel, &mut p, lattice, density) {
                 stopped = Some(format!("remeshing failed: {e}"));
                 break;
             }

@@ -25,8 +25,8 @@ use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
 use sphi::model::{
     Adjoint, Diagnostics, Eos, FickianShifting, Integrator, LaplacianViscosity, Model,
-    ModelParticles, NoBodyForce, NoDiffusion, NoShifting, NodeDensity, Paper, Params, Physics,
-    Scheme, Shifting, Terms, Viscosity,
+    ModelParticles, NoBodyForce, NoDiffusion, NoShifting, Paper, Params, Physics, Scheme, Shifting,
+    Terms, Viscosity,
 };
 use sphi::scene::{Sample, TGV_RE1600, TaylorGreen3d, energy_budget, enstrophy};
 use sphi::{Filter, FitForm, Par};
@@ -494,11 +494,8 @@ fn simulate(
                     .map(|d| [d.kinetic_energy / mass, d.internal_energy / mass])
             };
             let before = energies(&p);
-            let density = match cfg.cli.remesh_density {
-                RemeshDensityName::Mass => NodeDensity::Mass,
-                RemeshDensityName::Pressure => NodeDensity::Pressure(model.eos()),
-            };
-            if let Err(e) = remesh_named(cfg.cli.remesh_kernel, &mut p, lattice, density) {
+            let (kernel, density) = (cfg.cli.remesh_kernel, cfg.cli.remesh_density);
+            if let Err(e) = remesh_named(kernel, density, model.eos(), &mut p, lattice) {
                 stopped = Some(format!("remeshing failed: {e}"));
                 break;
             }

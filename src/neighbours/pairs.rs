@@ -157,7 +157,7 @@ impl<T: Real, const D: usize, S: Store, P: Store> PairList<T, D, S, P> {
 }
 
 /// Refuses a source that was not built for the particles at `x`.
-pub(super) fn check_source<T: Real, const D: usize, N: Neighbours<T, D>>(
+pub(crate) fn check_source<T: Real, const D: usize, N: Neighbours<T, D>>(
     source: &N,
     x: &[SVector<T, D>],
 ) -> Result<(), Error> {

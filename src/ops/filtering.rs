@@ -128,27 +128,28 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         out: FluidOutputs<'_, T, D>,
     ) -> Result<(), Error> {
         f.check_lengths()?;
-        let zero = |_| (T::zero(), T::zero(), SVector::<T, D>::zeros());
         match form {
-            FitForm::Direct => {
-                let op = self.weighted(
-                    |_| None,
-                    zero,
-                    |acc, i, j, wv| fit_term::<false, T, D>(f, acc, i, j, wv),
-                    |i, acc| fit_finish::<false, T, D>(f, i, acc),
-                );
-                self.replay(par, nb, weights, &op, out.rows())
-            }
-            FitForm::Difference => {
-                let op = self.weighted(
-                    |_| None,
-                    zero,
-                    |acc, i, j, wv| fit_term::<true, T, D>(f, acc, i, j, wv),
-                    |i, acc| fit_finish::<true, T, D>(f, i, acc),
-                );
-                self.replay(par, nb, weights, &op, out.rows())
-            }
+            FitForm::Direct => self.fit_weighted_form::<false, S, P>(par, nb, weights, f, out),
+            FitForm::Difference => self.fit_weighted_form::<true, S, P>(par, nb, weights, f, out),
         }
+    }
+
+    #[cfg(feature = "alloc")]
+    fn fit_weighted_form<const DIFF: bool, S: Store, P: Store>(
+        &self,
+        par: Par,
+        nb: &VerletList<T, D, S, P>,
+        weights: &Weights<T>,
+        f: &Fields<'_, T, D>,
+        out: FluidOutputs<'_, T, D>,
+    ) -> Result<(), Error> {
+        let op = self.weighted(
+            |_| None,
+            |_| (T::zero(), T::zero(), SVector::<T, D>::zeros()),
+            |acc, i, j, wv| fit_term::<DIFF, T, D>(f, acc, i, j, wv),
+            |i, acc| fit_finish::<DIFF, T, D>(f, i, acc),
+        );
+        self.replay(par, nb, weights, &op, out.rows())
     }
 
     /// [`Sph::fit_scalar`] from the weights of `nb` at these fields' positions and volumes.

@@ -75,7 +75,7 @@ pub(crate) use weights::Weights;
 use crate::error::Error;
 use crate::kernel::{Adf, Filter};
 use crate::math::real::{Real, powu};
-use crate::neighbours::Neighbours;
+use crate::neighbours::{Neighbours, check_source};
 use core::marker::PhantomData;
 use nalgebra::SVector;
 
@@ -160,12 +160,7 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         nb: &Nb,
         x: &[SVector<T, D>],
     ) -> Result<(), Error> {
-        if nb.built_for() != x.len() {
-            return Err(Error::StaleNeighbours {
-                built_for: nb.built_for(),
-                given: x.len(),
-            });
-        }
+        check_source(nb, x)?;
         // A structure built for a smaller radius would silently drop pairs.
         if nb.radius() < self.radius {
             return Err(Error::NeighbourRadiusTooSmall {

@@ -31,13 +31,19 @@ fn io(e: impl std::fmt::Display) -> String {
 
 /// What the run loop needs from a model. Object safe: the loop, the outputs and the summary
 /// are compiled once, not once per model type (each of which costs compile time).
-/// The remeshing with the kernel named on the command line (both drivers).
+/// The remeshing with the kernel and node density named on the command line (both drivers);
+/// `eos` is the model's, for the density from the pressure.
 pub(crate) fn remesh_named<const D: usize>(
     kernel: RemeshKernelName,
+    density: RemeshDensityName,
+    eos: Eos<f64>,
     p: &mut ModelParticles<f64, D>,
     lattice: &Lattice<f64, D>,
-    density: NodeDensity<f64>,
 ) -> Result<(), sphi::Error> {
+    let density = match density {
+        RemeshDensityName::Mass => NodeDensity::Mass,
+        RemeshDensityName::Pressure => NodeDensity::Pressure(eos),
+    };
     match kernel {
         RemeshKernelName::Lambda42 => remesh_with::<Lambda42, f64, D>(p, lattice, density),
         RemeshKernelName::M4prime => remesh_with::<M4Prime, f64, D>(p, lattice, density),
@@ -405,11 +411,8 @@ fn simulate(
             break;
         }
         if cfg.remesh > 0 && model.steps().is_multiple_of(cfg.remesh) {
-            let density = match cfg.remesh_density {
-                RemeshDensityName::Mass => NodeDensity::Mass,
-                RemeshDensityName::Pressure => NodeDensity::Pressure(model.eos()),
-            };
-            if let Err(e) = remesh_named(cfg.remesh_kernel, &mut p, lattice, density) {
+            let (kernel, density) = (cfg.remesh_kernel, cfg.remesh_density);
+            if let Err(e) = remesh_named(kernel, density, model.eos(), &mut p, lattice) {
                 stopped = Some(format!("remeshing failed: {e}"));
                 break;
             }

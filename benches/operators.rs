@@ -14,7 +14,7 @@ use nalgebra::{SMatrix, SVector};
 use sphi::ops::{FluidOutputs, LaplacianInputs, OperatorOutputs};
 use sphi::{
     CellList, Domain, Fields, Filter, FitForm, Neighbours, PairList, Par, Particles, Sph,
-    VerletList, WendlandC4, WendlandC6,
+    Rational, VerletList, WendlandC4, WendlandC6,
 };
 use std::hint::black_box;
 use std::time::Duration;
@@ -220,6 +220,8 @@ fn all(c: &mut Criterion) {
     fit::<WendlandC6, 2>(c, N2);
     fit::<WendlandC4, 3>(c, N3);
     fit::<WendlandC6, 3>(c, N3);
+    fit::<Rational<9>, 2>(c, N2);
+    fit::<Rational<9>, 3>(c, N3);
     let s = setup::<WendlandC4, 2>(N2);
     operators::<WendlandC4, 2, 0>(c, &s);
     operators::<WendlandC4, 2, 1>(c, &s);
@@ -229,12 +231,19 @@ fn all(c: &mut Criterion) {
     operators::<WendlandC6, 2, 1>(c, &s);
     operators::<WendlandC6, 2, 2>(c, &s);
     operators::<WendlandC6, 2, 3>(c, &s);
+    // The rational G₉ (the driver's default filter) at the driver's orders.
+    let s = setup::<Rational<9>, 2>(N2);
+    operators::<Rational<9>, 2, 0>(c, &s);
+    operators::<Rational<9>, 2, 1>(c, &s);
     let s = setup::<WendlandC4, 3>(N3);
     operators::<WendlandC4, 3, 0>(c, &s);
     operators::<WendlandC4, 3, 2>(c, &s);
     let s = setup::<WendlandC6, 3>(N3);
     operators::<WendlandC6, 3, 0>(c, &s);
     operators::<WendlandC6, 3, 3>(c, &s);
+    let s = setup::<Rational<9>, 3>(N3);
+    operators::<Rational<9>, 3, 0>(c, &s);
+    operators::<Rational<9>, 3, 1>(c, &s);
 }
 
 criterion_group! {

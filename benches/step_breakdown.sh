@@ -45,7 +45,7 @@ for v in "${variants[@]}"; do
     eval_=$(inclusive "$work/$name.ann" '::evaluate \[')
     weigh=$(inclusive "$work/$name.ann" 'src/ops/weights.rs:.*>::weigh$' || true)
     fit=$(inclusive "$work/$name.ann" 'src/ops/filtering.rs:.*>::fit_weighted$' || true)
-    remesh=$(inclusive "$work/$name.ann" 'remesh::remesh \[')
+    remesh=$(inclusive "$work/$name.ann" 'remesh::remesh(_with)? \[')
     awk -v label="$label" -v steps="$steps" -v step="$step" -v ev="$eval_" -v fit="${fit:-0}" -v weigh="${weigh:-0}" \
         -v rm="$remesh" -v evals="$evals" -v base="$base" 'BEGIN {
         s = (step + rm) / steps / 1e6

@@ -249,3 +249,87 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Scaled<Adf<F, D, N>, T>
         r.map(|x| x * inv_rn * s)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    // Here rather than in `filter::rational`, which sits below the moment tables.
+    use crate::Rational;
+    use crate::kernel::Adf;
+    use crate::kernel::filter::rational::series;
+    use crate::kernel::moments::Moments;
+    use crate::math::dd::{Dd, DdPoly};
+    use crate::math::radial::Radial;
+
+    /// u^a R(u) (times q for the derivative) in double-double from the unrounded series.
+    fn reference(r: &DdPoly, a: u32, qpow: i32, q: f64) -> f64 {
+        let (q, q2) = (Dd::new(q), Dd::new(q).mul(Dd::new(q)));
+        let u = Dd::new(4.0).sub(q2).div(Dd::new(4.0).add(q2));
+        let mut acc = Dd::ZERO;
+        let mut k = r.len;
+        while k > 0 {
+            k -= 1;
+            acc = acc.mul(u).add(r.c[k]);
+        }
+        for _ in 0..a {
+            acc = acc.mul(u);
+        }
+        if qpow == 1 {
+            acc = acc.mul(q);
+        }
+        acc.to_f64()
+    }
+
+    /// Largest |f − reference| over the peak of |reference|, in units of ε (f64 and f32).
+    fn error(f: &Radial, r: &DdPoly, a: u32, qpow: i32) -> (f64, f64) {
+        let qs: std::vec::Vec<f64> = (1..4000)
+            .map(|i| (i as f64 / 2000.0) as f32 as f64)
+            .collect();
+        let exact: std::vec::Vec<f64> = qs.iter().map(|&q| reference(r, a, qpow, q)).collect();
+        let peak = exact.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        let (mut e64, mut e32) = (0.0_f64, 0.0_f64);
+        for (&q, &x) in qs.iter().zip(&exact) {
+            e64 = e64.max((f.value(q) - x).abs());
+            e32 = e32.max((f.value(q as f32) as f64 - x).abs());
+        }
+        (e64 / peak / f64::EPSILON, e32 / peak / f32::EPSILON as f64)
+    }
+
+    fn check<const P: u32, const D: usize, const N: usize>(centred: bool) {
+        let (mt, norm) = (
+            Moments::<Rational<P>, D>::SQUARE_DD,
+            Moments::<Rational<P>, D>::NORMALISATION_DD,
+        );
+        let s = series(P, D, N, &mt, norm);
+        let t = Adf::<Rational<P>, D, N>::TABLE;
+        let n = N;
+        for (f, r, a, qpow) in [(&t.value, &s.value, s.a, 0), (&t.deriv, &s.deriv, s.da, 1)] {
+            assert_eq!(
+                f.count == 1,
+                centred,
+                "G{P} {D}D n = {n}: {} pieces",
+                f.count
+            );
+            let (e64, e32) = error(f, r, a, qpow);
+            assert!(
+                e64 < 24.0 && e32 < 32.0,
+                "G{P} {D}D n = {n}: {e64:.1} ε (f64), {e32:.1} ε (f32) of the peak"
+            );
+        }
+    }
+
+    #[test]
+    fn low_orders_are_one_centred_piece_and_top_orders_the_chebyshev_pair_both_near_round_off() {
+        check::<9, 1, 1>(true);
+        check::<9, 1, 2>(true);
+        check::<9, 2, 1>(true);
+        check::<9, 2, 2>(true);
+        check::<9, 2, 3>(true);
+        check::<9, 3, 1>(true);
+        check::<9, 3, 3>(true);
+        check::<9, 2, 4>(false);
+        check::<9, 3, 4>(false);
+        check::<16, 2, 1>(true);
+        check::<16, 2, 6>(false);
+        check::<16, 2, 8>(false);
+    }
+}

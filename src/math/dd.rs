@@ -228,6 +228,27 @@ impl DdPoly {
         p
     }
 
+    /// The coefficients of `self(y + c)` in y (Horner's rule with the linear factor y + c).
+    pub const fn taylor_shift(self, c: f64) -> DdPoly {
+        let mut out = DdPoly::ZERO;
+        let mut k = self.len;
+        while k > 0 {
+            k -= 1;
+            // out ← out · (y + c) + c_k
+            let mut next = DdPoly::ZERO;
+            let mut j = 0;
+            while j < out.len {
+                next.c[j + 1] = next.c[j + 1].add(out.c[j]);
+                next.c[j] = next.c[j].add(out.c[j].mul_f(c));
+                j += 1;
+            }
+            next.len = if out.len > 0 { out.len + 1 } else { 1 };
+            next.c[0] = next.c[0].add(self.c[k]);
+            out = next;
+        }
+        out
+    }
+
     /// Rounds the coefficients to `f64`.
     pub const fn to_poly(self) -> super::poly::Poly {
         let mut p = super::poly::Poly::ZERO;

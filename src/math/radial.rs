@@ -59,7 +59,15 @@ pub enum Var {
     /// u itself carries only absolute precision near u = 1 (q → 0); v keeps full relative
     /// precision, which in `f32` is the difference between 70 ε and a few ε.
     UChebCore,
+    /// Evaluation-only form of [`Var::U`] on the whole support: a polynomial in y = u − ¾,
+    /// computed as (1 − 7q²/4)/(4 + q²) (exact constants, full relative precision near the
+    /// centre). One Horner chain and no piece select, for the orders whose sum is well
+    /// conditioned there (`filter::rational` decides, by a bound computed with the table).
+    UCentred,
 }
+
+/// The expansion centre of [`Var::UCentred`] in u.
+pub const U_CENTRE: f64 = 0.75;
 
 /// The envelope factored out of a piece.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -245,7 +253,7 @@ impl Piece {
                     .mul(inner)
                     .add(p1.add(p.scale(-1.0)).scale(2.0 * d as f64));
             }
-            Var::UCheb { .. } | Var::UChebCore => {
+            Var::UCheb { .. } | Var::UChebCore | Var::UCentred => {
                 panic!("Var::UCheb is an evaluation-only form")
             }
             Var::U => {
@@ -290,7 +298,7 @@ impl Piece {
                 out.qpow = 1;
                 out.poly = self.poly.deriv().add(self.poly.scale(-1.0)).scale(2.0);
             }
-            Var::UCheb { .. } | Var::UChebCore => {
+            Var::UCheb { .. } | Var::UChebCore | Var::UCentred => {
                 panic!("Var::UCheb is an evaluation-only form")
             }
             Var::U => {
@@ -399,9 +407,12 @@ impl Piece {
         let y = match self.var {
             Var::Q { center } => q - center,
             Var::S => q * q,
-            Var::U | Var::UCheb { .. } | Var::UChebCore => (2.0 - q) * (2.0 + q) / (4.0 + q * q),
+            Var::U | Var::UCheb { .. } | Var::UChebCore | Var::UCentred => {
+                (2.0 - q) * (2.0 + q) / (4.0 + q * q)
+            }
         };
         let mut v = match self.var {
+            Var::UCentred => self.poly.eval(y - U_CENTRE),
             Var::UCheb { lo, hi } => clenshaw(&self.poly, (2.0 * y - lo - hi) / (hi - lo)),
             Var::UChebCore => clenshaw(&self.poly, 2.0 * y - 1.0),
             _ => self.poly.eval(y),
@@ -422,6 +433,9 @@ impl Piece {
     /// Value at `q` (inside this piece's interval).
     #[inline(always)]
     pub fn value<T: Real>(&self, q: T) -> T {
+        if let Var::UCentred = self.var {
+            return self.centred(q);
+        }
         // y: the polynomial's variable (u for the u-families); v = 1 − u where needed.
         let (y, v) = match self.var {
             Var::Q { center } => {
@@ -442,6 +456,8 @@ impl Piece {
                 let v = (q2 + q2) / (T::of(4.0) + q2);
                 (T::one() - v, v)
             }
+            // Returned above.
+            Var::UCentred => (q, T::zero()),
         };
         let c = &self.poly.c;
         let n = self.poly.len;
@@ -455,15 +471,7 @@ impl Piece {
             }
             // σ = +1: Reinsch's form, stable towards the centre (x → 1), driven by v.
             Var::UChebCore => clenshaw_difference(c, n, -T::of(4.0) * v, T::one()),
-            _ => {
-                let mut acc = T::of(c[n - 1]);
-                let mut i = n - 1;
-                while i > 0 {
-                    i -= 1;
-                    acc = acc * y + T::of(c[i]);
-                }
-                acc
-            }
+            _ => horner(&self.poly, y),
         };
         match self.env {
             Env::One => {}
@@ -471,13 +479,50 @@ impl Piece {
             Env::Gauss => acc *= (-(q * q)).exp(),
             Env::UPow { a } => acc *= powu(y, a),
         }
-        if self.qpow > 0 {
-            acc *= powu(q, self.qpow as u32);
-        } else if self.qpow < 0 {
-            acc *= powu(q.recip(), (-self.qpow) as u32);
-        }
-        acc
+        self.times_qpow(acc, q)
     }
+
+    /// [`Var::UCentred`]: one reciprocal shared by y = u − ¾ and the envelope's u, one Horner
+    /// chain.
+    #[inline(always)]
+    fn centred<T: Real>(&self, q: T) -> T {
+        let two = T::of(2.0);
+        let q2 = q * q;
+        let inv = (T::of(4.0) + q2).recip();
+        let y = (T::one() - T::of(1.0 + U_CENTRE) * q2) * inv;
+        let mut acc = horner(&self.poly, y);
+        if let Env::UPow { a } = self.env {
+            acc *= powu((two - q) * (two + q) * inv, a);
+        }
+        self.times_qpow(acc, q)
+    }
+
+    #[inline(always)]
+    fn times_qpow<T: Real>(&self, acc: T, q: T) -> T {
+        if self.qpow > 0 {
+            acc * powu(q, self.qpow as u32)
+        } else if self.qpow < 0 {
+            acc * powu(q.recip(), (-self.qpow) as u32)
+        } else {
+            acc
+        }
+    }
+}
+
+/// Σ c_k yᵏ by Horner's rule (zero for an empty polynomial).
+#[inline(always)]
+fn horner<T: Real>(p: &Poly, y: T) -> T {
+    let (c, n) = (&p.c, p.len);
+    if n == 0 {
+        return T::zero();
+    }
+    let mut acc = T::of(c[n - 1]);
+    let mut i = n - 1;
+    while i > 0 {
+        i -= 1;
+        acc = acc * y + T::of(c[i]);
+    }
+    acc
 }
 
 /// For F = u^a R(u): 4ΔF = u^{a−2} B with

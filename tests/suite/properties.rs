@@ -116,10 +116,10 @@ fn f32_agrees_with_f64<F: Filter, const D: usize, const N: usize>(x: f64) {
     let (v32, v64) = (Adf::<F, D, N>::phi(q32) as f64, Adf::<F, D, N>::phi(q));
     let (d32, d64) = (Adf::<F, D, N>::dphi(q32) as f64, Adf::<F, D, N>::dphi(q));
     let eps = f32::EPSILON as f64;
-    // Measured worst case over 20 000 points of every filter, order and dimension: 7.4 ε of
-    // the peak for values, 13.4 ε for derivatives (polynomial-7, ν = 2, n = 1; 11.1 ε for the
-    // others: Gaussian, ν = 1, n = 6). polynomial-7 at n = 2 would be 59 ε and 970 ε, which
-    // is why it stops at n = 1.
+    // Measured worst case over 20 000 points of every filter, order and dimension: 28 ε of
+    // the peak for values, 31 ε for derivatives (Gaussian, ν = 1, n = 8); rational-16 23 ε
+    // (its u¹⁶ envelope), rational-9 14 ε and 10 ε, polynomial-7 (ν = 2, n = 1) 15 ε for the
+    // derivative. polynomial-7 at n = 2 would be 59 ε and 970 ε, which is why it stops at n = 1.
     assert!(
         (v32 - v64).abs() <= 32.0 * eps * pf,
         "{} {D}D n={N} q={q}: f32 {v32} vs f64 {v64} ({:.1} ε of peak)",

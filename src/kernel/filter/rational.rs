@@ -4,7 +4,7 @@ use super::{Filter, Profile, sealed};
 use crate::math::dd::{Dd, DdPoly};
 use crate::math::poly::{CAP, Poly};
 use crate::math::quad::{NODES, PANELS, RULE};
-use crate::math::radial::{ClosedForm, Env, Piece, Radial, Var, const_powu};
+use crate::math::radial::{ClosedForm, Env, Piece, Radial, U_CENTRE, Var, const_powu};
 use crate::math::tables::{DdTable, TABLE_LEN, factorial_2k};
 
 /// Largest exponent p offered (it admits orders up to p/2 = 8, the table limit).
@@ -104,13 +104,32 @@ const fn laplacian_chain(p: u32, d: usize, k: usize) -> (u32, IPoly, bool) {
     (a as u32, r, singular)
 }
 
-/// φ_n = α Σ_k M̃_k/(2k)! Δᵏ G_p assembled in double-double from the exact chain and stored as
-/// Chebyshev series ([`Var::UCheb`]), so that rounding happens once, after all cancellation.
+/// φ_n = α Σ_k M̃_k/(2k)! Δᵏ G_p assembled in double-double from the exact chain and rounded
+/// once, after all cancellation: as one polynomial centred at u = ¾ where Horner's rule is well
+/// conditioned ([`Var::UCentred`]), as Chebyshev series otherwise ([`Var::UChebCore`]).
 pub(super) const fn adf(p: u32, d: usize, n: usize, mt: &DdTable, norm: Dd) -> ClosedForm {
     if n == 0 {
         // w = α u^p: no series needed.
         return ClosedForm::of(radial(p).scale(norm.to_f64()));
     }
+    let s = series(p, d, n, mt, norm);
+    ClosedForm {
+        value: pieces(s.value, s.a, 0),
+        deriv: pieces(s.deriv, s.da, 1),
+        deriv_over_q: pieces(s.deriv, s.da, 0),
+    }
+}
+
+/// φ_n = u^a R(u) and dφ_n/dq = q u^{da} R₁(u), R and R₁ in double-double (n ≥ 1).
+#[derive(Clone, Copy)]
+pub(crate) struct Series {
+    pub a: u32,
+    pub value: DdPoly,
+    pub da: u32,
+    pub deriv: DdPoly,
+}
+
+pub(crate) const fn series(p: u32, d: usize, n: usize, mt: &DdTable, norm: Dd) -> Series {
     let (an, _, _) = laplacian_chain(p, d, n);
     let mut acc = DdPoly::ZERO;
     let mut k = 0;
@@ -134,13 +153,62 @@ pub(super) const fn adf(p: u32, d: usize, n: usize, mt: &DdTable, norm: Dd) -> C
     } else {
         acc.scale(Dd::new(an as f64)).add(&acc.deriv().shift(1))
     };
-    let dpoly = inner.mul_quadratic(-0.25, -0.5, -0.25);
-    let da = if an == 0 { 0 } else { an - 1 };
-    ClosedForm {
-        value: two_pieces(acc, an, 0),
-        deriv: two_pieces(dpoly, da, 1),
-        deriv_over_q: two_pieces(dpoly, da, 0),
+    Series {
+        a: an,
+        value: acc,
+        da: if an == 0 { 0 } else { an - 1 },
+        deriv: inner.mul_quadratic(-0.25, -0.5, -0.25),
     }
+}
+
+/// Largest Horner condition (the bound Σ|e_k||u − ¾|ᵏ uᵃ over the peak of |uᵃ Σ e_k (u − ¾)ᵏ|,
+/// on 0 ≤ u ≤ 1) at which a closed form is stored as one centred piece ([`Var::UCentred`]): one
+/// Horner chain and no piece select. G₉ at n ≤ 3 in 2D and 3D (conditions 1.0–3.0) and G₁₆ at
+/// n = 1 are below it, within 15 and 17 ε of the peak of a double-double evaluation of the
+/// unrounded series in `f64` (14 and 23 ε in `f32`), mostly the envelope's: u carries a few ε,
+/// uᵃ a times that. Conditions of 4–35 (G₉ in 1D at n = 3, G₁₆ at n = 2..5) would still be
+/// below 50 ε but up to twice the pair's error in `f32`; the top orders, whose u⁰–u² envelopes
+/// leave the far end u → 0 unweighted, reach 10²–10⁸. Both keep the Chebyshev pair.
+const CENTRED_CONDITION: f64 = 4.0;
+
+/// The closed form u^a R(u) · q^qpow as one centred piece where Horner's rule is well
+/// conditioned on all of 0 ≤ u ≤ 1, as the Chebyshev pair ([`two_pieces`]) otherwise.
+const fn pieces(p: DdPoly, a: u32, qpow: i32) -> Radial {
+    let centred = p.taylor_shift(U_CENTRE).to_poly();
+    if centred_condition(&centred, a) > CENTRED_CONDITION {
+        return two_pieces(p, a, qpow);
+    }
+    Radial::single(Piece {
+        end: 2.0,
+        var: Var::UCentred,
+        env: Env::UPow { a },
+        qpow,
+        poly: centred,
+    })
+}
+
+/// The Horner condition of [`CENTRED_CONDITION`], on a grid of 257 points in u.
+const fn centred_condition(e: &Poly, a: u32) -> f64 {
+    const POINTS: usize = 256;
+    let (mut bound, mut peak) = (0.0_f64, 0.0_f64);
+    let mut i = 0;
+    while i <= POINTS {
+        let u = i as f64 / POINTS as f64;
+        let y = u - U_CENTRE;
+        let (mut sum, mut abs, mut yk) = (0.0, 0.0, 1.0);
+        let mut k = 0;
+        while k < e.len {
+            sum += e.c[k] * yk;
+            abs += (e.c[k] * yk).abs();
+            yk *= y;
+            k += 1;
+        }
+        let env = const_powu(u, a);
+        bound = bound.max(abs * env);
+        peak = peak.max((sum * env).abs());
+        i += 1;
+    }
+    bound / peak
 }
 
 /// Two pieces: the core q < 2/√3 (u > ½) as a Chebyshev series on u ∈ [0, 1], mapped into

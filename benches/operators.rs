@@ -13,8 +13,8 @@ use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_m
 use nalgebra::{SMatrix, SVector};
 use sphi::ops::{FluidOutputs, LaplacianInputs, OperatorOutputs};
 use sphi::{
-    CellList, Domain, Fields, Filter, FitForm, Neighbours, PairList, Par, Particles, Sph,
-    Rational, VerletList, WendlandC4, WendlandC6,
+    CellList, Domain, Fields, Filter, FitForm, Neighbours, PairList, Par, Particles, Rational, Sph,
+    VerletList, WendlandC4, WendlandC6,
 };
 use std::hint::black_box;
 use std::time::Duration;

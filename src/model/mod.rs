@@ -237,6 +237,14 @@ pub struct Params<T> {
     pub max_mach: T,
     /// The time integrator.
     pub integrator: Integrator,
+    /// Keep a step's neighbour lists for the next steps while no particle has moved more than
+    /// a quarter of their skin (a step whose moves they do not cover is rerun with fresh
+    /// lists). Off by default: it saves 13 % of the instructions of a textbook Taylor–Green
+    /// run (`docs/bench-steps.md`), but the particles stay in the order of the last build, so
+    /// the sums add the same terms in another order, and a run that disorders its particles
+    /// amplifies that round-off (the textbook vortex's L2 error moved by 3–5 % by t = 2).
+    /// Remeshed runs, which rebuild on their lattice anyway, are unchanged to the bit.
+    pub reuse_neighbours: bool,
 }
 
 impl<T: Real> Params<T> {
@@ -258,6 +266,7 @@ impl<T: Real> Default for Params<T> {
             density_band: (T::of(0.5), T::of(2.0)),
             max_mach: T::of(0.5),
             integrator: Integrator::Midpoint,
+            reuse_neighbours: false,
         }
     }
 }

@@ -252,6 +252,7 @@ pub struct Model<F, const D: usize, const N: usize, T: Real, P = ShiftedViscous<
     work: Work<T, D>,
     time: T,
     steps: usize,
+    builds: usize,
 }
 
 /// Euclidean length, scaled by the largest component so that it overflows only where the
@@ -381,6 +382,7 @@ where
             work: Work::default(),
             time: T::zero(),
             steps: 0,
+            builds: 0,
         })
     }
 
@@ -403,6 +405,11 @@ where
     /// Steps taken.
     pub fn steps(&self) -> usize {
         self.steps
+    }
+    /// Neighbour structures built at the start of a step or for [`Model::rates`] (one per step
+    /// unless [`Params::reuse_neighbours`] kept them).
+    pub fn neighbour_builds(&self) -> usize {
+        self.builds
     }
     /// The domain.
     pub fn domain(&self) -> &Domain<T, D> {
@@ -587,7 +594,7 @@ where
                 "at most MAX_CFL = 2 acoustic time units h/c0",
             ));
         }
-        self.rebuild_neighbours(particles)?;
+        let reused = self.keep_or_rebuild_neighbours(particles)?;
         self.resize(particles.len());
         {
             let c = particles.columns_mut();
@@ -597,7 +604,15 @@ where
             self.work.rho0.copy_from_slice(c.rho);
             self.work.p0.copy_from_slice(c.p);
         }
-        if let Err(e) = self.stages(particles, dt) {
+        let mut outcome = self.stages(particles, dt);
+        if reused && matches!(outcome, Err(Error::MovedSinceRebuild { .. })) {
+            // The kept lists did not cover this step's moves: the step again, from its start,
+            // with lists built for it (what a step without reuse would have done).
+            self.restore(particles);
+            self.rebuild_neighbours(particles)?;
+            outcome = self.stages(particles, dt);
+        }
+        if let Err(e) = outcome {
             // An operator that wrote a non-finite value is the run going unstable.
             let e = match e {
                 Error::NonFinite {
@@ -613,17 +628,22 @@ where
                 e => e,
             };
             // Leave the caller the state the step started from (in cell order).
-            let c = particles.columns_mut();
-            c.x.copy_from_slice(&self.work.x0);
-            c.vol.copy_from_slice(&self.work.vol0);
-            c.u.copy_from_slice(&self.work.u0);
-            c.rho.copy_from_slice(&self.work.rho0);
-            c.p.copy_from_slice(&self.work.p0);
+            self.restore(particles);
             return Err(e);
         }
         self.time += dt;
         self.steps += 1;
         Ok(())
+    }
+
+    /// The particles' state at the start of the step, from the copies `step` made.
+    fn restore(&self, particles: &mut ModelParticles<T, D>) {
+        let c = particles.columns_mut();
+        c.x.copy_from_slice(&self.work.x0);
+        c.vol.copy_from_slice(&self.work.vol0);
+        c.u.copy_from_slice(&self.work.u0);
+        c.rho.copy_from_slice(&self.work.rho0);
+        c.p.copy_from_slice(&self.work.p0);
     }
 
     fn stages(&mut self, particles: &mut ModelParticles<T, D>, dt: T) -> Result<(), Error> {
@@ -658,6 +678,7 @@ where
     /// positions are those it was built at (a remeshed run's lattice), where a rebuild would
     /// store the same candidates.
     fn rebuild_neighbours(&mut self, particles: &mut ModelParticles<T, D>) -> Result<(), Error> {
+        self.builds += 1;
         let radius = self.sph.radius() * T::of(1.0 + SKIN);
         self.cells.rebuild(particles, &self.domain, radius)?;
         if self.pairs.built_at(particles.x()) {
@@ -665,6 +686,38 @@ where
         }
         self.pairs
             .rebuild(self.par, &self.cells, particles.x(), &self.domain)
+    }
+
+    /// With [`Params::reuse_neighbours`], keeps the cell list and the Verlet list of an earlier
+    /// step while no particle has moved
+    /// more than half of what their skin allows since they were built (a quarter of the skin),
+    /// so that the step's own moves are covered with the other half; else rebuilds both
+    /// ([`Model::rebuild_neighbours`]). Returns whether they were kept. Kept lists hold the
+    /// particles in the order of the earlier build, where a rebuild would have sorted those
+    /// that changed cells: the pair sums are the same terms, added in that order.
+    fn keep_or_rebuild_neighbours(
+        &mut self,
+        particles: &mut ModelParticles<T, D>,
+    ) -> Result<bool, Error> {
+        let support = self.sph.radius();
+        let x = particles.x();
+        let halfway = |radius: T| (radius + support) * T::of(0.5);
+        if self.params.reuse_neighbours
+            && self.pairs.built_for() == x.len()
+            && self.cells.built_for() == x.len()
+            && self
+                .pairs
+                .check_positions(x, halfway(self.pairs.radius()))
+                .is_ok()
+            && self
+                .cells
+                .check_positions(x, halfway(self.cells.radius()))
+                .is_ok()
+        {
+            return Ok(true);
+        }
+        self.rebuild_neighbours(particles)?;
+        Ok(false)
     }
 
     /// Rebuilds the Verlet list from the cell list if a particle has moved more than half the

@@ -577,3 +577,40 @@ fn the_viscous_laplacian_on_phi_runs_away_at_walls_and_on_w_does_not() {
     eprintln!("Poiseuille, G9 n = 1 on w: {steps} steps to t = 0.1, L2/u_max {l2:.3e}");
     assert!(l2 < 0.02, "{l2}");
 }
+
+/// Reused neighbour lists: fewer builds, the same run to round-off over a short run (the sums
+/// add the same terms in the order of an earlier build), serial and rayon the same to the bit.
+#[test]
+fn reused_neighbour_lists_build_less_and_change_the_run_by_round_off_only() {
+    let tg = TaylorGreen::default();
+    let n = 24;
+    let run = |reuse: bool, par: Par| {
+        let mut p = tg.particles(n).unwrap();
+        let params = Params {
+            textbook: true,
+            reuse_neighbours: reuse,
+            ..Params::default()
+        };
+        let terms = driver_terms(tg.nu() * tg.rho0);
+        let mut model =
+            M::<0, _>::new(1.5 / n as f64, tg.eos(), terms, params, tg.domain(), par).unwrap();
+        let dt = model.dt(&p).unwrap();
+        for _ in 0..40 {
+            model.step(&mut p, dt).unwrap();
+        }
+        let ke = model.diagnostics(&p).unwrap().kinetic_energy;
+        (model.neighbour_builds(), ke, state(&p))
+    };
+    let (fresh, ke_fresh, _) = run(false, Par::Seq);
+    let (kept, ke_kept, s_kept) = run(true, Par::Seq);
+    assert_eq!(fresh, 40);
+    // A step moves a particle by about 0.04 Δx here and the lists allow 0.075 Δx: at least
+    // every other step keeps them.
+    assert!(kept <= 20, "{kept} builds in 40 steps");
+    assert!(
+        (ke_kept - ke_fresh).abs() <= 1e-12 * ke_fresh,
+        "kinetic energy {ke_kept} with reuse against {ke_fresh}"
+    );
+    let (_, _, s_par) = run(true, Par::rayon());
+    assert!(s_par == s_kept, "rayon differs from serial with reuse");
+}

@@ -32,6 +32,12 @@ fn defaults_are_the_documented_ones() {
         (c.scheme, c.integrator, c.remesh),
         (SchemeName::Adjoint, IntegratorName::Symplectic, 1)
     );
+    assert!(!c.reuse_neighbours);
+    assert!(
+        parse("taylor-green --reuse-neighbours")
+            .unwrap()
+            .reuse_neighbours
+    );
     let c = parse("double-shear-layer").unwrap();
     assert_eq!(
         (c.filter.as_str(), c.order, c.resolution, c.t_end, c.remesh),

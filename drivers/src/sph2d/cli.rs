@@ -211,6 +211,11 @@ pub struct Cli {
     /// Output directory (default out/<scene>).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Keep the neighbour lists across steps while the particles move less than a quarter of
+    /// their skin (faster without remeshing; the sums' order changes, so results move by
+    /// round-off, which a disordered run amplifies).
+    #[arg(long)]
+    reuse_neighbours: bool,
     /// Run on one thread (the default uses rayon on every core; results are identical).
     #[arg(long)]
     serial: bool,
@@ -257,6 +262,8 @@ pub struct Config {
     pub fit: FitName,
     /// Time integrator.
     pub integrator: IntegratorName,
+    /// Keep the neighbour lists across steps (`Params::reuse_neighbours`).
+    pub reuse_neighbours: bool,
     /// Remesh every this many steps (0: never).
     pub remesh: usize,
     /// Remeshing kernel.
@@ -438,6 +445,7 @@ pub fn config(cli: Cli) -> Result<Config, String> {
         } else {
             IntegratorName::Symplectic
         }),
+        reuse_neighbours: cli.reuse_neighbours,
         remesh,
         remesh_kernel: cli.remesh_kernel,
         remesh_density: cli.remesh_density,

@@ -174,6 +174,7 @@ fn params(cfg: &Config) -> Params<f64> {
             IntegratorName::Midpoint => Integrator::Midpoint,
             IntegratorName::Symplectic => Integrator::Symplectic,
         },
+        reuse_neighbours: cfg.reuse_neighbours,
         ..Params::default()
     }
 }

@@ -254,7 +254,7 @@ impl Piece {
                     .add(p1.add(p.scale(-1.0)).scale(2.0 * d as f64));
             }
             Var::UCheb { .. } | Var::UChebCore | Var::UCentred => {
-                panic!("Var::UCheb is an evaluation-only form")
+                panic!("Var::UCheb, UChebCore and UCentred are evaluation-only forms")
             }
             Var::U => {
                 let a = self.u_exponent();
@@ -299,7 +299,7 @@ impl Piece {
                 out.poly = self.poly.deriv().add(self.poly.scale(-1.0)).scale(2.0);
             }
             Var::UCheb { .. } | Var::UChebCore | Var::UCentred => {
-                panic!("Var::UCheb is an evaluation-only form")
+                panic!("Var::UCheb, UChebCore and UCentred are evaluation-only forms")
             }
             Var::U => {
                 let a = self.u_exponent();

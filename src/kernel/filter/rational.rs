@@ -113,10 +113,12 @@ pub(super) const fn adf(p: u32, d: usize, n: usize, mt: &DdTable, norm: Dd) -> C
         return ClosedForm::of(radial(p).scale(norm.to_f64()));
     }
     let s = series(p, d, n, mt, norm);
+    let deriv = pieces(s.deriv, s.da, 1);
     ClosedForm {
         value: pieces(s.value, s.a, 0),
-        deriv: pieces(s.deriv, s.da, 1),
-        deriv_over_q: pieces(s.deriv, s.da, 0),
+        deriv,
+        // The same polynomial with q⁰: one shift, one condition bound.
+        deriv_over_q: deriv.div_q(),
     }
 }
 

@@ -7,12 +7,14 @@
 #
 #   bash benches/step_breakdown.sh            # prints the markdown table of docs/bench-steps.md
 #
-# Needs valgrind. Builds the driver with line tables into target/prof (release profile).
+# Needs valgrind. Builds the driver with line tables into target/prof (release profile), or into
+# $CARGO_TARGET_DIR when set (e.g. for RUSTFLAGS="-C target-cpu=x86-64-v3" beside the default).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-CARGO_PROFILE_RELEASE_DEBUG=line-tables-only CARGO_TARGET_DIR=target/prof \
+target=${CARGO_TARGET_DIR:-target/prof}
+CARGO_PROFILE_RELEASE_DEBUG=line-tables-only CARGO_TARGET_DIR=$target \
     cargo build --release --example sph2d >&2
-bin=target/prof/release/examples/sph2d
+bin=$target/release/examples/sph2d
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 t_end=0.03

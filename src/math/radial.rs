@@ -44,16 +44,6 @@ pub enum Var {
     /// polynomial coefficients and Horner's rule is well conditioned up to the support edge
     /// (u → 0), unlike in t = q²/4 where Δ⁸G₁₆ loses eight digits there.
     U,
-    /// Evaluation-only form of [`Var::U`] on lo ≤ u ≤ hi: `poly` holds Chebyshev coefficients
-    /// in x = (2u − lo − hi)/(hi − lo), summed by Clenshaw's rule. The monomial basis in u loses
-    /// up to four digits near the centre at high orders (coefficients ~1e6 for a function ~1e3);
-    /// this basis does not.
-    UCheb {
-        /// Lower end of the u-interval.
-        lo: f64,
-        /// Upper end of the u-interval.
-        hi: f64,
-    },
     /// Evaluation-only form of [`Var::U`] near the centre: Chebyshev coefficients in x = 2u − 1
     /// summed by Reinsch's modification of Clenshaw's rule, driven by v = 1 − u = 2q²/(4 + q²).
     /// u itself carries only absolute precision near u = 1 (q → 0); v keeps full relative
@@ -253,8 +243,8 @@ impl Piece {
                     .mul(inner)
                     .add(p1.add(p.scale(-1.0)).scale(2.0 * d as f64));
             }
-            Var::UCheb { .. } | Var::UChebCore | Var::UCentred => {
-                panic!("Var::UCheb, UChebCore and UCentred are evaluation-only forms")
+            Var::UChebCore | Var::UCentred => {
+                panic!("Var::UChebCore and UCentred are evaluation-only forms")
             }
             Var::U => {
                 let a = self.u_exponent();
@@ -298,8 +288,8 @@ impl Piece {
                 out.qpow = 1;
                 out.poly = self.poly.deriv().add(self.poly.scale(-1.0)).scale(2.0);
             }
-            Var::UCheb { .. } | Var::UChebCore | Var::UCentred => {
-                panic!("Var::UCheb, UChebCore and UCentred are evaluation-only forms")
+            Var::UChebCore | Var::UCentred => {
+                panic!("Var::UChebCore and UCentred are evaluation-only forms")
             }
             Var::U => {
                 let a = self.u_exponent();
@@ -407,13 +397,10 @@ impl Piece {
         let y = match self.var {
             Var::Q { center } => q - center,
             Var::S => q * q,
-            Var::U | Var::UCheb { .. } | Var::UChebCore | Var::UCentred => {
-                (2.0 - q) * (2.0 + q) / (4.0 + q * q)
-            }
+            Var::U | Var::UChebCore | Var::UCentred => (2.0 - q) * (2.0 + q) / (4.0 + q * q),
         };
         let mut v = match self.var {
             Var::UCentred => self.poly.eval(y - U_CENTRE),
-            Var::UCheb { lo, hi } => clenshaw(&self.poly, (2.0 * y - lo - hi) / (hi - lo)),
             Var::UChebCore => clenshaw(&self.poly, 2.0 * y - 1.0),
             _ => self.poly.eval(y),
         };
@@ -446,7 +433,7 @@ impl Piece {
                 }
             }
             Var::S => (q * q, T::zero()),
-            Var::U | Var::UCheb { .. } => {
+            Var::U => {
                 let two = T::of(2.0);
                 // (2 − q)(2 + q) keeps relative precision near the edge, unlike 4 − q².
                 ((two - q) * (two + q) / (T::of(4.0) + q * q), T::zero())
@@ -465,10 +452,6 @@ impl Piece {
             return T::zero();
         }
         let mut acc = match self.var {
-            // σ = −1: the mirrored difference form, stable towards the edge (x → −1).
-            Var::UCheb { lo, hi } => {
-                clenshaw_difference(c, n, (y - T::of(lo)) * T::of(4.0 / (hi - lo)), -T::one())
-            }
             // σ = +1: Reinsch's form, stable towards the centre (x → 1), driven by v.
             Var::UChebCore => clenshaw_difference(c, n, -T::of(4.0) * v, T::one()),
             _ => horner(&self.poly, y),
@@ -707,11 +690,20 @@ impl Radial {
     pub fn value<T: Real>(&self, q: T) -> T {
         let q = q.abs();
         let last = self.count - 1;
-        if q >= T::of(self.pieces[last].end) {
-            return T::zero();
+        let end = T::of(self.pieces[last].end);
+        // One closed form on the whole support: evaluated everywhere (finite beyond the support
+        // for every family) and cut by a select, not a branch, so that a loop over a batch of
+        // distances vectorises (a branch around the rational family's division stops it).
+        if last == 0 || matches!(self.pieces[0].var, Var::UChebCore) {
+            let v = if last == 0 {
+                self.pieces[0].value(q)
+            } else {
+                self.chebyshev_pair(q)
+            };
+            return if q >= end { T::zero() } else { v };
         }
-        if let Var::UChebCore = self.pieces[0].var {
-            return self.chebyshev_pair(q);
+        if q >= end {
+            return T::zero();
         }
         let mut i = 0;
         while i < last {

@@ -132,16 +132,22 @@ impl<T: Real, const D: usize, S: Store, P: Store> VerletList<T, D, S, P> {
     pub(crate) fn separation(&self, xi: &SVector<T, D>, xj: &SVector<T, D>) -> SVector<T, D> {
         let mut r = xi - xj;
         for a in 0..D {
-            let l = self.period[a];
-            if l > T::zero() {
-                if r[a] > self.half[a] {
-                    r[a] -= l;
-                } else if r[a] < -self.half[a] {
-                    r[a] += l;
-                }
-            }
+            r[a] = self.wrap(a, r[a]);
         }
         r
+    }
+
+    /// One coordinate of a separation moved to the nearest image along axis `a`, without a
+    /// branch (so that it vectorises): r − L where r > L/2, r + L where r < −L/2, else r. The
+    /// image is subtracted as r − L or r − (−L), and zero as r − 0, which are the branchy
+    /// form's results to the bit (r − (−L) is r + L exactly, r − 0 is r even for r = −0); a
+    /// non-periodic axis has L = 0 and leaves r as it is.
+    #[inline(always)]
+    pub(crate) fn wrap(&self, a: usize, r: T) -> T {
+        let (l, half) = (self.period[a], self.half[a]);
+        let up = if r > half { l } else { T::zero() };
+        let down = if r < -half { -l } else { T::zero() };
+        r - up - down
     }
 
     /// The rows' offsets into [`VerletList::candidates`] (one more than the particles).
@@ -459,6 +465,52 @@ impl<T: Real, const D: usize, S: Store, P: Store> Neighbours<T, D> for VerletLis
                 allowed: allowed.max(T::zero()).as_f64(),
             }),
             None => Ok(()),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::VerletList;
+    use crate::neighbours::CellList;
+    use crate::par::Par;
+    use crate::particles::{Domain, Particles};
+    use nalgebra::Vector2;
+
+    /// The branch-free nearest image equals the branchy definition to the bit (signs of zero
+    /// included) on a periodic and a walled axis, at and around ±L/2 and beyond.
+    #[test]
+    fn branch_free_wrap_is_the_branchy_one_to_the_bit() {
+        let dom = Domain::<f64, 2>::new([0.0, 0.0], [1.0, 2.0], [true, false]).unwrap();
+        let mut p = Particles::<f64, 2>::new();
+        for k in 0..64 {
+            let x = Vector2::new((k % 8) as f64 / 8.0 + 0.01, (k / 8) as f64 / 4.0 + 0.02);
+            p.push(x, Vector2::zeros(), 1.0 / 64.0, 1.0, 0.0).unwrap();
+        }
+        let mut cells = CellList::<f64, 2>::new();
+        cells.rebuild(&mut p, &dom, 0.3).unwrap();
+        let mut verlet = VerletList::<f64, 2>::new();
+        verlet.rebuild(Par::Seq, &cells, p.x(), &dom).unwrap();
+        let branchy = |periodic: bool, l: f64, r: f64| {
+            if periodic && r > l / 2.0 {
+                r - l
+            } else if periodic && r < -l / 2.0 {
+                r + l
+            } else {
+                r
+            }
+        };
+        let mut values: alloc::vec::Vec<f64> = alloc::vec![
+            0.0, -0.0, 0.5, -0.5, 1.0, -1.0, 0.7, -0.7, 1.5, -1.5, 2.0, -2.0
+        ];
+        for &v in &values.clone() {
+            values.extend([v.next_up(), v.next_down(), v * 0.999_999_9, v * 1.000_000_1]);
+        }
+        for r in values {
+            for (a, periodic, l) in [(0, true, 1.0), (1, false, 2.0)] {
+                let (got, want) = (verlet.wrap(a, r), branchy(periodic, l, r));
+                assert_eq!(got.to_bits(), want.to_bits(), "axis {a}, r = {r:e}");
+            }
         }
     }
 }

@@ -17,6 +17,9 @@ use crate::particles::{Store, check_len};
 use alloc::vec::Vec;
 use nalgebra::SVector;
 
+/// Slots per kernel batch of [`Sph::weigh`].
+const LANES: usize = 16;
+
 /// w_ij V_j for every candidate slot of a [`VerletList`], in its order: zero for a candidate
 /// beyond the list's radius (and w itself is zero beyond the support), whose term then adds an
 /// exact zero to a finite sum, which leaves it unchanged. Valid for the positions and volumes
@@ -50,22 +53,39 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         };
         for_blocks(par, rows, |start, rows: SlotRows<'_, T>| {
             let base = rows.offsets[0] as usize;
+            // The neighbours' coordinates and volumes are loaded lane by lane (a gather), then
+            // the separations and the kernel run over the whole batch of lanes with no branch,
+            // which the compiler vectorises; lanes beyond the row's end hold stale finite
+            // values and are not stored.
+            let mut xs = [[T::zero(); LANES]; D];
+            let mut v = [T::zero(); LANES];
+            let mut w = [T::zero(); LANES];
             for k in 0..rows.offsets.len() - 1 {
                 let xi = x[start + k];
                 let (lo, hi) = (rows.offsets[k] as usize, rows.offsets[k + 1] as usize);
-                for (slot, &j) in rows.slots[lo - base..hi - base]
-                    .iter_mut()
-                    .zip(&cand[lo..hi])
+                for (slots, js) in rows.slots[lo - base..hi - base]
+                    .chunks_mut(LANES)
+                    .zip(cand[lo..hi].chunks(LANES))
                 {
-                    let j = j as usize;
-                    let r = nb.separation(&xi, &x[j]);
-                    let r2 = r.dot(&r);
-                    // What the gather's `self.w(r) * vol[j]` is, for the pairs it visits.
-                    *slot = if r2 < radius2 {
-                        self.w(r2.sqrt()) * vol[j]
-                    } else {
-                        T::zero()
-                    };
+                    for (lane, &j) in js.iter().enumerate() {
+                        let j = j as usize;
+                        for a in 0..D {
+                            xs[a][lane] = x[j][a];
+                        }
+                        v[lane] = vol[j];
+                    }
+                    for lane in 0..LANES {
+                        // r·r summed axis by axis from zero, as `SVector::dot` sums it.
+                        let mut r2 = T::zero();
+                        for a in 0..D {
+                            let r = nb.wrap(a, xi[a] - xs[a][lane]);
+                            r2 += r * r;
+                        }
+                        // What the gather's `self.w(r) * vol[j]` is, for the pairs it visits.
+                        let wv = self.w(r2.sqrt()) * v[lane];
+                        w[lane] = if r2 < radius2 { wv } else { T::zero() };
+                    }
+                    slots.copy_from_slice(&w[..slots.len()]);
                 }
             }
         });

@@ -24,6 +24,9 @@ fn positive_and_compact<F: Filter, const D: usize, const N: usize>(x: f64, y: f6
         assert_eq!(Adf::<F, D, N>::dphi(q), 0.0);
         assert_eq!(Adf::<F, D, N>::dphi_over_q(q), 0.0);
     }
+    // The closed forms are evaluated past the support and cut by a select: NaN still propagates.
+    assert!(Adf::<F, D, N>::phi(f64::NAN).is_nan());
+    assert!(Adf::<F, D, N>::dphi_over_q(f64::NAN).is_nan());
 }
 
 fn continuous_at_knots<F: Filter, const D: usize, const N: usize>(delta: f64) {

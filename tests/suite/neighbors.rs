@@ -73,6 +73,30 @@ fn check<const D: usize>(
     }
     let mut pairs = PairList::<f64, D>::new();
     pairs.rebuild(Par::Seq, &cells, p.x()).unwrap();
+    // Built in parallel blocks (count, then fill) it stores the rows of the serial one-pass
+    // build.
+    #[cfg(feature = "rayon")]
+    {
+        let rows = |list: &PairList<f64, D>| {
+            (0..p.len())
+                .map(|i| {
+                    let mut row = Vec::new();
+                    list.for_each(p.x(), i, |j, r, d| row.push((j, r, d)))
+                        .unwrap();
+                    row
+                })
+                .collect::<Vec<_>>()
+        };
+        let mut parallel = PairList::<f64, D>::new();
+        parallel
+            .rebuild(Par::Rayon { block: 7 }, &cells, p.x())
+            .unwrap();
+        assert_eq!(
+            rows(&parallel),
+            rows(&pairs),
+            "pair list built in parallel blocks"
+        );
+    }
     for i in 0..p.len() {
         let want = brute(p.x(), &dom, i, radius);
         let mut got = Vec::new();

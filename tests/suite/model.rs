@@ -611,6 +611,11 @@ fn reused_neighbour_lists_build_less_and_change_the_run_by_round_off_only() {
         (ke_kept - ke_fresh).abs() <= 1e-12 * ke_fresh,
         "kinetic energy {ke_kept} with reuse against {ke_fresh}"
     );
-    let (_, _, s_par) = run(true, Par::rayon());
-    assert!(s_par == s_kept, "rayon differs from serial with reuse");
+    #[cfg(feature = "rayon")]
+    {
+        let (_, _, s_par) = run(true, Par::rayon());
+        assert!(s_par == s_kept, "rayon differs from serial with reuse");
+    }
+    #[cfg(not(feature = "rayon"))]
+    let _ = s_kept;
 }

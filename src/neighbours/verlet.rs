@@ -58,6 +58,9 @@ pub struct VerletList<T: Real, const D: usize, S: Store = DefaultStore, P: Store
     /// The period of each axis (zero where it is not periodic) and half of it.
     period: [T; D],
     half: [T; D],
+    /// Counts the rebuilds that changed the list, so that a table made for one build (the
+    /// weights of `ops::weights`) is refused by another with the same counts.
+    generation: u64,
     /// Per-task candidate buffers of the parallel one-pass build (kept for their capacity).
     #[cfg(feature = "rayon")]
     chunks: alloc::vec::Vec<Chunk>,
@@ -83,6 +86,7 @@ impl<T: Real, const D: usize, S: Store, P: Store> Default for VerletList<T, D, S
             radius2: T::zero(),
             period: [T::zero(); D],
             half: [T::zero(); D],
+            generation: 0,
             #[cfg(feature = "rayon")]
             chunks: alloc::vec::Vec::new(),
         }
@@ -162,6 +166,12 @@ impl<T: Real, const D: usize, S: Store, P: Store> VerletList<T, D, S, P> {
         &self.j
     }
 
+    /// Which build of the list this is (see the field).
+    #[cfg(feature = "alloc")]
+    pub(crate) fn generation(&self) -> u64 {
+        self.generation
+    }
+
     /// The square of the radius the list answers for.
     #[cfg(feature = "alloc")]
     pub(crate) fn radius2(&self) -> T {
@@ -234,6 +244,8 @@ impl<T: Real, const D: usize, S: Store, P: Store> VerletList<T, D, S, P> {
         // The same test as `for_each`'s, on the same r_ij.
         let radius2 = radius * radius;
         let keep = move |r: &SVector<T, D>| r.dot(r) < radius2;
+        // From here on the list changes, even where a capacity refuses it (it is then emptied).
+        self.generation = self.generation.wrapping_add(1);
         match par {
             Par::Seq if self.j.max_len() == usize::MAX => self.fill_in_one_pass(source, x, keep)?,
             #[cfg(feature = "rayon")]

@@ -28,6 +28,8 @@ const LANES: usize = 16;
 pub(crate) struct Weights<T> {
     w: Vec<T>,
     built_for: usize,
+    /// The [`VerletList`] build the slots belong to.
+    generation: u64,
 }
 
 impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
@@ -46,6 +48,7 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         self.check_neighbours(nb, x)?;
         out.w.resize(nb.pairs(), T::zero());
         out.built_for = x.len();
+        out.generation = nb.generation();
         let (cand, radius2) = (nb.candidates(), nb.radius2());
         let rows = SlotRows {
             offsets: nb.offsets(),
@@ -139,7 +142,10 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         Fin: Fn(usize, A) -> O::Row + Sync,
     {
         let n = nb.offsets().len().saturating_sub(1);
-        if weights.built_for != n || weights.w.len() != nb.pairs() {
+        if weights.built_for != n
+            || weights.w.len() != nb.pairs()
+            || weights.generation != nb.generation()
+        {
             return Err(Error::StaleNeighbours {
                 built_for: weights.built_for,
                 given: n,
@@ -262,6 +268,37 @@ mod tests {
         }
         check::<Rational<9>>();
         check::<WendlandC6>();
+    }
+
+    /// Weights of an earlier build of the same list are refused, though every count matches.
+    #[test]
+    fn weights_of_an_earlier_build_are_refused() {
+        let n = 16;
+        let sph = Sph::<Rational<9>, 2, 1, f64>::new(3.0 / n as f64).unwrap();
+        let (mut p, _) = moved_set(sph.radius(), n);
+        let dom = Domain::<f64, 2>::unit_periodic();
+        let mut cells = CellList::<f64, 2>::new();
+        cells.rebuild(&mut p, &dom, sph.radius() * 1.1).unwrap();
+        let mut verlet = VerletList::<f64, 2>::new();
+        verlet.rebuild(Par::Seq, &cells, p.x(), &dom).unwrap();
+        let f = p.fields();
+        let mut w = Weights::default();
+        sph.weigh(Par::Seq, &verlet, f.x, f.vol, &mut w).unwrap();
+        let mut out = vec![0.0; p.len()];
+        sph.fit_scalar_weighted(Par::Seq, &verlet, &w, FitForm::Direct, f.p, &mut out)
+            .unwrap();
+        // Rebuilt from the same source at the same positions: the same particles and slots.
+        let pairs = verlet.pairs();
+        verlet.rebuild(Par::Seq, &cells, f.x, &dom).unwrap();
+        assert_eq!(verlet.pairs(), pairs);
+        let err = sph
+            .fit_scalar_weighted(Par::Seq, &verlet, &w, FitForm::Direct, f.p, &mut out)
+            .unwrap_err();
+        assert!(matches!(err, Error::StaleNeighbours { .. }), "{err:?}");
+        // Weighed again, the replay is accepted.
+        sph.weigh(Par::Seq, &verlet, f.x, f.vol, &mut w).unwrap();
+        sph.fit_scalar_weighted(Par::Seq, &verlet, &w, FitForm::Direct, f.p, &mut out)
+            .unwrap();
     }
 
     /// Weights for another set, or a set moved beyond the list's skin, are refused.

@@ -691,10 +691,10 @@ where
     /// With [`Params::reuse_neighbours`], keeps the cell list and the Verlet list of an earlier
     /// step while no particle has moved more than half of what their skin allows since they
     /// were built (a quarter of the skin), so that the step's own moves are covered with the
-    /// other half; else rebuilds both
-    /// ([`Model::rebuild_neighbours`]). Returns whether they were kept. Kept lists hold the
-    /// particles in the order of the earlier build, where a rebuild would have sorted those
-    /// that changed cells: the pair sums are the same terms, added in that order.
+    /// other half; else rebuilds both ([`Model::rebuild_neighbours`]). Returns whether they
+    /// were kept. Kept lists hold the particles in the order of the earlier build, where a
+    /// rebuild would have sorted those that changed cells: the pair sums are the same terms,
+    /// added in that order.
     fn keep_or_rebuild_neighbours(
         &mut self,
         particles: &mut ModelParticles<T, D>,

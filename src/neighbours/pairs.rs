@@ -147,28 +147,11 @@ impl<T: Real, const D: usize, S: Store, P: Store> PairList<T, D, S, P> {
         x: &[SVector<T, D>],
     ) -> Result<(), Error> {
         self.clear_pairs();
-        self.offsets.clear();
-        let mut full = self.offsets.try_push(0).is_err();
-        for i in 0..x.len() {
-            if full {
-                break;
-            }
-            let (jj, rv, rr) = (&mut self.j, &mut self.r_vec, &mut self.r);
-            // Cannot be refused: `x` is the source's set (checked by the caller).
-            let visited = source.for_each(x, i, |j, v, r| {
-                full |= jj.try_push(j as u32).is_err()
-                    | rv.try_push(v).is_err()
-                    | rr.try_push(r).is_err();
-            });
-            debug_assert!(visited.is_ok());
-            full |= self.j.len() > u32::MAX as usize
-                || self.offsets.try_push(self.j.len() as u32).is_err();
-        }
-        if full {
-            let required = self.j.len();
-            return Err(self.refuse(u32::MAX as usize, required));
-        }
-        Ok(())
+        let (jj, rv, rr) = (&mut self.j, &mut self.r_vec, &mut self.r);
+        let appended = append_rows(source, x, &mut self.offsets, |j, v, r| {
+            Some(jj.try_push(j as u32).is_ok() & rv.try_push(v).is_ok() & rr.try_push(r).is_ok())
+        });
+        appended.map_err(|required| self.refuse(u32::MAX as usize, required))
     }
 
     /// Fixed-capacity columns, or in parallel: count, then fill, each pass in blocks.
@@ -278,6 +261,35 @@ pub(super) fn check_pair_capacity<T: Real, const D: usize, N: Neighbours<T, D>>(
         });
     }
     Ok(())
+}
+
+/// The one traversal of a compressed-row build into growable columns: `push(j, r_ij, |r_ij|)`
+/// for every pair as `source` visits it (`None`: not kept; `Some(false)`: a column is full),
+/// each row's end appended to `offsets` (cleared first). `Err(pairs appended)` when something
+/// did not fit; the caller then empties its columns.
+pub(super) fn append_rows<T: Real, const D: usize, N: Neighbours<T, D>>(
+    source: &N,
+    x: &[SVector<T, D>],
+    offsets: &mut impl Column<u32>,
+    mut push: impl FnMut(usize, SVector<T, D>, T) -> Option<bool>,
+) -> Result<(), usize> {
+    offsets.clear();
+    let mut total = 0usize;
+    let mut full = offsets.try_push(0).is_err();
+    for i in 0..x.len() {
+        if full {
+            break;
+        }
+        // Cannot be refused: `x` is the source's set (checked by the caller).
+        let visited = source.for_each(x, i, |j, v, r| match push(j, v, r) {
+            Some(true) => total += 1,
+            Some(false) => full = true,
+            None => {}
+        });
+        debug_assert!(visited.is_ok());
+        full |= total > u32::MAX as usize || offsets.try_push(total as u32).is_err();
+    }
+    if full { Err(total) } else { Ok(()) }
 }
 
 /// The first pass of a compressed-row build: `offsets[i]..offsets[i + 1]` becomes the range of

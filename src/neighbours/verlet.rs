@@ -1,7 +1,7 @@
 //! Neighbour candidates kept for several passes: a Verlet list with a skin.
 
 use super::pairs::{
-    check_pair_capacity, check_row_capacity, check_source, count_rows, store_positions,
+    append_rows, check_pair_capacity, check_row_capacity, check_source, count_rows, store_positions,
 };
 use super::{Neighbours, check_call};
 use crate::error::{Error, Storage};
@@ -277,40 +277,20 @@ impl<T: Real, const D: usize, S: Store, P: Store> VerletList<T, D, S, P> {
         x: &[SVector<T, D>],
         keep: impl Fn(&SVector<T, D>) -> bool,
     ) -> Result<(), Error> {
-        let n = x.len();
         self.j.clear();
-        self.offsets.clear();
-        let mut full = false;
-        let push = |o: &mut S::Col<u32>, v: u32| o.try_push(v).is_ok();
-        if !push(&mut self.offsets, 0) {
-            full = true;
-        }
-        for i in 0..n {
-            if full {
-                break;
-            }
-            let j = &mut self.j;
-            // Cannot be refused: `x` is the source's set (checked by the caller).
-            let visited = source.for_each(x, i, |k, r, _| {
-                if keep(&r) {
-                    full |= j.try_push(k as u32).is_err();
-                }
-            });
-            debug_assert!(visited.is_ok());
-            full |=
-                self.j.len() > u32::MAX as usize || !push(&mut self.offsets, self.j.len() as u32);
-        }
-        if full {
-            let required = self.j.len();
+        let j = &mut self.j;
+        let appended = append_rows(source, x, &mut self.offsets, |k, r, _| {
+            keep(&r).then(|| j.try_push(k as u32).is_ok())
+        });
+        appended.map_err(|required| {
             self.j.clear();
             self.offsets.clear();
-            return Err(Error::CapacityExceeded {
+            Error::CapacityExceeded {
                 storage: Storage::Pairs,
                 capacity: u32::MAX as usize,
                 required,
-            });
-        }
-        Ok(())
+            }
+        })
     }
 
     /// Growable columns, parallel blocks: each block appends its candidates to its own buffer

@@ -75,7 +75,7 @@ pub mod terms;
 
 pub use remesh::{
     AtWalls, Lambda42, Lattice, M4, M4Prime, NodeDensity, RemeshKernel, remesh, remesh_at_walls,
-    remesh_with,
+    remesh_bounded, remesh_with,
 };
 pub use scheme::{
     Adjoint, AdjointOnW, AdjointSurfaceCorrected, AdjointSurfaceOnW, AdmRelaxation,

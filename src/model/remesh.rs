@@ -349,9 +349,102 @@ pub fn remesh_at_walls<K: RemeshKernel, T: Real, const D: usize>(
     density: NodeDensity<T>,
     walls: AtWalls,
 ) -> Result<(), Error> {
-    let dx = lattice.spacing;
-    let inv = dx.recip();
-    let support = K::SUPPORT as i64;
+    let faces = walls_of::<K, T, D>(particles, lattice, walls)?;
+    let sums = gather::<K, T, D>(particles, lattice, &faces)?;
+    let nodes = finish(particles, lattice, density, sums)?;
+    replace(particles, nodes)
+}
+
+/// [`remesh_at_walls`] with the interpolating kernel `K` blended towards the non-negative `P`
+/// just enough that the remeshing does not raise the kinetic energy: the nodes get the sums of
+/// the per-particle weights (1 − s) W_P + s W_K with the largest s in [0, 1] (found by
+/// bisection to round-off) for which the nodes' kinetic energy ½ Σ_k m_k |u_k|² does not exceed
+/// the particles' ½ Σ_j m_j |u_j|² (and every node is valid).
+/// Returns s (1: the plain `K` remeshing, to the bit).
+///
+/// Why: with negative lobes (`K` = [`Lambda42`], [`M4Prime`]) a remeshing can feed kinetic
+/// energy into an under-resolved field, and the energy-conserving SPH-i operators have nothing
+/// to take it out (`docs/turbulence.md`); a non-negative `P` ([`M4`]) can only lower it
+/// (Jensen's inequality) but smooths every field. Each particle's blended weights still sum to
+/// one, so mass and momentum stay exact; the blend is one number for the whole lattice, so the
+/// smoothing acts where `P` and `K` differ, i.e. where the field has lattice-scale content.
+///
+/// The bound is on the nodes as they come out, with the masses `density` gives them. With
+/// [`NodeDensity::Mass`] on a periodic lattice s = 0 always meets it (the node velocity is then
+/// a mean with non-negative weights); with the other densities, which move mass between nodes,
+/// and across mirrored walls, whose images carry reflected velocities, it may not, and then
+/// s = 0 is taken. On error the particles are left as they were.
+pub fn remesh_bounded<K: RemeshKernel, P: RemeshKernel, T: Real, const D: usize>(
+    particles: &mut ModelParticles<T, D>,
+    lattice: &Lattice<T, D>,
+    density: NodeDensity<T>,
+    walls: AtWalls,
+) -> Result<T, Error> {
+    let faces_k = walls_of::<K, T, D>(particles, lattice, walls)?;
+    let faces_p = walls_of::<P, T, D>(particles, lattice, walls)?;
+    let by_k = gather::<K, T, D>(particles, lattice, &faces_k)?;
+    let before = particles
+        .m()
+        .iter()
+        .zip(particles.u())
+        .zip(particles.extra())
+        .filter(|(_, t)| !t.wall)
+        .fold(T::zero(), |e, ((&m, u), _)| e + m * u.dot(u));
+    // The nodes from the sums if they carry no more kinetic energy than the particles did.
+    let within = |sums: Vec<Sums<T, D>>| {
+        let nodes = finish(particles, lattice, density, sums).ok()?;
+        let after = nodes
+            .iter()
+            .fold(T::zero(), |e, (_, u, m, ..)| e + *m * u.dot(u));
+        (after <= before).then_some(nodes)
+    };
+    if let Some(nodes) = within(by_k.clone()) {
+        replace(particles, nodes)?;
+        return Ok(T::one());
+    }
+    let by_p = gather::<P, T, D>(particles, lattice, &faces_p)?;
+    let blend = |s: T| -> Vec<Sums<T, D>> {
+        by_p.iter()
+            .zip(&by_k)
+            .map(|(p, k)| Sums {
+                m: p.m + s * (k.m - p.m),
+                mom: p.mom + (k.mom - p.mom) * s,
+                pv: p.pv + s * (k.pv - p.pv),
+                vw: p.vw + s * (k.vw - p.vw),
+            })
+            .collect()
+    };
+    // Bisection with `lo` within the bound and `hi` not (s = 0 is within wherever Jensen's
+    // inequality applies; where it is not, s = 0 is taken).
+    let (mut lo, mut hi) = (T::zero(), T::one());
+    let mut nodes = within(blend(lo));
+    if nodes.is_some() {
+        for _ in 0..60 {
+            let mid = T::of(0.5) * (lo + hi);
+            if mid <= lo || mid >= hi {
+                break;
+            }
+            match within(blend(mid)) {
+                Some(n) => (lo, nodes) = (mid, Some(n)),
+                None => hi = mid,
+            }
+        }
+    }
+    let nodes = match nodes {
+        Some(n) => n,
+        None => finish(particles, lattice, density, blend(lo))?,
+    };
+    replace(particles, nodes)?;
+    Ok(lo)
+}
+
+/// The walls `walls` folds `K`'s stencil across (none when it renormalises), checked against
+/// the lattice.
+fn walls_of<K: RemeshKernel, T: Real, const D: usize>(
+    particles: &ModelParticles<T, D>,
+    lattice: &Lattice<T, D>,
+    walls: AtWalls,
+) -> Result<[[Option<Face<T, D>>; 2]; D], Error> {
     let faces = match walls {
         AtWalls::Renormalise => [[None; 2]; D],
         AtWalls::Mirror => faces(particles, lattice)?,
@@ -365,6 +458,27 @@ pub fn remesh_at_walls<K: RemeshKernel, T: Real, const D: usize>(
             });
         }
     }
+    Ok(faces)
+}
+
+/// What a node gathers from the particles: mass, momentum, p V and volume.
+#[derive(Clone, Copy)]
+struct Sums<T: Real, const D: usize> {
+    m: T,
+    mom: SVector<T, D>,
+    pv: T,
+    vw: T,
+}
+
+/// Every node's sums with the kernel `K`, its stencil folded across `faces`.
+fn gather<K: RemeshKernel, T: Real, const D: usize>(
+    particles: &ModelParticles<T, D>,
+    lattice: &Lattice<T, D>,
+    faces: &[[Option<Face<T, D>>; 2]; D],
+) -> Result<Vec<Sums<T, D>>, Error> {
+    let dx = lattice.spacing;
+    let inv = dx.recip();
+    let support = K::SUPPORT as i64;
     // The per-particle sum of the weights over the nodes that exist: 1 away from walls.
     let mut norm = Vec::with_capacity(particles.len());
     for (x, t) in particles.x().iter().zip(particles.extra()) {
@@ -416,8 +530,7 @@ pub fn remesh_at_walls<K: RemeshKernel, T: Real, const D: usize>(
     }
     let mut cells = CellList::<T, D>::new();
     cells.rebuild(&mut fluid, &lattice.domain, radius)?;
-    let cell_volume = (0..D).fold(T::one(), |v, _| v * dx);
-    let mut nodes = Vec::with_capacity(lattice.len());
+    let mut sums = Vec::with_capacity(lattice.len());
     for k in 0..lattice.len() {
         let xk = lattice.node(k);
         let (mut m, mut mom, mut pv) = (T::zero(), SVector::<T, D>::zeros(), T::zero());
@@ -491,6 +604,25 @@ pub fn remesh_at_walls<K: RemeshKernel, T: Real, const D: usize>(
                 vw += vwi;
             }
         }
+        sums.push(Sums { m, mom, pv, vw });
+    }
+    Ok(sums)
+}
+
+/// The nodes (position, velocity, mass, density, pressure) from their sums, with the density
+/// chosen by `density`; checked.
+#[allow(clippy::type_complexity)]
+fn finish<T: Real, const D: usize>(
+    particles: &ModelParticles<T, D>,
+    lattice: &Lattice<T, D>,
+    density: NodeDensity<T>,
+    sums: Vec<Sums<T, D>>,
+) -> Result<Vec<(SVector<T, D>, SVector<T, D>, T, T, T)>, Error> {
+    let dx = lattice.spacing;
+    let cell_volume = (0..D).fold(T::one(), |v, _| v * dx);
+    let mut nodes = Vec::with_capacity(sums.len());
+    for (k, Sums { m, mom, pv, vw }) in sums.into_iter().enumerate() {
+        let xk = lattice.node(k);
         if !(m.is_finite() && m > T::zero()) {
             return Err(Error::NonPositive {
                 quantity: Quantity::Mass,
@@ -529,7 +661,12 @@ pub fn remesh_at_walls<K: RemeshKernel, T: Real, const D: usize>(
     }
     if let NodeDensity::Shepard(eos) = density {
         // The total mass restored by one uniform density offset (no grid-scale part).
-        let before = fluid.m().iter().fold(T::zero(), |s, &m| s + m);
+        let before = particles
+            .m()
+            .iter()
+            .zip(particles.extra())
+            .filter(|(_, t)| !t.wall)
+            .fold(T::zero(), |s, (&m, _)| s + m);
         let after = nodes.iter().fold(T::zero(), |s, n| s + n.2);
         let offset = (before - after) / (T::of(nodes.len() as f64) * cell_volume);
         for n in nodes.iter_mut() {
@@ -538,6 +675,15 @@ pub fn remesh_at_walls<K: RemeshKernel, T: Real, const D: usize>(
             n.2 = n.3 * cell_volume;
         }
     }
+    Ok(nodes)
+}
+
+/// The fluid particles replaced by the nodes, the wall particles kept after them.
+#[allow(clippy::type_complexity)]
+fn replace<T: Real, const D: usize>(
+    particles: &mut ModelParticles<T, D>,
+    nodes: Vec<(SVector<T, D>, SVector<T, D>, T, T, T)>,
+) -> Result<(), Error> {
     let mut out = ModelParticles::<T, D>::default();
     for (x, u, m, rho, p) in nodes {
         out.push_with(x, u, m, rho, p, Tag::default())?;

@@ -9,7 +9,7 @@ use sphi::model::{
     Adjoint, AdmRelaxation, AtWalls, Diagnostics, Eos, Euler, FickianShifting, Integrator,
     Lambda42, LaplacianViscosity, Lattice, M4, M4Prime, Model, ModelParticles, NoBodyForce,
     NoDiffusion, NoShifting, NodeDensity, Operators, Paper, Params, RemeshKernel, Scheme, Terms,
-    remesh, remesh_at_walls, remesh_with,
+    remesh, remesh_at_walls, remesh_bounded, remesh_with,
 };
 use sphi::scene::TaylorGreen;
 use sphi::{Error, Filter, Par, Rational, WendlandC6};
@@ -236,6 +236,117 @@ fn a_positive_remeshing_kernel_cannot_raise_the_kinetic_energy() {
     let by_lambda = after(|p, l| remesh::<Lambda42, f64, 2>(p, l).unwrap());
     assert!(by_m4 < k0, "M4: {k0} -> {by_m4}");
     assert!(by_lambda > k0, "the control: {k0} -> {by_lambda} (Λ₄,₂)");
+}
+
+/// The bounded remeshing on the sheet that Λ₄,₂ feeds: the kinetic energy does not rise, mass
+/// and momentum stay exact, and the nodes are the blend (1 − s) M4 + s Λ₄,₂ of the two plain
+/// remeshings (run separately) with the largest s that keeps K: one part in 10⁶ more of Λ₄,₂
+/// raises it. On a smooth field, where Λ₄,₂ lowers K, it is Λ₄,₂ to the bit.
+#[test]
+fn the_bounded_remeshing_blends_towards_the_positive_kernel_just_enough_to_keep_the_energy() {
+    let tg = TaylorGreen::default();
+    let n = 16;
+    let lattice = Lattice::new(tg.domain(), 1.0 / n as f64).unwrap();
+    let ke = |p: &ModelParticles<f64, 2>| -> f64 {
+        p.m()
+            .iter()
+            .zip(p.u())
+            .map(|(m, u)| 0.5 * m * u.norm_squared())
+            .sum()
+    };
+    let jittered = |sheet: bool| {
+        let mut q = tg.particles(n).unwrap();
+        let c = q.columns_mut();
+        for (k, (x, u)) in c.x.iter_mut().zip(c.u.iter_mut()).enumerate() {
+            let s = (k as f64 * 0.618).fract() - 0.5;
+            *x += Vector2::new(s, -0.7 * s) * (0.3 / n as f64);
+            if sheet {
+                *u = Vector2::new(if x.y < 0.5 { -1.0 } else { 1.0 }, 0.0);
+            }
+        }
+        q
+    };
+    let q = jittered(true);
+    let k0 = ke(&q);
+    let (m0, p0) = sums(&q);
+    let plain = |f: fn(&mut ModelParticles<f64, 2>, &Lattice<f64, 2>)| {
+        let mut p = q.clone();
+        f(&mut p, &lattice);
+        p
+    };
+    let by_m4 = plain(|p, l| remesh::<M4, f64, 2>(p, l).unwrap());
+    let by_lambda = plain(|p, l| remesh::<Lambda42, f64, 2>(p, l).unwrap());
+    assert!(ke(&by_lambda) > k0, "the control: Λ₄,₂ raises K here");
+    let mut b = q.clone();
+    let s = remesh_bounded::<Lambda42, M4, f64, 2>(
+        &mut b,
+        &lattice,
+        NodeDensity::Mass,
+        AtWalls::Mirror,
+    )
+    .unwrap();
+    assert!(s > 0.0 && s < 1.0, "blend {s}");
+    assert!(ke(&b) <= k0 * (1.0 + 1e-14), "K {k0} -> {}", ke(&b));
+    // Round-off: the blend's few operations per node, summed over N² = 256 nodes.
+    let (m1, p1) = sums(&b);
+    assert!((m1 - m0).abs() < 1e-13 * m0, "mass {m0} -> {m1}");
+    assert!((p1 - p0).norm() < 1e-14, "momentum {p0} -> {p1}");
+    // The blend of the two plain remeshings, node by node (same lattice order).
+    let blend = |s: f64| -> (Vec<f64>, Vec<Vector2<f64>>) {
+        let m: Vec<f64> = (0..lattice.len())
+            .map(|k| (1.0 - s) * by_m4.m()[k] + s * by_lambda.m()[k])
+            .collect();
+        let mom = (0..lattice.len())
+            .map(|k| {
+                by_m4.u()[k] * ((1.0 - s) * by_m4.m()[k])
+                    + by_lambda.u()[k] * (s * by_lambda.m()[k])
+            })
+            .collect();
+        (m, mom)
+    };
+    let (m, mom) = blend(s);
+    for k in 0..lattice.len() {
+        assert_eq!(b.x()[k], by_lambda.x()[k]);
+        assert!((b.m()[k] - m[k]).abs() < 1e-13 * m[k], "node {k}: mass");
+        let u = mom[k] / m[k];
+        assert!(
+            (b.u()[k] - u).norm() < 1e-12,
+            "node {k}: {} against {u}",
+            b.u()[k]
+        );
+    }
+    let energy = |s: f64| {
+        let (m, mom) = blend(s);
+        m.iter()
+            .zip(&mom)
+            .map(|(m, p)| 0.5 * p.norm_squared() / m)
+            .sum::<f64>()
+    };
+    assert!(energy(s) <= k0 * (1.0 + 1e-13));
+    assert!(
+        energy(s + 1e-6) > k0,
+        "s = {s} is not the largest blend that keeps K"
+    );
+    // A smooth field: the plain Λ₄,₂ remeshing, bit for bit.
+    let q = jittered(false);
+    let mut by_lambda = q.clone();
+    remesh::<Lambda42, f64, 2>(&mut by_lambda, &lattice).unwrap();
+    assert!(
+        ke(&by_lambda) <= ke(&q),
+        "the precondition: Λ₄,₂ lowers K on the smooth field"
+    );
+    let mut b = q.clone();
+    let s = remesh_bounded::<Lambda42, M4, f64, 2>(
+        &mut b,
+        &lattice,
+        NodeDensity::Mass,
+        AtWalls::Mirror,
+    )
+    .unwrap();
+    assert_eq!(s, 1.0);
+    assert_eq!(b.u(), by_lambda.u());
+    assert_eq!(b.m(), by_lambda.m());
+    assert_eq!(b.p(), by_lambda.p());
 }
 
 fn sums(p: &ModelParticles<f64, 2>) -> (f64, Vector2<f64>) {

@@ -54,6 +54,9 @@ pub enum RemeshKernelName {
     /// The cubic B-spline M4: non-negative, reproduces linear functions (smooths by Δx²/3 per
     /// remeshing; cannot raise the kinetic energy).
     M4,
+    /// Λ₄,₂ blended towards M4 just enough that a remeshing does not raise the kinetic energy
+    /// (`sphi::model::remesh_bounded`).
+    Lambda42Bounded,
 }
 
 /// What a remeshed node's density is (`sphi::model::NodeDensity`).

@@ -8,7 +8,7 @@ use super::cli::{
 use indicatif::{ProgressBar, ProgressStyle};
 use sphi::model::{
     AtWalls, Eos, Integrator, Lambda42, Lattice, M4, M4Prime, Model, ModelParticles, NodeDensity,
-    Params, Physics, Scheme, TimeStepLimits, remesh_at_walls,
+    Params, Physics, Scheme, TimeStepLimits, remesh_at_walls, remesh_bounded,
 };
 use sphi::scene::{Sample, Scene, Setup};
 use sphi::{CellList, Filter, FitForm, Real};
@@ -58,6 +58,9 @@ pub(crate) fn remesh_named<const D: usize>(
         }
         RemeshKernelName::M4prime => remesh_at_walls::<M4Prime, f64, D>(p, lattice, density, walls),
         RemeshKernelName::M4 => remesh_at_walls::<M4, f64, D>(p, lattice, density, walls),
+        RemeshKernelName::Lambda42Bounded => {
+            remesh_bounded::<Lambda42, M4, f64, D>(p, lattice, density, walls).map(|_| ())
+        }
     }
 }
 

@@ -5,14 +5,16 @@
 //! markdown table (the runs of `docs/turbulence.md`'s last section):
 //!
 //! `cargo run --release --features studies --example shear_relaxation -- [N [t_end [χ…]]]`
-//! (N = 64, t_end = 2 and χ = 0, 1, 4, 16, 64 by default)
+//! (N = 64, t_end = 2 and χ = 0, 1, 4, 16, 64 by default). With `tgv` first, the same for the
+//! 3D Taylor–Green vortex at Re 1600 (h/Δx 2, N = 16, t_end = 10 by default) against the
+//! workshop's DNS: `-- tgv [N [t_end [χ…]]]`.
 
 use sphi::model::{
     AdmRelaxation, AtWalls, Integrator, Lambda42, LaplacianViscosity, Lattice, M4, Model,
     ModelParticles, NoBodyForce, NoDiffusion, NoShifting, NodeDensity, Operators, Params, Terms,
     remesh_bounded,
 };
-use sphi::scene::DoubleShearLayer;
+use sphi::scene::{DoubleShearLayer, TGV_RE1600, TaylorGreen3d};
 use sphi::{Par, Rational};
 use std::time::Instant;
 
@@ -96,8 +98,100 @@ fn run(n: usize, chi: f64, t_end: f64) -> (Vec<(f64, f64)>, f64, Option<String>,
     (energies, model.time(), why, start.elapsed().as_secs_f64())
 }
 
+/// The 3D vortex: K at t = 5, 8, 10 (of those reached), the end time, why it stopped, the wall
+/// time.
+fn run_tgv(n: usize, chi: f64, t_end: f64) -> (Vec<f64>, f64, Option<String>, f64) {
+    let scene = TaylorGreen3d::default();
+    let domain = scene.domain().expect("the domain");
+    let dx = 2.0 * std::f64::consts::PI / n as f64;
+    let terms = Terms::new(
+        LaplacianViscosity {
+            mu: scene.nu() * scene.rho0,
+        },
+        NoDiffusion,
+        NoBodyForce,
+        NoShifting,
+    );
+    let params = Params {
+        integrator: Integrator::Symplectic,
+        ..Params::default()
+    };
+    let start = Instant::now();
+    let eos = scene.eos();
+    let scheme = Relaxed::with_relaxation(AdmRelaxation { chi });
+    let mut model = Model::<Rational<9>, 3, 1, f64, _, Relaxed>::with_scheme(
+        2.0 * dx,
+        eos,
+        terms,
+        scheme,
+        params,
+        domain,
+        Par::rayon(),
+    )
+    .expect("the model");
+    let lattice = Lattice::new(domain, dx).expect("the lattice");
+    let mut p = scene.particles(n).expect("the particles");
+    let volume = (2.0 * std::f64::consts::PI).powi(3);
+    let times = [5.0, 8.0, 10.0];
+    let (mut energies, mut why, mut next) = (Vec::new(), None, 0);
+    while model.time() < t_end * (1.0 - 1e-12) {
+        let target = times.get(next).copied().unwrap_or(t_end).min(t_end);
+        let step = model
+            .dt(&p)
+            .and_then(|dt| model.step(&mut p, dt.min(target - model.time())))
+            .and_then(|()| {
+                let density = NodeDensity::Shepard(eos);
+                remesh_bounded::<Lambda42, M4, f64, 3>(
+                    &mut p,
+                    &lattice,
+                    density,
+                    AtWalls::Renormalise,
+                )
+                .map(|_| ())
+            });
+        if let Err(e) = step {
+            why = Some(e.to_string());
+            break;
+        }
+        if next < times.len() && model.time() >= times[next] * (1.0 - 1e-12) {
+            let d = model.diagnostics(&p).expect("diagnostics");
+            energies.push(d.kinetic_energy / (scene.rho0 * volume));
+            next += 1;
+        }
+    }
+    (energies, model.time(), why, start.elapsed().as_secs_f64())
+}
+
 fn main() {
-    let mut args = std::env::args().skip(1);
+    let mut args = std::env::args().skip(1).peekable();
+    if args.peek().is_some_and(|a| a == "tgv") {
+        args.next();
+        let n: usize = args.next().map_or(16, |a| a.parse().expect("N"));
+        let t_end: f64 = args.next().map_or(10.0, |a| a.parse().expect("t_end"));
+        let mut chis: Vec<f64> = args.map(|a| a.parse().expect("chi")).collect();
+        if chis.is_empty() {
+            chis = vec![0.0, 16.0];
+        }
+        println!("| χ | end | K(5) | K(8) | K(10) | wall s |");
+        println!("|---|---|---|---|---|---|");
+        let dns: Vec<String> = [1, 2, 4]
+            .iter()
+            .map(|&i| format!("{:.5}", TGV_RE1600[i][1]))
+            .collect();
+        println!("| DNS 512³ | | {} | |", dns.join(" | "));
+        for chi in chis {
+            let (k, end, why, wall) = run_tgv(n, chi, t_end);
+            let end = match why {
+                None => format!("t = {end:.3}"),
+                Some(e) => format!("t = {end:.3}: {e}"),
+            };
+            let cells: Vec<String> = (0..3)
+                .map(|i| k.get(i).map_or(String::new(), |k| format!("{k:.5}")))
+                .collect();
+            println!("| {chi} | {end} | {} | {wall:.0} |", cells.join(" | "));
+        }
+        return;
+    }
     let n: usize = args.next().map_or(64, |a| a.parse().expect("N"));
     let t_end: f64 = args.next().map_or(2.0, |a| a.parse().expect("t_end"));
     let mut chis: Vec<f64> = args.map(|a| a.parse().expect("chi")).collect();

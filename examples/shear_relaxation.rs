@@ -6,11 +6,12 @@
 //!
 //! `cargo run --release --features studies --example shear_relaxation -- [N [t_end [χ…]]]`
 //! (N = 64, t_end = 2 and χ = 0, 1, 4, 16, 64 by default). With `tgv` first, the same for the
-//! 3D Taylor–Green vortex at Re 1600 (h/Δx 2, N = 16, t_end = 10 by default) against the
+//! 3D Taylor–Green vortex at Re 1600 (h/Δx 2, N = 16, t_end = 10 and χ = 0, 1, 4, 16 by default) against the
 //! workshop's DNS: `-- tgv [N [t_end [χ…]]]`.
 
+use sphi::Domain;
 use sphi::model::{
-    AdmRelaxation, AtWalls, Integrator, Lambda42, LaplacianViscosity, Lattice, M4, Model,
+    AdmRelaxation, AtWalls, Eos, Integrator, Lambda42, LaplacianViscosity, Lattice, M4, Model,
     ModelParticles, NoBodyForce, NoDiffusion, NoShifting, NodeDensity, Operators, Params, Terms,
     remesh_bounded,
 };
@@ -33,81 +34,41 @@ const REFERENCE: [(f64, f64); 4] = [
 
 type Relaxed = Operators<true, false, AdmRelaxation<f64>>;
 
-/// (K, Ω) at each output time reached, the end time, why it stopped, the wall time.
-fn run(n: usize, chi: f64, t_end: f64) -> (Vec<(f64, f64)>, f64, Option<String>, f64) {
-    let scene = DoubleShearLayer::default();
-    let h = 3.0 / n as f64;
-    let terms = Terms::new(
-        LaplacianViscosity {
-            mu: scene.nu() * scene.rho0,
-        },
-        NoDiffusion,
-        NoBodyForce,
-        NoShifting,
-    );
-    let params = Params {
-        integrator: Integrator::Symplectic,
-        ..Params::default()
-    };
-    let start = Instant::now();
-    let eos = scene.eos();
-    let par = Par::rayon();
-    let scheme = Relaxed::with_relaxation(AdmRelaxation { chi });
-    let mut model = Model::<Rational<9>, 2, 1, f64, _, Relaxed>::with_scheme(
-        h,
-        eos,
-        terms,
-        scheme,
-        params,
-        scene.domain(),
-        par,
-    )
-    .expect("the model");
-    let lattice = Lattice::new(scene.domain(), 1.0 / n as f64).expect("the lattice");
-    let mut p: ModelParticles<f64, 2> = scene.particles(n).expect("the particles");
-    let mut energies = Vec::new();
-    let mut why = None;
-    let mut next = 0;
-    while model.time() < t_end * (1.0 - 1e-12) {
-        let target = TIMES.get(next).copied().unwrap_or(t_end).min(t_end);
-        let step = model
-            .dt(&p)
-            .and_then(|dt| model.step(&mut p, dt.min(target - model.time())))
-            .and_then(|()| {
-                remesh_bounded::<Lambda42, M4, f64, 2>(
-                    &mut p,
-                    &lattice,
-                    NodeDensity::Shepard(eos),
-                    AtWalls::Renormalise,
-                )
-                .map(|_| ())
-            });
-        if let Err(e) = step {
-            why = Some(e.to_string());
-            break;
-        }
-        if next < TIMES.len() && model.time() >= TIMES[next] * (1.0 - 1e-12) {
-            let d = model.diagnostics(&p).expect("diagnostics");
-            let mut q = p.clone();
-            let g = gradient::velocity_gradient(&model, par, &mut q).expect("the gradient");
-            let omega = sphi::scene::enstrophy(&q, &g).expect("the enstrophy");
-            energies.push((d.kinetic_energy / scene.rho0, omega));
-            next += 1;
-        }
-    }
-    (energies, model.time(), why, start.elapsed().as_secs_f64())
+/// One run's outcome: what `measure` gave at each output time reached, the end time, why it
+/// stopped (if it did), the wall time.
+struct Outcome<M> {
+    at: Vec<M>,
+    end: f64,
+    why: Option<String>,
+    wall: f64,
 }
 
-/// The 3D vortex: K at t = 5, 8, 10 (of those reached), the end time, why it stopped, the wall
-/// time.
-fn run_tgv(n: usize, chi: f64, t_end: f64) -> (Vec<f64>, f64, Option<String>, f64) {
-    let scene = TaylorGreen3d::default();
-    let domain = scene.domain().expect("the domain");
-    let dx = 2.0 * std::f64::consts::PI / n as f64;
+impl<M> Outcome<M> {
+    fn end(&self) -> String {
+        match &self.why {
+            None => format!("t = {:.3}", self.end),
+            Some(e) => format!("t = {:.3}: {e}", self.end),
+        }
+    }
+}
+
+/// SPH-i n = 1 on G₉ with the relaxation χ and Laplacian viscosity μ, remeshed after every step
+/// (bounded, Shepard) onto the lattice of spacing `dx`, to `t_end`; `measure` at `times`.
+#[allow(clippy::too_many_arguments)]
+fn run<const D: usize, M>(
+    hdx: f64,
+    dx: f64,
+    mu: f64,
+    eos: Eos<f64>,
+    domain: Domain<f64, D>,
+    mut p: ModelParticles<f64, D>,
+    chi: f64,
+    times: &[f64],
+    t_end: f64,
+    measure: impl Fn(&Model<Rational<9>, D, 1, f64, Laminar<D>, Relaxed>, &ModelParticles<f64, D>) -> M,
+) -> Outcome<M> {
     let terms = Terms::new(
-        LaplacianViscosity {
-            mu: scene.nu() * scene.rho0,
-        },
+        LaplacianViscosity { mu },
         NoDiffusion,
         NoBodyForce,
         NoShifting,
@@ -117,23 +78,11 @@ fn run_tgv(n: usize, chi: f64, t_end: f64) -> (Vec<f64>, f64, Option<String>, f6
         ..Params::default()
     };
     let start = Instant::now();
-    let eos = scene.eos();
     let scheme = Relaxed::with_relaxation(AdmRelaxation { chi });
-    let mut model = Model::<Rational<9>, 3, 1, f64, _, Relaxed>::with_scheme(
-        2.0 * dx,
-        eos,
-        terms,
-        scheme,
-        params,
-        domain,
-        Par::rayon(),
-    )
-    .expect("the model");
+    let mut model = Model::with_scheme(hdx * dx, eos, terms, scheme, params, domain, Par::rayon())
+        .expect("the model");
     let lattice = Lattice::new(domain, dx).expect("the lattice");
-    let mut p = scene.particles(n).expect("the particles");
-    let volume = (2.0 * std::f64::consts::PI).powi(3);
-    let times = [5.0, 8.0, 10.0];
-    let (mut energies, mut why, mut next) = (Vec::new(), None, 0);
+    let (mut at, mut why, mut next) = (Vec::new(), None, 0);
     while model.time() < t_end * (1.0 - 1e-12) {
         let target = times.get(next).copied().unwrap_or(t_end).min(t_end);
         let step = model
@@ -141,7 +90,7 @@ fn run_tgv(n: usize, chi: f64, t_end: f64) -> (Vec<f64>, f64, Option<String>, f6
             .and_then(|dt| model.step(&mut p, dt.min(target - model.time())))
             .and_then(|()| {
                 let density = NodeDensity::Shepard(eos);
-                remesh_bounded::<Lambda42, M4, f64, 3>(
+                remesh_bounded::<Lambda42, M4, f64, D>(
                     &mut p,
                     &lattice,
                     density,
@@ -154,50 +103,66 @@ fn run_tgv(n: usize, chi: f64, t_end: f64) -> (Vec<f64>, f64, Option<String>, f6
             break;
         }
         if next < times.len() && model.time() >= times[next] * (1.0 - 1e-12) {
-            let d = model.diagnostics(&p).expect("diagnostics");
-            energies.push(d.kinetic_energy / (scene.rho0 * volume));
+            at.push(measure(&model, &p));
             next += 1;
         }
     }
-    (energies, model.time(), why, start.elapsed().as_secs_f64())
+    Outcome {
+        at,
+        end: model.time(),
+        why,
+        wall: start.elapsed().as_secs_f64(),
+    }
 }
 
-fn main() {
-    let mut args = std::env::args().skip(1).peekable();
-    if args.peek().is_some_and(|a| a == "tgv") {
-        args.next();
-        let n: usize = args.next().map_or(16, |a| a.parse().expect("N"));
-        let t_end: f64 = args.next().map_or(10.0, |a| a.parse().expect("t_end"));
-        let mut chis: Vec<f64> = args.map(|a| a.parse().expect("chi")).collect();
-        if chis.is_empty() {
-            chis = vec![0.0, 16.0];
-        }
-        println!("| χ | end | K(5) | K(8) | K(10) | wall s |");
-        println!("|---|---|---|---|---|---|");
-        let dns: Vec<String> = [1, 2, 4]
-            .iter()
-            .map(|&i| format!("{:.5}", TGV_RE1600[i][1]))
+/// The physics of both flows: Laplacian viscosity only.
+type Laminar<const D: usize> = Terms<LaplacianViscosity<f64>, NoDiffusion, NoBodyForce, NoShifting>;
+
+/// The 3D vortex at `n`³ (h/Δx 2): K at t = 5, 8 and 10 against the workshop's DNS.
+fn tgv(n: usize, t_end: f64, chis: &[f64]) {
+    let scene = TaylorGreen3d::default();
+    let domain = scene.domain().expect("the domain");
+    let p = scene.particles(n).expect("the particles");
+    let volume = (2.0 * std::f64::consts::PI).powi(3);
+    let dx = 2.0 * std::f64::consts::PI / n as f64;
+    let mu = scene.nu() * scene.rho0;
+    println!("| χ | end | K(5) | K(8) | K(10) | wall s |");
+    println!("|---|---|---|---|---|---|");
+    let dns: Vec<String> = [1, 2, 4]
+        .iter()
+        .map(|&i| format!("{:.5}", TGV_RE1600[i][1]))
+        .collect();
+    println!("| DNS 512³ | | {} | |", dns.join(" | "));
+    for &chi in chis {
+        let o = run(
+            2.0,
+            dx,
+            mu,
+            scene.eos(),
+            domain,
+            p.clone(),
+            chi,
+            &[5.0, 8.0, 10.0],
+            t_end,
+            |m, p| m.diagnostics(p).expect("diagnostics").kinetic_energy / (scene.rho0 * volume),
+        );
+        let cells: Vec<String> = (0..3)
+            .map(|i| o.at.get(i).map_or(String::new(), |k| format!("{k:.5}")))
             .collect();
-        println!("| DNS 512³ | | {} | |", dns.join(" | "));
-        for chi in chis {
-            let (k, end, why, wall) = run_tgv(n, chi, t_end);
-            let end = match why {
-                None => format!("t = {end:.3}"),
-                Some(e) => format!("t = {end:.3}: {e}"),
-            };
-            let cells: Vec<String> = (0..3)
-                .map(|i| k.get(i).map_or(String::new(), |k| format!("{k:.5}")))
-                .collect();
-            println!("| {chi} | {end} | {} | {wall:.0} |", cells.join(" | "));
-        }
-        return;
+        println!(
+            "| {chi} | {} | {} | {:.0} |",
+            o.end(),
+            cells.join(" | "),
+            o.wall
+        );
     }
-    let n: usize = args.next().map_or(64, |a| a.parse().expect("N"));
-    let t_end: f64 = args.next().map_or(2.0, |a| a.parse().expect("t_end"));
-    let mut chis: Vec<f64> = args.map(|a| a.parse().expect("chi")).collect();
-    if chis.is_empty() {
-        chis = vec![0.0, 1.0, 4.0, 16.0, 64.0];
-    }
+}
+
+/// The shear layer at `n`² (h/Δx 3): K and Ω against the pseudo-spectral reference.
+fn shear_layer(n: usize, t_end: f64, chis: &[f64]) {
+    let scene = DoubleShearLayer::default();
+    let p = scene.particles(n).expect("the particles");
+    let mu = scene.nu() * scene.rho0;
     println!("| χ | end | K(0.5) | K(1) | K(1.5) | K(2) | Ω(1) | Ω(2) | wall s |");
     println!("|---|---|---|---|---|---|---|---|---|");
     let cells = |k: &[(f64, f64)]| -> Vec<String> {
@@ -213,12 +178,56 @@ fn main() {
         "| reference | t = 2 | {} | |",
         cells(&REFERENCE).join(" | ")
     );
-    for chi in chis {
-        let (k, end, why, wall) = run(n, chi, t_end);
-        let end = match why {
-            None => format!("t = {end:.3}"),
-            Some(e) => format!("t = {end:.3}: {e}"),
+    for &chi in chis {
+        let o = run(
+            3.0,
+            1.0 / n as f64,
+            mu,
+            scene.eos(),
+            scene.domain(),
+            p.clone(),
+            chi,
+            &TIMES,
+            t_end,
+            |m, p| {
+                let mut q = p.clone();
+                let g = gradient::velocity_gradient(m, Par::rayon(), &mut q).expect("the gradient");
+                let omega = sphi::scene::enstrophy(&q, &g).expect("the enstrophy");
+                (
+                    m.diagnostics(p).expect("diagnostics").kinetic_energy / scene.rho0,
+                    omega,
+                )
+            },
+        );
+        println!(
+            "| {chi} | {} | {} | {:.0} |",
+            o.end(),
+            cells(&o.at).join(" | "),
+            o.wall
+        );
+    }
+}
+
+fn main() {
+    let mut args = std::env::args().skip(1).peekable();
+    let three = args.next_if(|a| a == "tgv").is_some();
+    let n: usize = args
+        .next()
+        .map_or(if three { 16 } else { 64 }, |a| a.parse().expect("N"));
+    let t_end: f64 = args.next().map_or(if three { 10.0 } else { 2.0 }, |a| {
+        a.parse().expect("t_end")
+    });
+    let mut chis: Vec<f64> = args.map(|a| a.parse().expect("chi")).collect();
+    if chis.is_empty() {
+        chis = if three {
+            vec![0.0, 1.0, 4.0, 16.0]
+        } else {
+            vec![0.0, 1.0, 4.0, 16.0, 64.0]
         };
-        println!("| {chi} | {end} | {} | {wall:.0} |", cells(&k).join(" | "));
+    }
+    if three {
+        tgv(n, t_end, &chis);
+    } else {
+        shear_layer(n, t_end, &chis);
     }
 }

@@ -34,6 +34,9 @@ const REFERENCE: [(f64, f64); 4] = [
 
 type Relaxed = Operators<true, false, AdmRelaxation<f64>>;
 
+/// The physics of both flows: Laplacian viscosity only.
+type Laminar<const D: usize> = Terms<LaplacianViscosity<f64>, NoDiffusion, NoBodyForce, NoShifting>;
+
 /// One run's outcome: what `measure` gave at each output time reached, the end time, why it
 /// stopped (if it did), the wall time.
 struct Outcome<M> {
@@ -114,9 +117,6 @@ fn run<const D: usize, M>(
         wall: start.elapsed().as_secs_f64(),
     }
 }
-
-/// The physics of both flows: Laplacian viscosity only.
-type Laminar<const D: usize> = Terms<LaplacianViscosity<f64>, NoDiffusion, NoBodyForce, NoShifting>;
 
 /// The 3D vortex at `n`³ (h/Δx 2): K at t = 5, 8 and 10 against the workshop's DNS.
 fn tgv(n: usize, t_end: f64, chis: &[f64]) {

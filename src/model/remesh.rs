@@ -349,9 +349,9 @@ pub fn remesh_at_walls<K: RemeshKernel, T: Real, const D: usize>(
     density: NodeDensity<T>,
     walls: AtWalls,
 ) -> Result<(), Error> {
-    let faces = walls_of::<K, T, D>(particles, lattice, walls)?;
+    let faces = walls_of(particles, lattice, walls, K::SUPPORT)?;
     let sums = gather::<K, T, D>(particles, lattice, &faces)?;
-    let nodes = finish(particles, lattice, density, sums)?;
+    let nodes = finish(particles, lattice, density, &sums)?;
     replace(particles, nodes)
 }
 
@@ -380,9 +380,9 @@ pub fn remesh_bounded<K: RemeshKernel, P: RemeshKernel, T: Real, const D: usize>
     density: NodeDensity<T>,
     walls: AtWalls,
 ) -> Result<T, Error> {
-    let faces_k = walls_of::<K, T, D>(particles, lattice, walls)?;
-    let faces_p = walls_of::<P, T, D>(particles, lattice, walls)?;
-    let by_k = gather::<K, T, D>(particles, lattice, &faces_k)?;
+    // One wall scan for both kernels, checked against the wider stencil.
+    let faces = walls_of(particles, lattice, walls, K::SUPPORT.max(P::SUPPORT))?;
+    let by_k = gather::<K, T, D>(particles, lattice, &faces)?;
     let before = particles
         .m()
         .iter()
@@ -391,18 +391,18 @@ pub fn remesh_bounded<K: RemeshKernel, P: RemeshKernel, T: Real, const D: usize>
         .filter(|(_, t)| !t.wall)
         .fold(T::zero(), |e, ((&m, u), _)| e + m * u.dot(u));
     // The nodes from the sums if they carry no more kinetic energy than the particles did.
-    let within = |sums: Vec<Sums<T, D>>| {
+    let within = |sums: &[Sums<T, D>]| {
         let nodes = finish(particles, lattice, density, sums).ok()?;
         let after = nodes
             .iter()
             .fold(T::zero(), |e, (_, u, m, ..)| e + *m * u.dot(u));
         (after <= before).then_some(nodes)
     };
-    if let Some(nodes) = within(by_k.clone()) {
+    if let Some(nodes) = within(&by_k) {
         replace(particles, nodes)?;
         return Ok(T::one());
     }
-    let by_p = gather::<P, T, D>(particles, lattice, &faces_p)?;
+    let by_p = gather::<P, T, D>(particles, lattice, &faces)?;
     let blend = |s: T| -> Vec<Sums<T, D>> {
         by_p.iter()
             .zip(&by_k)
@@ -417,14 +417,14 @@ pub fn remesh_bounded<K: RemeshKernel, P: RemeshKernel, T: Real, const D: usize>
     // Bisection with `lo` within the bound and `hi` not (s = 0 is within wherever Jensen's
     // inequality applies; where it is not, s = 0 is taken).
     let (mut lo, mut hi) = (T::zero(), T::one());
-    let mut nodes = within(blend(lo));
+    let mut nodes = within(&blend(lo));
     if nodes.is_some() {
         for _ in 0..60 {
             let mid = T::of(0.5) * (lo + hi);
             if mid <= lo || mid >= hi {
                 break;
             }
-            match within(blend(mid)) {
+            match within(&blend(mid)) {
                 Some(n) => (lo, nodes) = (mid, Some(n)),
                 None => hi = mid,
             }
@@ -432,25 +432,26 @@ pub fn remesh_bounded<K: RemeshKernel, P: RemeshKernel, T: Real, const D: usize>
     }
     let nodes = match nodes {
         Some(n) => n,
-        None => finish(particles, lattice, density, blend(lo))?,
+        None => finish(particles, lattice, density, &blend(lo))?,
     };
     replace(particles, nodes)?;
     Ok(lo)
 }
 
-/// The walls `walls` folds `K`'s stencil across (none when it renormalises), checked against
-/// the lattice.
-fn walls_of<K: RemeshKernel, T: Real, const D: usize>(
+/// The walls `walls` folds a stencil of `support` spacings across (none when it renormalises),
+/// checked against the lattice.
+fn walls_of<T: Real, const D: usize>(
     particles: &ModelParticles<T, D>,
     lattice: &Lattice<T, D>,
     walls: AtWalls,
+    support: usize,
 ) -> Result<[[Option<Face<T, D>>; 2]; D], Error> {
     let faces = match walls {
         AtWalls::Renormalise => [[None; 2]; D],
         AtWalls::Mirror => faces(particles, lattice)?,
     };
     for a in 0..D {
-        if faces[a].iter().any(Option::is_some) && lattice.counts[a] < K::SUPPORT {
+        if faces[a].iter().any(Option::is_some) && lattice.counts[a] < support {
             return Err(Error::InvalidParameter {
                 name: "lattice",
                 value: lattice.counts[a] as f64,
@@ -616,12 +617,12 @@ fn finish<T: Real, const D: usize>(
     particles: &ModelParticles<T, D>,
     lattice: &Lattice<T, D>,
     density: NodeDensity<T>,
-    sums: Vec<Sums<T, D>>,
+    sums: &[Sums<T, D>],
 ) -> Result<Vec<(SVector<T, D>, SVector<T, D>, T, T, T)>, Error> {
     let dx = lattice.spacing;
     let cell_volume = (0..D).fold(T::one(), |v, _| v * dx);
     let mut nodes = Vec::with_capacity(sums.len());
-    for (k, Sums { m, mom, pv, vw }) in sums.into_iter().enumerate() {
+    for (k, &Sums { m, mom, pv, vw }) in sums.iter().enumerate() {
         let xk = lattice.node(k);
         if !(m.is_finite() && m > T::zero()) {
             return Err(Error::NonPositive {

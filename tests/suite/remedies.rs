@@ -219,18 +219,11 @@ fn a_positive_remeshing_kernel_cannot_raise_the_kinetic_energy() {
             *u = Vector2::new(if x.y < 0.5 { -1.0 } else { 1.0 }, 0.0);
         }
     }
-    let ke = |p: &ModelParticles<f64, 2>| -> f64 {
-        p.m()
-            .iter()
-            .zip(p.u())
-            .map(|(m, u)| 0.5 * m * u.norm_squared())
-            .sum()
-    };
-    let k0 = ke(&q);
+    let k0 = kinetic(&q);
     let after = |f: fn(&mut ModelParticles<f64, 2>, &Lattice<f64, 2>)| {
         let mut p = q.clone();
         f(&mut p, &lattice);
-        ke(&p)
+        kinetic(&p)
     };
     let by_m4 = after(|p, l| remesh::<M4, f64, 2>(p, l).unwrap());
     let by_lambda = after(|p, l| remesh::<Lambda42, f64, 2>(p, l).unwrap());
@@ -247,13 +240,6 @@ fn the_bounded_remeshing_blends_towards_the_positive_kernel_just_enough_to_keep_
     let tg = TaylorGreen::default();
     let n = 16;
     let lattice = Lattice::new(tg.domain(), 1.0 / n as f64).unwrap();
-    let ke = |p: &ModelParticles<f64, 2>| -> f64 {
-        p.m()
-            .iter()
-            .zip(p.u())
-            .map(|(m, u)| 0.5 * m * u.norm_squared())
-            .sum()
-    };
     let jittered = |sheet: bool| {
         let mut q = tg.particles(n).unwrap();
         let c = q.columns_mut();
@@ -266,8 +252,15 @@ fn the_bounded_remeshing_blends_towards_the_positive_kernel_just_enough_to_keep_
         }
         q
     };
+    let bounded = |q: &ModelParticles<f64, 2>| {
+        let mut b = q.clone();
+        let density = NodeDensity::Mass;
+        let s = remesh_bounded::<Lambda42, M4, f64, 2>(&mut b, &lattice, density, AtWalls::Mirror)
+            .unwrap();
+        (b, s)
+    };
     let q = jittered(true);
-    let k0 = ke(&q);
+    let k0 = kinetic(&q);
     let (m0, p0) = sums(&q);
     let plain = |f: fn(&mut ModelParticles<f64, 2>, &Lattice<f64, 2>)| {
         let mut p = q.clone();
@@ -276,17 +269,14 @@ fn the_bounded_remeshing_blends_towards_the_positive_kernel_just_enough_to_keep_
     };
     let by_m4 = plain(|p, l| remesh::<M4, f64, 2>(p, l).unwrap());
     let by_lambda = plain(|p, l| remesh::<Lambda42, f64, 2>(p, l).unwrap());
-    assert!(ke(&by_lambda) > k0, "the control: Λ₄,₂ raises K here");
-    let mut b = q.clone();
-    let s = remesh_bounded::<Lambda42, M4, f64, 2>(
-        &mut b,
-        &lattice,
-        NodeDensity::Mass,
-        AtWalls::Mirror,
-    )
-    .unwrap();
+    assert!(kinetic(&by_lambda) > k0, "the control: Λ₄,₂ raises K here");
+    let (b, s) = bounded(&q);
     assert!(s > 0.0 && s < 1.0, "blend {s}");
-    assert!(ke(&b) <= k0 * (1.0 + 1e-14), "K {k0} -> {}", ke(&b));
+    assert!(
+        kinetic(&b) <= k0 * (1.0 + 1e-14),
+        "K {k0} -> {}",
+        kinetic(&b)
+    );
     // Round-off: the blend's few operations per node, summed over N² = 256 nodes.
     let (m1, p1) = sums(&b);
     assert!((m1 - m0).abs() < 1e-13 * m0, "mass {m0} -> {m1}");
@@ -332,21 +322,23 @@ fn the_bounded_remeshing_blends_towards_the_positive_kernel_just_enough_to_keep_
     let mut by_lambda = q.clone();
     remesh::<Lambda42, f64, 2>(&mut by_lambda, &lattice).unwrap();
     assert!(
-        ke(&by_lambda) <= ke(&q),
+        kinetic(&by_lambda) <= kinetic(&q),
         "the precondition: Λ₄,₂ lowers K on the smooth field"
     );
-    let mut b = q.clone();
-    let s = remesh_bounded::<Lambda42, M4, f64, 2>(
-        &mut b,
-        &lattice,
-        NodeDensity::Mass,
-        AtWalls::Mirror,
-    )
-    .unwrap();
+    let (b, s) = bounded(&q);
     assert_eq!(s, 1.0);
     assert_eq!(b.u(), by_lambda.u());
     assert_eq!(b.m(), by_lambda.m());
     assert_eq!(b.p(), by_lambda.p());
+}
+
+/// ½ Σ m |u|².
+fn kinetic(p: &ModelParticles<f64, 2>) -> f64 {
+    p.m()
+        .iter()
+        .zip(p.u())
+        .map(|(m, u)| 0.5 * m * u.norm_squared())
+        .sum()
 }
 
 fn sums(p: &ModelParticles<f64, 2>) -> (f64, Vector2<f64>) {

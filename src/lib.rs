@@ -85,8 +85,9 @@
 //! * [`neighbours`]: the cell-linked list and the cached pair list, behind [`Neighbours`].
 //! * [`ops`]: [`Sph`], the FIT, DIT and de-filtered operators of section 4, each a
 //!   [`PairSum`](ops::PairSum) run by one gather loop, [`Sph::gather`].
-//! * [`model`] (feature `alloc`): the SPH-i flow model (4.6)–(4.9) as a time stepper whose
-//!   physical terms are compile-time components bundled in a [`model::Physics`].
+//! * [`model`]: the SPH-i flow model (4.6)–(4.9) as a time stepper whose physical terms are
+//!   compile-time components bundled in a [`model::Physics`], over growable storage or, without
+//!   an allocator, over the fixed capacities of a [`particles::Capacity`].
 //! * [`scene`] (feature `alloc`): the 2D validation scenes with their analytic solutions;
 //!   the driver `sphi_drivers::sph2d` (`drivers/`) is built on them.
 //!
@@ -106,7 +107,7 @@
 //! |---|---|---|
 //! | `std` | yes | float maths from `std` |
 //! | `libm` | no | float maths from `libm`, for `#![no_std]` (in this repository: `cargo build -p sphi --no-default-features --features libm`) |
-//! | `alloc` | with `std` | growable storage, the model and the scenes (with `libm`, also without `std`) |
+//! | `alloc` | with `std` | growable storage, the scenes and the corrected surfaces (with `libm`, also without `std`); the model runs without it over fixed storage |
 //! | `rayon` | no | parallel particle loops (implies `std`) |
 //!
 //! ## Accuracy notes
@@ -140,7 +141,6 @@ extern crate alloc;
 pub mod error;
 pub mod kernel;
 pub mod math;
-#[cfg(feature = "alloc")]
 pub mod model;
 pub mod neighbours;
 pub mod ops;

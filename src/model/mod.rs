@@ -93,7 +93,7 @@ pub use terms::{
 use crate::error::Error;
 use crate::math::real::Real;
 use crate::ops::FitForm;
-use crate::particles::{Heap, Particles};
+use crate::particles::{DefaultStore, Particles};
 use nalgebra::SVector;
 
 /// Weakly compressible equation of state p = p_b + c₀²(ρ − ρ₀).
@@ -202,8 +202,10 @@ impl<T: Real, const D: usize> Default for Tag<T, D> {
     }
 }
 
-/// A particle set for the model: fluid and wall particles, tagged.
-pub type ModelParticles<T, const D: usize> = Particles<T, D, Heap, Tag<T, D>>;
+/// A particle set for the model: fluid and wall particles, tagged, in the store `S` (the
+/// [`ModelStore::Particles`](crate::particles::ModelStore::Particles) of the model that steps
+/// it).
+pub type ModelParticles<T, const D: usize, S = DefaultStore> = Particles<T, D, S, Tag<T, D>>;
 
 /// The time integrator of [`Model::step`].
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

@@ -24,11 +24,11 @@
 use num_traits::Float;
 
 use super::{Eos, ModelParticles, Tag};
+use crate::error::Storage;
 use crate::error::{Error, Quantity};
 use crate::math::real::Real;
 use crate::neighbours::{CellList, PointNeighbours};
-use crate::particles::{Domain, Heap, Particles, layout_count, layout_size};
-use alloc::vec::Vec;
+use crate::particles::{Column, Domain, Particles, Store, layout_count, layout_size};
 use nalgebra::SVector;
 
 /// A one-dimensional interpolation kernel of the lattice spacing, used as a tensor product.
@@ -271,7 +271,7 @@ pub enum AtWalls {
 /// (the one-sided kernels that would keep it are not implemented). On error the particles are
 /// left as they were.
 pub fn remesh<K: RemeshKernel, T: Real, const D: usize>(
-    particles: &mut ModelParticles<T, D>,
+    particles: &mut ModelParticles<T, D, impl Store>,
     lattice: &Lattice<T, D>,
 ) -> Result<(), Error> {
     remesh_with::<K, T, D>(particles, lattice, NodeDensity::Mass)
@@ -279,7 +279,7 @@ pub fn remesh<K: RemeshKernel, T: Real, const D: usize>(
 
 /// [`remesh`] with the nodes' density chosen by `density`.
 pub fn remesh_with<K: RemeshKernel, T: Real, const D: usize>(
-    particles: &mut ModelParticles<T, D>,
+    particles: &mut ModelParticles<T, D, impl Store>,
     lattice: &Lattice<T, D>,
     density: NodeDensity<T>,
 ) -> Result<(), Error> {
@@ -295,8 +295,8 @@ struct Face<T: Real, const D: usize> {
 
 /// The walls beyond each side (lo, hi) of each axis of the fluid box, from the wall particles'
 /// tags; `None` on a periodic axis and on a side with no wall particle beyond it.
-fn faces<T: Real, const D: usize>(
-    particles: &ModelParticles<T, D>,
+fn faces<T: Real, const D: usize, S: Store>(
+    particles: &ModelParticles<T, D, S>,
     lattice: &Lattice<T, D>,
 ) -> Result<[[Option<Face<T, D>>; 2]; D], Error> {
     let mut faces = [[None; 2]; D];
@@ -344,15 +344,15 @@ fn faces<T: Real, const D: usize>(
 /// support from every wall both give the same values to the bit (but for the global offset of
 /// [`NodeDensity::Shepard`]).
 pub fn remesh_at_walls<K: RemeshKernel, T: Real, const D: usize>(
-    particles: &mut ModelParticles<T, D>,
+    particles: &mut ModelParticles<T, D, impl Store>,
     lattice: &Lattice<T, D>,
     density: NodeDensity<T>,
     walls: AtWalls,
 ) -> Result<(), Error> {
     let faces = walls_of(particles, lattice, walls, K::SUPPORT)?;
-    let sums = gather::<K, T, D>(particles, lattice, &faces)?;
+    let sums = gather::<K, T, D, _>(particles, lattice, &faces)?;
     let nodes = finish(particles, lattice, density, &sums)?;
-    replace(particles, nodes)
+    replace(particles, &nodes)
 }
 
 /// [`remesh_at_walls`] with the interpolating kernel `K` blended towards the non-negative `P`
@@ -375,14 +375,14 @@ pub fn remesh_at_walls<K: RemeshKernel, T: Real, const D: usize>(
 /// and across mirrored walls, whose images carry reflected velocities, it may not, and then
 /// s = 0 is taken. On error the particles are left as they were.
 pub fn remesh_bounded<K: RemeshKernel, P: RemeshKernel, T: Real, const D: usize>(
-    particles: &mut ModelParticles<T, D>,
+    particles: &mut ModelParticles<T, D, impl Store>,
     lattice: &Lattice<T, D>,
     density: NodeDensity<T>,
     walls: AtWalls,
 ) -> Result<T, Error> {
     // One wall scan for both kernels, checked against the wider stencil.
     let faces = walls_of(particles, lattice, walls, K::SUPPORT.max(P::SUPPORT))?;
-    let by_k = gather::<K, T, D>(particles, lattice, &faces)?;
+    let by_k = gather::<K, T, D, _>(particles, lattice, &faces)?;
     let before = particles
         .m()
         .iter()
@@ -399,20 +399,22 @@ pub fn remesh_bounded<K: RemeshKernel, P: RemeshKernel, T: Real, const D: usize>
         (after <= before).then_some(nodes)
     };
     if let Some(nodes) = within(&by_k) {
-        replace(particles, nodes)?;
+        replace(particles, &nodes)?;
         return Ok(T::one());
     }
-    let by_p = gather::<P, T, D>(particles, lattice, &faces)?;
-    let blend = |s: T| -> Vec<Sums<T, D>> {
-        by_p.iter()
-            .zip(&by_k)
-            .map(|(p, k)| Sums {
+    let by_p = gather::<P, T, D, _>(particles, lattice, &faces)?;
+    let blend = |s: T| {
+        let mut out = by_p.clone();
+        for (o, k) in out.iter_mut().zip(by_k.iter()) {
+            let p = *o;
+            *o = Sums {
                 m: p.m + s * (k.m - p.m),
                 mom: p.mom + (k.mom - p.mom) * s,
                 pv: p.pv + s * (k.pv - p.pv),
                 vw: p.vw + s * (k.vw - p.vw),
-            })
-            .collect()
+            };
+        }
+        out
     };
     // Bisection with `lo` within the bound and `hi` not (s = 0 is within wherever Jensen's
     // inequality applies; where it is not, s = 0 is taken).
@@ -434,14 +436,14 @@ pub fn remesh_bounded<K: RemeshKernel, P: RemeshKernel, T: Real, const D: usize>
         Some(n) => n,
         None => finish(particles, lattice, density, &blend(lo))?,
     };
-    replace(particles, nodes)?;
+    replace(particles, &nodes)?;
     Ok(lo)
 }
 
 /// The walls `walls` folds a stencil of `support` spacings across (none when it renormalises),
 /// checked against the lattice.
-fn walls_of<T: Real, const D: usize>(
-    particles: &ModelParticles<T, D>,
+fn walls_of<T: Real, const D: usize, S: Store>(
+    particles: &ModelParticles<T, D, S>,
     lattice: &Lattice<T, D>,
     walls: AtWalls,
     support: usize,
@@ -472,19 +474,19 @@ struct Sums<T: Real, const D: usize> {
 }
 
 /// Every node's sums with the kernel `K`, its stencil folded across `faces`.
-fn gather<K: RemeshKernel, T: Real, const D: usize>(
-    particles: &ModelParticles<T, D>,
+fn gather<K: RemeshKernel, T: Real, const D: usize, S: Store>(
+    particles: &ModelParticles<T, D, S>,
     lattice: &Lattice<T, D>,
     faces: &[[Option<Face<T, D>>; 2]; D],
-) -> Result<Vec<Sums<T, D>>, Error> {
+) -> Result<S::Col<Sums<T, D>>, Error> {
     let dx = lattice.spacing;
     let inv = dx.recip();
     let support = K::SUPPORT as i64;
     // The per-particle sum of the weights over the nodes that exist: 1 away from walls.
-    let mut norm = Vec::with_capacity(particles.len());
+    let mut norm = S::Col::<T>::default();
     for (x, t) in particles.x().iter().zip(particles.extra()) {
         if t.wall {
-            norm.push(T::one());
+            put(&mut norm, T::one())?;
             continue;
         }
         let mut s = 1.0;
@@ -511,11 +513,11 @@ fn gather<K: RemeshKernel, T: Real, const D: usize>(
                 coordinate: x[0].as_f64(),
             });
         }
-        norm.push(T::of(s));
+        put(&mut norm, T::of(s))?;
     }
     let radius = dx * T::of(K::SUPPORT as f64 * (D as f64).sqrt() + 1e-6);
     // The fluid particles, each with its weights' normalisation (the cell list reorders them).
-    let mut fluid = Particles::<T, D, Heap, T>::default();
+    let mut fluid = Particles::<T, D, S, T>::default();
     for i in 0..particles.len() {
         if !particles.extra()[i].wall {
             let (m, rho) = (particles.m()[i], particles.rho()[i]);
@@ -529,9 +531,10 @@ fn gather<K: RemeshKernel, T: Real, const D: usize>(
             )?;
         }
     }
-    let mut cells = CellList::<T, D>::new();
+    // Cells of edge ≥ K::SUPPORT √D Δx: fewer than the nodes, so the particle store holds them.
+    let mut cells = CellList::<T, D, S, S>::default();
     cells.rebuild(&mut fluid, &lattice.domain, radius)?;
-    let mut sums = Vec::with_capacity(lattice.len());
+    let mut sums = S::Col::<Sums<T, D>>::default();
     for k in 0..lattice.len() {
         let xk = lattice.node(k);
         let (mut m, mut mom, mut pv) = (T::zero(), SVector::<T, D>::zeros(), T::zero());
@@ -605,23 +608,35 @@ fn gather<K: RemeshKernel, T: Real, const D: usize>(
                 vw += vwi;
             }
         }
-        sums.push(Sums { m, mom, pv, vw });
+        put(&mut sums, Sums { m, mom, pv, vw })?;
     }
     Ok(sums)
 }
 
 /// The nodes (position, velocity, mass, density, pressure) from their sums, with the density
 /// chosen by `density`; checked.
-#[allow(clippy::type_complexity)]
-fn finish<T: Real, const D: usize>(
-    particles: &ModelParticles<T, D>,
+/// A remeshed node: position, velocity, mass, density, pressure.
+type Node<T, const D: usize> = (SVector<T, D>, SVector<T, D>, T, T, T);
+
+/// Appends to a scratch column of the particle store, or names the capacity it lacks.
+fn put<E: Copy + Send + Sync>(col: &mut impl Column<E>, e: E) -> Result<(), Error> {
+    let required = col.len() + 1;
+    col.try_push(e).map_err(|_| Error::CapacityExceeded {
+        storage: Storage::Particles,
+        capacity: col.max_len(),
+        required,
+    })
+}
+
+fn finish<T: Real, const D: usize, S: Store>(
+    particles: &ModelParticles<T, D, S>,
     lattice: &Lattice<T, D>,
     density: NodeDensity<T>,
     sums: &[Sums<T, D>],
-) -> Result<Vec<(SVector<T, D>, SVector<T, D>, T, T, T)>, Error> {
+) -> Result<S::Col<Node<T, D>>, Error> {
     let dx = lattice.spacing;
     let cell_volume = (0..D).fold(T::one(), |v, _| v * dx);
-    let mut nodes = Vec::with_capacity(sums.len());
+    let mut nodes = S::Col::<Node<T, D>>::default();
     for (k, &Sums { m, mom, pv, vw }) in sums.iter().enumerate() {
         let xk = lattice.node(k);
         if !(m.is_finite() && m > T::zero()) {
@@ -658,7 +673,7 @@ fn finish<T: Real, const D: usize>(
                 value: rho.as_f64(),
             });
         }
-        nodes.push((xk, mom / m, mass, rho, p));
+        put(&mut nodes, (xk, mom / m, mass, rho, p))?;
     }
     if let NodeDensity::Shepard(eos) = density {
         // The total mass restored by one uniform density offset (no grid-scale part).
@@ -680,13 +695,12 @@ fn finish<T: Real, const D: usize>(
 }
 
 /// The fluid particles replaced by the nodes, the wall particles kept after them.
-#[allow(clippy::type_complexity)]
-fn replace<T: Real, const D: usize>(
-    particles: &mut ModelParticles<T, D>,
-    nodes: Vec<(SVector<T, D>, SVector<T, D>, T, T, T)>,
+fn replace<T: Real, const D: usize, S: Store>(
+    particles: &mut ModelParticles<T, D, S>,
+    nodes: &[Node<T, D>],
 ) -> Result<(), Error> {
-    let mut out = ModelParticles::<T, D>::default();
-    for (x, u, m, rho, p) in nodes {
+    let mut out = ModelParticles::<T, D, S>::default();
+    for &(x, u, m, rho, p) in nodes {
         out.push_with(x, u, m, rho, p, Tag::default())?;
     }
     for i in 0..particles.len() {

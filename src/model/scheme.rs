@@ -148,7 +148,7 @@ impl<const M: usize> Surface for ConsistentSurface<M> {
 /// The degree of a corrected surface, checked at compile time.
 const fn degree_check(m: usize) -> usize {
     assert!(
-        m >= 1 && m <= crate::ops::corrected::MAX_DEGREE,
+        m >= 1 && m <= crate::ops::MAX_DEGREE,
         "the degree of a corrected surface is 1 to 5"
     );
     m

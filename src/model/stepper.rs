@@ -3,15 +3,17 @@
 use super::scheme::{Paper, Relaxation, Scheme};
 use super::terms::{BodyForce, Diffusion, Physics, ShiftedViscous, Shifting, Tensile, Viscosity};
 use super::{Eos, Integrator, ModelParticles, Params};
-use crate::error::{Error, Quantity};
+use crate::error::{Error, Quantity, Storage};
 use crate::kernel::Filter;
 use crate::math::real::Real;
 use crate::neighbours::{CellList, Neighbours, VerletList};
+#[cfg(feature = "alloc")]
 use crate::ops::corrected::{Corrections, MAX_SIDE, Targets};
 use crate::ops::defiltered::{divergence_term, gradient_term, laplacian_pair, stress_term};
 use crate::ops::{FitForm, FluidOutputs, LaplacianInputs, Sph, Weights};
 use crate::par::Par;
-use crate::particles::{Domain, Fields};
+use crate::particles::{Column, DefaultModelStore, Domain, Fields, ModelStore, Store};
+#[cfg(feature = "alloc")]
 use alloc::vec::Vec;
 use nalgebra::{SMatrix, SVector};
 
@@ -152,93 +154,108 @@ impl<T: Real, const D: usize> Default for Pair<T, D> {
     }
 }
 
+/// A per-particle column of the model's store.
+type Col<M, E> = <<M as ModelStore>::Particles as Store>::Col<E>;
+
 /// Per-step scratch, allocated once; the fields of terms that are off stay empty.
-struct Work<T, const D: usize> {
-    x0: Vec<SVector<T, D>>,
+struct Work<T: Real, const D: usize, M: ModelStore> {
+    x0: Col<M, SVector<T, D>>,
     /// The volume column at the start of the step (the stages rewrite it).
-    vol0: Vec<T>,
-    u0: Vec<SVector<T, D>>,
-    rho0: Vec<T>,
-    p0: Vec<T>,
-    drho: Vec<T>,
-    dp: Vec<T>,
-    du: Vec<SVector<T, D>>,
+    vol0: Col<M, T>,
+    u0: Col<M, SVector<T, D>>,
+    rho0: Col<M, T>,
+    p0: Col<M, T>,
+    drho: Col<M, T>,
+    dp: Col<M, T>,
+    du: Col<M, SVector<T, D>>,
     /// p/ρ of each particle (with the pressure floor), once per evaluation instead of once
     /// per pair.
-    p_over_rho: Vec<T>,
-    grad_u: Vec<SMatrix<T, D, D>>,
-    sigma: Vec<SMatrix<T, D, D>>,
-    kappa: Vec<T>,
-    kappa_f: Vec<T>,
-    inv_rho: Vec<T>,
-    inv_rho_f: Vec<T>,
-    wall_p: Vec<T>,
-    wall_u: Vec<SVector<T, D>>,
+    p_over_rho: Col<M, T>,
+    grad_u: Col<M, SMatrix<T, D, D>>,
+    sigma: Col<M, SMatrix<T, D, D>>,
+    kappa: Col<M, T>,
+    kappa_f: Col<M, T>,
+    inv_rho: Col<M, T>,
+    inv_rho_f: Col<M, T>,
+    wall_p: Col<M, T>,
+    wall_u: Col<M, SVector<T, D>>,
     /// The free-slip mirror of the walls' velocity, for the FIT (see [`Model::walls`]).
-    wall_slip: Vec<SVector<T, D>>,
-    shift: Vec<SVector<T, D>>,
+    wall_slip: Col<M, SVector<T, D>>,
+    shift: Col<M, SVector<T, D>>,
     /// Q of the adjoint momentum, and its FIT.
-    q: Vec<SVector<T, D>>,
-    q_f: Vec<SVector<T, D>>,
+    q: Col<M, SVector<T, D>>,
+    q_f: Col<M, SVector<T, D>>,
     /// The relaxation's iterates (I − S)^k u.
-    relax: Vec<SVector<T, D>>,
-    relax_next: Vec<SVector<T, D>>,
+    relax: Col<M, SVector<T, D>>,
+    relax_next: Col<M, SVector<T, D>>,
     /// ∇·r with w of each particle, to find supports truncated by a free surface
     /// (`SURFACE_ON_W`, `SURFACE_CORRECTED`; ν for a wall particle).
-    near: Vec<T>,
+    near: Col<M, T>,
     /// The corrections of the truncated rows (`SURFACE_CORRECTED`), the least ∇·r within each
     /// support, and how many truncated rows the last evaluation left uncorrected.
+    #[cfg(feature = "alloc")]
     surface: Option<Corrections<T, D>>,
-    surface_reach: Vec<T>,
+    surface_reach: Col<M, T>,
     uncorrected: usize,
     /// The consistent rows' ∇·u and pressure (and stress) force (`SURFACE_CONSISTENT`).
-    surface_div: Vec<T>,
-    surface_force: Vec<SVector<T, D>>,
+    surface_div: Col<M, T>,
+    surface_force: Col<M, SVector<T, D>>,
     /// w_ij V_j on the Verlet list's slots at this evaluation's positions and volumes, for
     /// every sum with w of the evaluation (the FITs, ⟨Q⟩, the relaxation).
-    weights: Weights<T>,
+    weights: Weights<T, M::Slots>,
 }
 
-impl<T: Real, const D: usize> Default for Work<T, D> {
+impl<T: Real, const D: usize, M: ModelStore> Default for Work<T, D, M> {
     fn default() -> Self {
         Work {
-            x0: Vec::new(),
-            vol0: Vec::new(),
-            u0: Vec::new(),
-            rho0: Vec::new(),
-            p0: Vec::new(),
-            drho: Vec::new(),
-            p_over_rho: Vec::new(),
-            dp: Vec::new(),
-            du: Vec::new(),
-            grad_u: Vec::new(),
-            sigma: Vec::new(),
-            kappa: Vec::new(),
-            kappa_f: Vec::new(),
-            inv_rho: Vec::new(),
-            inv_rho_f: Vec::new(),
-            wall_p: Vec::new(),
-            wall_u: Vec::new(),
-            wall_slip: Vec::new(),
-            shift: Vec::new(),
-            q: Vec::new(),
-            q_f: Vec::new(),
-            relax: Vec::new(),
-            relax_next: Vec::new(),
-            near: Vec::new(),
+            x0: Default::default(),
+            vol0: Default::default(),
+            u0: Default::default(),
+            rho0: Default::default(),
+            p0: Default::default(),
+            drho: Default::default(),
+            p_over_rho: Default::default(),
+            dp: Default::default(),
+            du: Default::default(),
+            grad_u: Default::default(),
+            sigma: Default::default(),
+            kappa: Default::default(),
+            kappa_f: Default::default(),
+            inv_rho: Default::default(),
+            inv_rho_f: Default::default(),
+            wall_p: Default::default(),
+            wall_u: Default::default(),
+            wall_slip: Default::default(),
+            shift: Default::default(),
+            q: Default::default(),
+            q_f: Default::default(),
+            relax: Default::default(),
+            relax_next: Default::default(),
+            near: Default::default(),
+            #[cfg(feature = "alloc")]
             surface: None,
-            surface_reach: Vec::new(),
+            surface_reach: Default::default(),
             uncorrected: 0,
-            surface_div: Vec::new(),
-            surface_force: Vec::new(),
-            weights: Weights::default(),
+            surface_div: Default::default(),
+            surface_force: Default::default(),
+            weights: Default::default(),
         }
     }
 }
 
 /// The SPH-i model with filter `F`, order `N` in `D` dimensions, scalar `T` and the physics
-/// bundle `P` (viscosity, thermal diffusion, body force, shifting; see [`Physics`]).
-pub struct Model<F, const D: usize, const N: usize, T: Real, P = ShiftedViscous<T>, S = Paper> {
+/// bundle `P` (viscosity, thermal diffusion, body force, shifting; see [`Physics`]), the
+/// discretisation `S` ([`Scheme`]) and the storage `M` ([`ModelStore`]: growable, or fixed at
+/// compile time for a run without an allocator).
+pub struct Model<
+    F,
+    const D: usize,
+    const N: usize,
+    T: Real,
+    P = ShiftedViscous<T>,
+    S = Paper,
+    M: ModelStore = DefaultModelStore,
+> {
     sph: Sph<F, D, N, T>,
     eos: Eos<T>,
     physics: P,
@@ -246,10 +263,10 @@ pub struct Model<F, const D: usize, const N: usize, T: Real, P = ShiftedViscous<
     params: Params<T>,
     domain: Domain<T, D>,
     par: Par,
-    cells: CellList<T, D>,
+    cells: CellList<T, D, M::Particles, M::Cells>,
     /// The cell list's candidates, replayed by every pass of a step.
-    pairs: VerletList<T, D>,
-    work: Work<T, D>,
+    pairs: VerletList<T, D, M::Particles, M::Slots>,
+    work: Work<T, D, M>,
     time: T,
     steps: usize,
     builds: usize,
@@ -270,6 +287,16 @@ fn norm<T: Real, const D: usize>(v: &SVector<T, D>) -> T {
     s.dot(&s).sqrt() * big
 }
 
+/// A scratch column sized to `n`, or the capacity it lacks.
+fn fit<E: Copy + Send + Sync>(col: &mut impl Column<E>, n: usize, e: E) -> Result<(), Error> {
+    col.try_resize(n, e)
+        .map_err(|capacity| Error::CapacityExceeded {
+            storage: Storage::Particles,
+            capacity,
+            required: n,
+        })
+}
+
 fn bad<T: Real>(name: &'static str, value: T, requirement: &'static str) -> Error {
     Error::InvalidParameter {
         name,
@@ -279,18 +306,27 @@ fn bad<T: Real>(name: &'static str, value: T, requirement: &'static str) -> Erro
 }
 
 /// SPH-i at order `N` (the paper's model with its FIT), with the physics bundle `P`.
-pub type SphI<F, const D: usize, const N: usize, T, P = ShiftedViscous<T>, S = Paper> =
-    Model<F, D, N, T, P, S>;
+pub type SphI<
+    F,
+    const D: usize,
+    const N: usize,
+    T,
+    P = ShiftedViscous<T>,
+    S = Paper,
+    M = DefaultModelStore,
+> = Model<F, D, N, T, P, S, M>;
 
 /// Textbook weakly compressible SPH: order 0, built with [`Params::textbook`] (the FIT skipped).
-pub type Wcsph<F, const D: usize, T, P = ShiftedViscous<T>> = Model<F, D, 0, T, P>;
+pub type Wcsph<F, const D: usize, T, P = ShiftedViscous<T>, M = DefaultModelStore> =
+    Model<F, D, 0, T, P, Paper, M>;
 
-impl<F, const D: usize, const N: usize, T, P, S> Model<F, D, N, T, P, S>
+impl<F, const D: usize, const N: usize, T, P, S, M> Model<F, D, N, T, P, S, M>
 where
     F: Filter,
     T: Real,
     P: Physics<T, D>,
     S: Scheme<T> + Default,
+    M: ModelStore,
 {
     /// A model at smoothing length `h` with the scheme's default (see
     /// [`Model::with_scheme`]); every parameter is checked here, before any run.
@@ -306,12 +342,13 @@ where
     }
 }
 
-impl<F, const D: usize, const N: usize, T, P, S> Model<F, D, N, T, P, S>
+impl<F, const D: usize, const N: usize, T, P, S, M> Model<F, D, N, T, P, S, M>
 where
     F: Filter,
     T: Real,
     P: Physics<T, D>,
     S: Scheme<T>,
+    M: ModelStore,
 {
     /// A model at smoothing length `h` with the discretisation `scheme`; every parameter is
     /// checked here, before any run.
@@ -328,6 +365,13 @@ where
             assert!(
                 S::SURFACE_CORRECTED.is_none() || S::ADJOINT,
                 "a corrected surface pairs with the adjoint scheme's momentum"
+            )
+        };
+        #[cfg(not(feature = "alloc"))]
+        const {
+            assert!(
+                S::SURFACE_CORRECTED.is_none(),
+                "a corrected surface needs the `alloc` feature (its per-row solves)"
             )
         };
         let sph = Sph::new(h)?;
@@ -377,8 +421,8 @@ where
             params,
             domain,
             par,
-            cells: CellList::new(),
-            pairs: VerletList::new(),
+            cells: Default::default(),
+            pairs: Default::default(),
             work: Work::default(),
             time: T::zero(),
             steps: 0,
@@ -411,12 +455,18 @@ where
     pub fn neighbour_builds(&self) -> usize {
         self.builds
     }
+    /// Candidate pairs in the Verlet list of the last step (the cell list's at the support
+    /// and its skin): what the `SLOTS` of a fixed [`Capacity`](crate::particles::Capacity)
+    /// must hold for a run like it.
+    pub fn neighbour_slots(&self) -> usize {
+        self.pairs.pairs()
+    }
     /// The domain.
     pub fn domain(&self) -> &Domain<T, D> {
         &self.domain
     }
     /// The neighbour structure of the last step (valid for the particle order it left).
-    pub fn cells(&self) -> &CellList<T, D> {
+    pub fn cells(&self) -> &CellList<T, D, M::Particles, M::Cells> {
         &self.cells
     }
 
@@ -435,7 +485,7 @@ where
     /// 0.25 √(h/|b|)), the smallest of [`Model::time_step_limits`]. Refused (with
     /// [`Error::NonPositive`] for [`Quantity::TimeStep`], naming the fastest particle) when it is
     /// not a finite positive number, e.g. for speeds near the largest `T`.
-    pub fn dt(&self, particles: &ModelParticles<T, D>) -> Result<T, Error> {
+    pub fn dt(&self, particles: &ModelParticles<T, D, M::Particles>) -> Result<T, Error> {
         self.time_step_limits(particles).map(|l| l.dt())
     }
 
@@ -444,7 +494,7 @@ where
     /// α L(1/ρ,ρ|φ)/κ_s ≈ α c₀²∇²ρ acts on p like a diffusivity α.
     pub fn time_step_limits(
         &self,
-        particles: &ModelParticles<T, D>,
+        particles: &ModelParticles<T, D, M::Particles>,
     ) -> Result<TimeStepLimits<T>, Error> {
         let (fastest, umax) = (0..particles.len())
             .filter(|&i| !particles.extra()[i].wall)
@@ -507,7 +557,7 @@ where
     /// (speeds near 1e154 in `f64`: ½ m |u|² passes `T::MAX`).
     pub fn diagnostics(
         &self,
-        particles: &ModelParticles<T, D>,
+        particles: &ModelParticles<T, D, M::Particles>,
     ) -> Result<Diagnostics<T, D>, Error> {
         let mut d = Diagnostics {
             mass: T::zero(),
@@ -548,10 +598,10 @@ where
     /// particles by cell, and sets the wall particles' extrapolated fields.
     pub fn rates(
         &mut self,
-        particles: &mut ModelParticles<T, D>,
+        particles: &mut ModelParticles<T, D, M::Particles>,
     ) -> Result<Rates<'_, T, D>, Error> {
         self.rebuild_neighbours(particles)?;
-        self.resize(particles.len());
+        self.resize(particles.len())?;
         self.evaluate(particles, Want::All)?;
         Ok(Rates {
             density: &self.work.drho,
@@ -561,7 +611,7 @@ where
     }
 
     /// Sets the de-filtered pressure from the density with the equation of state.
-    pub fn init_pressure(&self, particles: &mut ModelParticles<T, D>) {
+    pub fn init_pressure(&self, particles: &mut ModelParticles<T, D, M::Particles>) {
         let c = particles.columns_mut();
         for (p, &rho) in c.p.iter_mut().zip(c.rho.iter()) {
             *p = self.eos.pressure(rho);
@@ -583,7 +633,11 @@ where
     /// remeshed run does): the same pairs in the same order, so the sums are those of the cell
     /// list, bit for bit. A step in which a particle moves farther than its cell allows (far
     /// beyond a stable step) is refused with [`Error::MovedSinceRebuild`].
-    pub fn step(&mut self, particles: &mut ModelParticles<T, D>, dt: T) -> Result<(), Error> {
+    pub fn step(
+        &mut self,
+        particles: &mut ModelParticles<T, D, M::Particles>,
+        dt: T,
+    ) -> Result<(), Error> {
         if !(dt.is_finite() && dt > T::zero()) {
             return Err(bad("dt", dt, "finite and positive"));
         }
@@ -595,7 +649,7 @@ where
             ));
         }
         let reused = self.keep_or_rebuild_neighbours(particles)?;
-        self.resize(particles.len());
+        self.resize(particles.len())?;
         {
             let c = particles.columns_mut();
             self.work.x0.copy_from_slice(c.x);
@@ -637,7 +691,7 @@ where
     }
 
     /// The particles' state at the start of the step, from the copies `step` made.
-    fn restore(&self, particles: &mut ModelParticles<T, D>) {
+    fn restore(&self, particles: &mut ModelParticles<T, D, M::Particles>) {
         let c = particles.columns_mut();
         c.x.copy_from_slice(&self.work.x0);
         c.vol.copy_from_slice(&self.work.vol0);
@@ -646,7 +700,11 @@ where
         c.p.copy_from_slice(&self.work.p0);
     }
 
-    fn stages(&mut self, particles: &mut ModelParticles<T, D>, dt: T) -> Result<(), Error> {
+    fn stages(
+        &mut self,
+        particles: &mut ModelParticles<T, D, M::Particles>,
+        dt: T,
+    ) -> Result<(), Error> {
         let half = dt * T::of(0.5);
         match self.params.integrator {
             Integrator::Midpoint => {
@@ -677,7 +735,10 @@ where
     /// Verlet list of its candidates that the step's passes replay: kept when the sorted
     /// positions are those it was built at (a remeshed run's lattice), where a rebuild would
     /// store the same candidates.
-    fn rebuild_neighbours(&mut self, particles: &mut ModelParticles<T, D>) -> Result<(), Error> {
+    fn rebuild_neighbours(
+        &mut self,
+        particles: &mut ModelParticles<T, D, M::Particles>,
+    ) -> Result<(), Error> {
         self.builds += 1;
         let radius = self.sph.radius() * T::of(1.0 + SKIN);
         self.cells.rebuild(particles, &self.domain, radius)?;
@@ -697,7 +758,7 @@ where
     /// added in that order.
     fn keep_or_rebuild_neighbours(
         &mut self,
-        particles: &mut ModelParticles<T, D>,
+        particles: &mut ModelParticles<T, D, M::Particles>,
     ) -> Result<bool, Error> {
         let support = self.sph.radius();
         let x = particles.x();
@@ -740,54 +801,58 @@ where
         }
     }
 
-    fn resize(&mut self, n: usize) {
+    /// Sizes the scratch columns of the terms that are on for `n` particles. A fixed store
+    /// holds as many as the particle set it shares, so this fails only where a growable one
+    /// cannot allocate.
+    fn resize(&mut self, n: usize) -> Result<(), Error> {
         let w = &mut self.work;
         let z = SVector::<T, D>::zeros();
         let zt = T::zero();
-        w.x0.resize(n, z);
-        w.vol0.resize(n, zt);
-        w.u0.resize(n, z);
-        w.rho0.resize(n, zt);
-        w.p0.resize(n, zt);
-        w.drho.resize(n, zt);
-        w.dp.resize(n, zt);
-        w.du.resize(n, z);
-        w.p_over_rho.resize(n, zt);
-        w.wall_p.resize(n, zt);
-        w.wall_u.resize(n, z);
-        w.wall_slip.resize(n, z);
+        fit(&mut w.x0, n, z)?;
+        fit(&mut w.vol0, n, zt)?;
+        fit(&mut w.u0, n, z)?;
+        fit(&mut w.rho0, n, zt)?;
+        fit(&mut w.p0, n, zt)?;
+        fit(&mut w.drho, n, zt)?;
+        fit(&mut w.dp, n, zt)?;
+        fit(&mut w.du, n, z)?;
+        fit(&mut w.p_over_rho, n, zt)?;
+        fit(&mut w.wall_p, n, zt)?;
+        fit(&mut w.wall_u, n, z)?;
+        fit(&mut w.wall_slip, n, z)?;
         if P::Viscosity::ON && !P::Viscosity::LAPLACIAN {
-            w.grad_u.resize(n, SMatrix::zeros());
-            w.sigma.resize(n, SMatrix::zeros());
+            fit(&mut w.grad_u, n, SMatrix::zeros())?;
+            fit(&mut w.sigma, n, SMatrix::zeros())?;
         }
         if P::Diffusion::ON {
-            w.kappa.resize(n, zt);
-            w.kappa_f.resize(n, zt);
-            w.inv_rho.resize(n, zt);
-            w.inv_rho_f.resize(n, zt);
+            fit(&mut w.kappa, n, zt)?;
+            fit(&mut w.kappa_f, n, zt)?;
+            fit(&mut w.inv_rho, n, zt)?;
+            fit(&mut w.inv_rho_f, n, zt)?;
         }
         if P::Shifting::ON {
-            w.shift.resize(n, z);
+            fit(&mut w.shift, n, z)?;
         }
         // The momentum pass writes Q whatever the scheme (zero for the paper's).
-        w.q.resize(n, z);
+        fit(&mut w.q, n, z)?;
         if S::ADJOINT {
-            w.q_f.resize(n, z);
+            fit(&mut w.q_f, n, z)?;
         }
         if <S::Relaxation as Relaxation<T>>::ON {
-            w.relax.resize(n, z);
-            w.relax_next.resize(n, z);
+            fit(&mut w.relax, n, z)?;
+            fit(&mut w.relax_next, n, z)?;
         }
         if S::SURFACE_ON_W || S::SURFACE_CORRECTED.is_some() {
-            w.near.resize(n, zt);
+            fit(&mut w.near, n, zt)?;
         }
         if S::SURFACE_CORRECTED.is_some() {
-            w.surface_reach.resize(n, zt);
+            fit(&mut w.surface_reach, n, zt)?;
         }
         if S::SURFACE_CONSISTENT {
-            w.surface_div.resize(n, zt);
-            w.surface_force.resize(n, z);
+            fit(&mut w.surface_div, n, zt)?;
+            fit(&mut w.surface_force, n, z)?;
         }
+        Ok(())
     }
 
     /// Wall particles: Adami's extrapolated pressure and density, and the mirrored velocity
@@ -797,7 +862,7 @@ where
     /// drag the filtered velocity ũ of the fluid beside the wall towards zero. (The full mirror
     /// stays in the continuity equation: textbook SPH, which has no FIT, goes unstable in the dam
     /// break at N = 40 with the normal mirror there.)
-    fn walls(&mut self, particles: &mut ModelParticles<T, D>) -> Result<(), Error> {
+    fn walls(&mut self, particles: &mut ModelParticles<T, D, M::Particles>) -> Result<(), Error> {
         let b = self.physics.body().acceleration();
         let sph = &self.sph;
         let nb = &self.pairs;
@@ -860,7 +925,11 @@ where
     /// dp/dt ([`Want`]); those two come from the same sums, term for term, either way. (A run-time
     /// test, not a const parameter: the per-pair tests cost nothing measurable in instructions,
     /// and a second instance of this function costs about a quarter more build time.)
-    fn evaluate(&mut self, particles: &mut ModelParticles<T, D>, want: Want) -> Result<(), Error> {
+    fn evaluate(
+        &mut self,
+        particles: &mut ModelParticles<T, D, M::Particles>,
+        want: Want,
+    ) -> Result<(), Error> {
         let momentum = want == Want::All;
         self.refresh_pairs(particles.x())?;
         self.walls(particles)?;
@@ -933,6 +1002,7 @@ where
             );
             sph.gather(par, nb, x, &op, &mut self.work.near[..])?;
         }
+        #[cfg(feature = "alloc")]
         if let Some(degree) = S::SURFACE_CORRECTED {
             let (x, vol, tag) = (particles.x(), particles.vol(), particles.extra());
             {
@@ -990,7 +1060,7 @@ where
             sph.velocity_gradient(par, nb, &fields, &mut w.grad_u)?;
             let mu = self.physics.viscosity().mu();
             let third = T::of(2.0 / D as f64);
-            for (s, g) in w.sigma.iter_mut().zip(&w.grad_u) {
+            for (s, g) in w.sigma.iter_mut().zip(w.grad_u.iter()) {
                 *s = (g + g.transpose() - SMatrix::identity() * (g.trace() * third)) * mu;
             }
         }
@@ -1049,7 +1119,9 @@ where
         let zero = SVector::<T, D>::zeros();
         let adjoint = S::ADJOINT;
         let on_w = S::DISSIPATION_ON_W;
-        // The pressure the momentum equation sees: max(p, 0) under the pressure floor.
+        // The pressure the momentum equation sees: max(p, 0) under the pressure floor (read by
+        // the consistent rows only).
+        #[cfg(feature = "alloc")]
         let pm = move |i: usize| {
             if <P::Tensile as Tensile>::ON {
                 p[i].max(T::zero())
@@ -1059,6 +1131,7 @@ where
         };
         // The corrected kernels of this pass (CorrectedSurface; the consistent rows of
         // ConsistentSurface have their own pass below).
+        #[cfg(feature = "alloc")]
         let surface = if S::SURFACE_CORRECTED.is_some() && !S::SURFACE_CONSISTENT {
             w.surface.as_ref()
         } else {
@@ -1102,6 +1175,7 @@ where
                         s.lap_rho += laplacian_pair(&l_rho, i, j) * gd;
                     }
                 };
+                #[cfg(feature = "alloc")]
                 if let Some(c) = surface {
                     let (ci, cj) = (corrected_row(i), corrected_row(j));
                     if ci || cj {
@@ -1235,7 +1309,7 @@ where
             // du −= ⟨Q⟩ (the FIT of Q; Q itself for textbook SPH).
             let (q, du) = (&w.q, &mut w.du);
             if self.params.textbook {
-                for (i, (d, qi)) in du.iter_mut().zip(q).enumerate() {
+                for (i, (d, qi)) in du.iter_mut().zip(q.iter()).enumerate() {
                     if !tag[i].wall && !consistent_row(i) {
                         *d -= qi;
                     }
@@ -1261,13 +1335,14 @@ where
                     );
                     sph.replay(par, nb, &w.weights, &op, &mut w.q_f[..])?;
                 }
-                for (i, (d, qf)) in du.iter_mut().zip(&w.q_f).enumerate() {
+                for (i, (d, qf)) in du.iter_mut().zip(w.q_f.iter()).enumerate() {
                     if !tag[i].wall && !consistent_row(i) {
                         *d -= qf;
                     }
                 }
             }
         }
+        #[cfg(feature = "alloc")]
         if let (true, Some(c)) = (S::SURFACE_CONSISTENT, &w.surface) {
             // The consistent rows in difference form with ∇̃w corrected towards ∇δ.
             let k = c.basis().len();
@@ -1316,7 +1391,7 @@ where
                 }
                 core::mem::swap(&mut w.relax, &mut w.relax_next);
             }
-            for ((d, v), t) in w.du.iter_mut().zip(&w.relax).zip(tag) {
+            for ((d, v), t) in w.du.iter_mut().zip(w.relax.iter()).zip(tag) {
                 if !t.wall {
                     *d -= v * chi;
                 }
@@ -1332,7 +1407,7 @@ where
     /// √(1 + (ωΔt)⁴/4) per step, which the acoustic modes of weakly compressible SPH do not
     /// survive.) [`Stage::Kick`] is the full step of u and x only: the kick of
     /// [`Integrator::Symplectic`], whose ρ and p keep their half-step values for the second drift.
-    fn advance(&mut self, particles: &mut ModelParticles<T, D>, h: T, stage: Stage) {
+    fn advance(&mut self, particles: &mut ModelParticles<T, D, M::Particles>, h: T, stage: Stage) {
         let w = &self.work;
         let c = particles.columns_mut();
         let half = T::of(0.5);
@@ -1356,7 +1431,7 @@ where
 
     /// The second drift of [`Integrator::Symplectic`]: ρ and p by half a step with the rates at
     /// (xⁿ⁺¹, uⁿ⁺¹).
-    fn drift_fields(&mut self, particles: &mut ModelParticles<T, D>, h: T) {
+    fn drift_fields(&mut self, particles: &mut ModelParticles<T, D, M::Particles>, h: T) {
         let w = &self.work;
         let c = particles.columns_mut();
         for i in 0..c.x.len() {
@@ -1371,7 +1446,7 @@ where
     /// Fickian shifting δr = −A h² ∇C, ∇C_i = Σ_j V_j ∇w_ij, capped at 0.1 h; with
     /// [`Shifting::SURFACE`], projected onto the tangent where ∇·r_i = −Σ_j V_j r_ij·∇w_ij is
     /// below the threshold (the same pass computes both sums).
-    fn shift(&mut self, particles: &mut ModelParticles<T, D>) -> Result<(), Error> {
+    fn shift(&mut self, particles: &mut ModelParticles<T, D, M::Particles>) -> Result<(), Error> {
         self.refresh_pairs(particles.x())?;
         let h = self.sph.h();
         let a = self.physics.shifting().coefficient() * h * h;
@@ -1409,7 +1484,7 @@ where
         );
         sph.gather(self.par, &self.pairs, x, &op, &mut self.work.shift[..])?;
         let c = particles.columns_mut();
-        for (x, d) in c.x.iter_mut().zip(&self.work.shift) {
+        for (x, d) in c.x.iter_mut().zip(self.work.shift.iter()) {
             *x += d;
         }
         Ok(())
@@ -1417,7 +1492,7 @@ where
 
     /// The first fluid particle with a non-finite field, a density outside the band, a speed
     /// above the Mach limit or a position outside a non-periodic domain.
-    fn check(&self, particles: &ModelParticles<T, D>) -> Result<(), Error> {
+    fn check(&self, particles: &ModelParticles<T, D, M::Particles>) -> Result<(), Error> {
         let (lo, hi) = (
             self.params.density_band.0 * self.eos.rho0,
             self.params.density_band.1 * self.eos.rho0,

@@ -14,7 +14,6 @@ mod verlet;
 pub use cell::CellList;
 pub use pairs::PairList;
 pub(crate) use pairs::check_source;
-#[cfg(feature = "alloc")]
 pub(crate) use verlet::SlotRows;
 pub use verlet::VerletList;
 

@@ -155,25 +155,21 @@ impl<T: Real, const D: usize, S: Store, P: Store> VerletList<T, D, S, P> {
     }
 
     /// The rows' offsets into [`VerletList::candidates`] (one more than the particles).
-    #[cfg(feature = "alloc")]
     pub(crate) fn offsets(&self) -> &[u32] {
         &self.offsets
     }
 
     /// Every particle's candidates, row after row.
-    #[cfg(feature = "alloc")]
     pub(crate) fn candidates(&self) -> &[u32] {
         &self.j
     }
 
     /// Which build of the list this is (see the field).
-    #[cfg(feature = "alloc")]
     pub(crate) fn generation(&self) -> u64 {
         self.generation
     }
 
     /// The square of the radius the list answers for.
-    #[cfg(feature = "alloc")]
     pub(crate) fn radius2(&self) -> T {
         self.radius2
     }

@@ -54,12 +54,7 @@ pub struct Polynomials<const D: usize> {
     exps: Vec<[u8; D]>,
 }
 
-/// The largest degree [`Polynomials`] offers (K = 56 basis functions in 3D). Degrees 7 and 9
-/// were tried: in f64 their moment matrices near a corner of the support lose too many digits
-/// (reproduction errors up to 4e-4 at degree 7 and 7e-3 at degree 9 on random sets, against
-/// 3e-7 at degree 5; `docs/boundaries.md`), so orders n ≥ 2 are corrected to degree 5, exact
-/// for polynomials of degree 5.
-pub const MAX_DEGREE: usize = 5;
+pub use super::MAX_DEGREE;
 
 /// The largest basis: (MAX_DEGREE + 3 choose 3) functions in 3D.
 pub(crate) const MAX_SIDE: usize = 56;

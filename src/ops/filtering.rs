@@ -2,16 +2,13 @@
 //! φ_N) and Shepard interpolation at arbitrary points.
 
 use super::Sph;
-#[cfg(feature = "alloc")]
 use super::Weights;
 use crate::error::{Error, Quantity};
 use crate::kernel::Filter;
 use crate::math::real::Real;
-#[cfg(feature = "alloc")]
 use crate::neighbours::VerletList;
 use crate::neighbours::{Neighbours, PointNeighbours};
 use crate::par::Par;
-#[cfg(feature = "alloc")]
 use crate::particles::Store;
 use crate::particles::{Fields, check_len};
 use nalgebra::SVector;
@@ -117,12 +114,11 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
     }
 
     /// [`Sph::fit`] from the weights of `nb` at these fields' positions and volumes.
-    #[cfg(feature = "alloc")]
     pub(crate) fn fit_weighted<S: Store, P: Store>(
         &self,
         par: Par,
         nb: &VerletList<T, D, S, P>,
-        weights: &Weights<T>,
+        weights: &Weights<T, P>,
         form: FitForm,
         f: &Fields<'_, T, D>,
         out: FluidOutputs<'_, T, D>,
@@ -134,12 +130,11 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         }
     }
 
-    #[cfg(feature = "alloc")]
     fn fit_weighted_form<const DIFF: bool, S: Store, P: Store>(
         &self,
         par: Par,
         nb: &VerletList<T, D, S, P>,
-        weights: &Weights<T>,
+        weights: &Weights<T, P>,
         f: &Fields<'_, T, D>,
         out: FluidOutputs<'_, T, D>,
     ) -> Result<(), Error> {
@@ -153,12 +148,11 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
     }
 
     /// [`Sph::fit_scalar`] from the weights of `nb` at these fields' positions and volumes.
-    #[cfg(feature = "alloc")]
     pub(crate) fn fit_scalar_weighted<S: Store, P: Store>(
         &self,
         par: Par,
         nb: &VerletList<T, D, S, P>,
-        weights: &Weights<T>,
+        weights: &Weights<T, P>,
         form: FitForm,
         field: &[T],
         out: &mut [T],

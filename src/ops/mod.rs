@@ -57,19 +57,24 @@
 
 #[cfg(feature = "alloc")]
 pub mod corrected;
+
+/// The largest degree of the corrected kernels' polynomial basis (`corrected::Polynomials`;
+/// K = 56 basis functions in 3D). Degrees 7 and 9 were tried: in f64 their moment matrices
+/// near a corner of the support lose too many digits (reproduction errors up to 4e-4 at degree
+/// 7 and 7e-3 at degree 9 on random sets, against 3e-7 at degree 5; `docs/boundaries.md`), so
+/// orders n ≥ 2 are corrected to degree 5, exact for polynomials of degree 5.
+pub const MAX_DEGREE: usize = 5;
 pub mod defiltered;
 pub mod filtering;
 mod gather;
 mod subparticle;
 mod volume;
-#[cfg(feature = "alloc")]
 mod weights;
 
 pub use defiltered::{LaplacianInputs, OperatorOutputs};
 pub use filtering::{FitForm, FluidOutputs};
 pub use gather::{Finite, PairSum, Rows};
 pub use volume::VolumeElement;
-#[cfg(feature = "alloc")]
 pub(crate) use weights::Weights;
 
 use crate::error::Error;

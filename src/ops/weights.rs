@@ -8,13 +8,13 @@
 
 use super::Sph;
 use super::gather::{Rows, Sum, fill_rows};
+use crate::error::Storage;
 use crate::error::{Error, Quantity};
 use crate::kernel::Filter;
 use crate::math::real::Real;
 use crate::neighbours::{SlotRows, VerletList};
 use crate::par::{Par, for_blocks};
-use crate::particles::{Store, check_len};
-use alloc::vec::Vec;
+use crate::particles::{Column, DefaultStore, Store, check_len};
 use nalgebra::SVector;
 
 /// Slots per kernel batch of [`Sph::weigh`].
@@ -24,12 +24,22 @@ const LANES: usize = 16;
 /// beyond the list's radius (and w itself is zero beyond the support), whose term then adds an
 /// exact zero to a finite sum, which leaves it unchanged. Valid for the positions and volumes
 /// it was computed from; its owner recomputes it when either changes.
-#[derive(Clone, Debug, Default)]
-pub(crate) struct Weights<T> {
-    w: Vec<T>,
+/// The slots live in the store `P` (the Verlet list's slot store).
+pub(crate) struct Weights<T: Copy + Send + Sync, P: Store = DefaultStore> {
+    w: P::Col<T>,
     built_for: usize,
     /// The [`VerletList`] build the slots belong to.
     generation: u64,
+}
+
+impl<T: Copy + Send + Sync, P: Store> Default for Weights<T, P> {
+    fn default() -> Self {
+        Weights {
+            w: Default::default(),
+            built_for: 0,
+            generation: 0,
+        }
+    }
 }
 
 impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
@@ -42,11 +52,19 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         nb: &VerletList<T, D, S, P>,
         x: &[SVector<T, D>],
         vol: &[T],
-        out: &mut Weights<T>,
+        out: &mut Weights<T, P>,
     ) -> Result<(), Error> {
         check_len(Quantity::Volume, x.len(), vol.len())?;
         self.check_neighbours(nb, x)?;
-        out.w.resize(nb.pairs(), T::zero());
+        // The list's own slot store holds as many, so a fixed one fits them; refused (weights
+        // unchanged) only where a growable one cannot allocate.
+        out.w
+            .try_resize(nb.pairs(), T::zero())
+            .map_err(|capacity| Error::CapacityExceeded {
+                storage: Storage::Pairs,
+                capacity,
+                required: nb.pairs(),
+            })?;
         out.built_for = x.len();
         out.generation = nb.generation();
         let (cand, radius2) = (nb.candidates(), nb.radius2());
@@ -128,7 +146,7 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         &self,
         par: Par,
         nb: &VerletList<T, D, S, P>,
-        weights: &Weights<T>,
+        weights: &Weights<T, P>,
         op: &Sum<K, I, Pr, Fin>,
         out: O,
     ) -> Result<(), Error>

@@ -16,7 +16,7 @@ pub(crate) use fields::check_len;
 pub use fields::{ColumnsMut, Fields};
 #[cfg(feature = "alloc")]
 pub use store::Heap;
-pub use store::{Column, DefaultStore, Fixed, Store};
+pub use store::{Capacity, Column, DefaultModelStore, DefaultStore, Fixed, ModelStore, Store};
 
 use crate::error::{Error, Quantity, Storage};
 use crate::math::real::Real;

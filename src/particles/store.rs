@@ -95,3 +95,53 @@ pub type DefaultStore = Heap;
 /// `Heap` with `alloc`, a 1024-particle `Fixed` store otherwise.
 #[cfg(not(feature = "alloc"))]
 pub type DefaultStore = Fixed<1024>;
+
+/// The stores of a [`Model`](crate::model::Model): per-particle columns (its particle set and
+/// every scratch column of a step), the cells of its cell list, and the candidate slots of its
+/// Verlet list (and of the kernel weights on them). [`Heap`] grows all three; [`Capacity`]
+/// fixes each at compile time, so that a model runs without an allocator.
+pub trait ModelStore: 'static {
+    /// Per-particle columns.
+    type Particles: Store;
+    /// Per-cell columns of the cell list (one more entry than cells).
+    type Cells: Store;
+    /// Per-candidate columns: the Verlet list's neighbour indices and the weights on them.
+    type Slots: Store;
+}
+
+#[cfg(feature = "alloc")]
+impl ModelStore for Heap {
+    type Particles = Heap;
+    type Cells = Heap;
+    type Slots = Heap;
+}
+
+/// Fixed capacities for a model without an allocator: per-particle columns of `PARTICLES`
+/// entries, which hold `PARTICLES − 1` particles (the Verlet list's row offsets need one entry
+/// more than rows), `CELLS` entries per cell column (a grid of `CELLS − 1` cells), `SLOTS`
+/// candidate pairs in the Verlet list (about π (1.1 R/Δx)² per particle in 2D,
+/// (4π/3)(1.1 R/Δx)³ in 3D, R the support radius; [`Model::neighbour_slots`] tells a run's).
+/// A run that needs more is refused with
+/// [`Error::CapacityExceeded`](crate::Error::CapacityExceeded) naming the storage and what it
+/// lacked, the particles left as the step found them.
+///
+/// [`Model::neighbour_slots`]: crate::model::Model::neighbour_slots
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Capacity<const PARTICLES: usize, const CELLS: usize, const SLOTS: usize>;
+
+impl<const PARTICLES: usize, const CELLS: usize, const SLOTS: usize> ModelStore
+    for Capacity<PARTICLES, CELLS, SLOTS>
+{
+    type Particles = Fixed<PARTICLES>;
+    type Cells = Fixed<CELLS>;
+    type Slots = Fixed<SLOTS>;
+}
+
+/// The default [`ModelStore`]: [`Heap`] with `alloc`, else room for 1024 particles (with up to
+/// 64 candidates each) in 2D.
+#[cfg(feature = "alloc")]
+pub type DefaultModelStore = Heap;
+/// The default [`ModelStore`]: [`Heap`] with `alloc`, else room for 1024 particles (with up to
+/// 64 candidates each) in 2D.
+#[cfg(not(feature = "alloc"))]
+pub type DefaultModelStore = Capacity<1024, 1024, 65536>;

@@ -25,5 +25,6 @@ mod properties;
 mod remedies;
 mod shear_layer;
 mod spectrum;
+mod storage;
 mod subparticle;
 mod taylor_green_3d;

@@ -2,8 +2,12 @@
 //! a label, as the bits of an `f32`.
 
 use nalgebra::Vector2;
+use sphi::model::{
+    Adjoint, Eos, FickianShifting, Integrator, Lambda42, LaplacianViscosity, Lattice, Model,
+    ModelParticles, Paper, Params, Physics, Scheme, ShiftedViscous, Terms, Viscous, remesh,
+};
 use sphi::ops::{FluidOutputs, LaplacianInputs};
-use sphi::particles::Fixed;
+use sphi::particles::{Capacity, Fixed, ModelStore};
 use sphi::{
     Adf, CellList, Domain, Error, Filter, FitForm, Neighbours, Par, Particles, Rational, Sph,
     WendlandC6,
@@ -13,6 +17,171 @@ use sphi::{
 pub const SIDE: usize = 16;
 /// Particles.
 pub const COUNT: usize = SIDE * SIDE;
+/// Time steps of each model run.
+pub const STEPS: usize = 4;
+
+/// The stores of the model runs: per-particle columns of one entry more than particles (the
+/// Verlet list's row offsets), the cell grid, and the Verlet list's candidates (G₉ at h/Δx 3
+/// has about 137 per particle; Wendland C6 at 1.5, 35).
+pub type SphIStore = Capacity<{ COUNT + 1 }, 64, { 40 * 1024 }>;
+/// The textbook baseline's stores.
+pub type TextbookStore = Capacity<{ COUNT + 1 }, 64, { 12 * 1024 }>;
+
+/// A model's particle set and equation of state.
+type Vortex<M> = (
+    ModelParticles<f32, 2, <M as ModelStore>::Particles>,
+    Eos<f32>,
+);
+
+/// The driver's Taylor–Green vortex (Re 100, U = 1, Ma 0.1) on the 16 × 16 lattice, in f32.
+fn vortex<M: ModelStore>() -> Result<Vortex<M>, Error> {
+    let eos = Eos::new(1.0f32, 10.0, 0.0)?;
+    let mut p = ModelParticles::<f32, 2, M::Particles>::default();
+    let dx = 1.0 / SIDE as f32;
+    let tau = 2.0 * core::f32::consts::PI;
+    for k in 0..COUNT {
+        let x = Vector2::new((k % SIDE) as f32 + 0.5, (k / SIDE) as f32 + 0.5) * dx;
+        let (s, c) = (libm::sinf(tau * x.x), libm::cosf(tau * x.x));
+        let (sy, cy) = (libm::sinf(tau * x.y), libm::cosf(tau * x.y));
+        let u = Vector2::new(s * cy, -c * sy);
+        let pr = 0.25 * (libm::cosf(2.0 * tau * x.x) + libm::cosf(2.0 * tau * x.y));
+        let rho = eos.density(pr);
+        p.push(x, u, rho * dx * dx, rho, pr)?;
+    }
+    Ok((p, eos))
+}
+
+/// A model run's configuration: h/Δx, physics, parameters, remeshed every step or not.
+struct Run<P> {
+    hdx: f32,
+    physics: P,
+    params: Params<f32>,
+    remeshed: bool,
+}
+
+/// `STEPS` steps of the vortex with the model's own time step; every particle's x, u, ρ, p
+/// after each step under `name`, the ticks of the steps (remeshing included) as a note.
+fn steps<F, const N: usize, P, S, M>(
+    sink: &mut impl Sink,
+    clock: &mut impl Clock,
+    name: &str,
+    cfg: Run<P>,
+) -> Result<(), Error>
+where
+    F: Filter,
+    P: Physics<f32, 2>,
+    S: Scheme<f32> + Default,
+    M: ModelStore,
+{
+    let dx = 1.0 / SIDE as f32;
+    let (mut p, eos) = vortex::<M>()?;
+    let domain = Domain::unit_periodic();
+    let mut model = Model::<F, 2, N, f32, P, S, M>::new(
+        cfg.hdx * dx,
+        eos,
+        cfg.physics,
+        cfg.params,
+        domain,
+        Par::Seq,
+    )?;
+    let lattice = Lattice::new(domain, dx)?;
+    let mut ticks = 0;
+    for step in 0..STEPS {
+        let t0 = clock.now();
+        let dt = model.dt(&p)?;
+        model.step(&mut p, dt)?;
+        if cfg.remeshed {
+            remesh::<Lambda42, f32, 2>(&mut p, &lattice)?;
+        }
+        ticks += clock.now() - t0;
+        for i in 0..p.len() {
+            let k = 6 * (step * COUNT + i);
+            let (x, u) = (p.x()[i], p.u()[i]);
+            for (o, v) in [x.x, x.y, u.x, u.y, p.rho()[i], p.p()[i]]
+                .into_iter()
+                .enumerate()
+            {
+                sink.value(name, k + o, v);
+            }
+        }
+    }
+    sink.note(
+        name,
+        format_args!("ticks {ticks} slots {}", model.neighbour_slots()),
+    );
+    Ok(())
+}
+
+/// The model on the device: the driver's default SPH-i (G₉ n = 1 at h/Δx 3, adjoint,
+/// symplectic, remeshed with Λ₄,₂ every step) and its textbook baseline (Wendland C6 at h/Δx
+/// 1.5, midpoint, Fickian shifting 0.3), then a capacity too small for the run, refused.
+pub fn models(sink: &mut impl Sink, clock: &mut impl Clock) -> Result<(), Error> {
+    let nu = 0.01f32;
+    let viscous: Viscous<f32> = Terms::new(
+        LaplacianViscosity { mu: nu },
+        Default::default(),
+        Default::default(),
+        Default::default(),
+    );
+    let sph_i = Run {
+        hdx: 3.0,
+        physics: viscous,
+        params: Params {
+            integrator: Integrator::Symplectic,
+            ..Params::default()
+        },
+        remeshed: true,
+    };
+    steps::<Rational<9>, 1, _, Adjoint, SphIStore>(sink, clock, "model_sphi", sph_i)?;
+    let shifted: ShiftedViscous<f32> = Terms::new(
+        LaplacianViscosity { mu: nu },
+        Default::default(),
+        Default::default(),
+        FickianShifting { coefficient: 0.3 },
+    );
+    let textbook = Run {
+        hdx: 1.5,
+        physics: shifted,
+        params: Params::textbook(),
+        remeshed: false,
+    };
+    steps::<WendlandC6, 0, _, Paper, TextbookStore>(sink, clock, "model_textbook", textbook)?;
+    // SPH-i's candidates in the textbook run's slots: a typed refusal, not a panic.
+    let refused = Run {
+        hdx: 3.0,
+        physics: viscous,
+        params: Params::default(),
+        remeshed: false,
+    };
+    match steps::<Rational<9>, 1, _, Adjoint, TextbookStore>(sink, clock, "unused", refused) {
+        Err(e) => sink.note("refused", format_args!("{e}")),
+        Ok(()) => sink.note(
+            "refused",
+            format_args!("nothing (a bug: the slots were too few)"),
+        ),
+    }
+    // A step far above the stable limit, and a state with a non-finite velocity.
+    let (mut p, eos) = vortex::<TextbookStore>()?;
+    let mut model = Model::<WendlandC6, 2, 0, f32, _, Paper, TextbookStore>::new(
+        1.5 / SIDE as f32,
+        eos,
+        shifted,
+        Params::textbook(),
+        Domain::unit_periodic(),
+        Par::Seq,
+    )?;
+    let dt = model.dt(&p)?;
+    let too_long = model.step(&mut p, 100.0 * dt);
+    p.columns_mut().u[3].x = f32::NAN;
+    let non_finite = model.step(&mut p, dt);
+    for outcome in [too_long, non_finite] {
+        match outcome {
+            Err(e) => sink.note("refused", format_args!("{e}")),
+            Ok(()) => sink.note("refused", format_args!("nothing (a bug: a step ran)")),
+        }
+    }
+    Ok(())
+}
 
 /// Where the results go.
 pub trait Sink {
@@ -140,5 +309,5 @@ pub fn run(sink: &mut impl Sink, clock: &mut impl Clock) -> Result<(), Error> {
             format_args!("nothing (a bug: particle 257 was stored)"),
         ),
     }
-    Ok(())
+    models(sink, clock)
 }

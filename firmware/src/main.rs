@@ -1,5 +1,5 @@
-//! SPH-i on an emulated Cortex-M4F: runs [`sphi_firmware::compute::run`] in f32 without an
-//! allocator, prints every result over semihosting as `value <label> <index> <bits>`, then the
+//! SPH-i on an emulated Cortex-M4F: runs [`sphi_firmware::compute::run`] (kernels, operators,
+//! model steps) in f32 without an allocator, prints every result over semihosting as `value <label> <index> <bits>`, then the
 //! stack high-water mark (by painting) and the SysTick ticks of the operator passes, and exits
 //! with status 0 (1 on an error, which it prints first).
 #![no_std]

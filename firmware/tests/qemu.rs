@@ -73,12 +73,17 @@ fn qemu(elf: &PathBuf) -> (String, Option<i32>) {
         .stderr(Stdio::inherit())
         .spawn()
         .expect("qemu-system-arm (Debian package qemu-system-arm) is not installed");
+    // Read while it runs: the model's results overflow a pipe's buffer, which would stall it.
+    let mut stdout = child.stdout.take().unwrap();
+    let reader = std::thread::spawn(move || {
+        let mut out = String::new();
+        std::io::Read::read_to_string(&mut stdout, &mut out).unwrap();
+        out
+    });
     let start = Instant::now();
     loop {
         if let Some(status) = child.try_wait().unwrap() {
-            let mut out = String::new();
-            std::io::Read::read_to_string(child.stdout.as_mut().unwrap(), &mut out).unwrap();
-            return (out, status.code());
+            return (reader.join().unwrap(), status.code());
         }
         if start.elapsed() > Duration::from_secs(120) {
             child.kill().unwrap();
@@ -93,8 +98,17 @@ fn the_device_computes_what_the_host_computes_to_the_last_bit() {
     let (out, status) = qemu(&elf("SPHI_FIRMWARE", "device"));
     assert_eq!(status, Some(0), "firmware failed:\n{out}");
     assert!(!out.contains("panicked"), "{out}");
-    let mut host = Host::default();
-    compute::run(&mut host, &mut NoClock).unwrap();
+    // The models' fixed stores live on the stack, as on the device: a thread with room.
+    let host = std::thread::Builder::new()
+        .stack_size(64 << 20)
+        .spawn(|| {
+            let mut host = Host::default();
+            compute::run(&mut host, &mut NoClock).map(|()| host)
+        })
+        .unwrap()
+        .join()
+        .unwrap()
+        .unwrap();
     let mut device = BTreeMap::new();
     let mut notes = BTreeMap::<String, Vec<String>>::new();
     for line in out.lines() {
@@ -149,6 +163,31 @@ fn the_device_computes_what_the_host_computes_to_the_last_bit() {
             .iter()
             .any(|m| m.contains("capacity 256, 257 required"))
     );
+    // The model's refusal of a Verlet list that does not fit its slots.
+    assert!(
+        host_refused
+            .iter()
+            .any(|m| m.contains("pair storage full: capacity 12288,")),
+        "{host_refused:?}"
+    );
+    // A step above MAX_CFL and a non-finite velocity: refused, not run.
+    assert!(
+        host_refused
+            .iter()
+            .any(|m| m.starts_with("parameter dt = ") && m.contains("MAX_CFL")),
+        "{host_refused:?}"
+    );
+    assert!(
+        host_refused
+            .iter()
+            .any(|m| m.starts_with("unstable at step 0 ")),
+        "{host_refused:?}"
+    );
+    // Both model runs stored every particle's state after every step.
+    for name in ["model_sphi", "model_textbook"] {
+        let n = host.values.keys().filter(|(l, _)| l == name).count();
+        assert_eq!(n, 6 * compute::STEPS * compute::COUNT, "{name}");
+    }
     // The measurements the README reports, printed for the record.
     for key in [
         "pairs",
@@ -156,6 +195,8 @@ fn the_device_computes_what_the_host_computes_to_the_last_bit() {
         "ticks_gradient",
         "stack_bytes",
         "ticks_per_million_instructions",
+        "model_sphi",
+        "model_textbook",
     ] {
         eprintln!("{key}: {:?}", notes.get(key));
     }

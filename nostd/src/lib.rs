@@ -34,7 +34,10 @@ pub extern "C" fn sphi_rational_gauss(q: f64) -> f64 {
 /// A moment table entry, read at run time.
 #[unsafe(no_mangle)]
 pub extern "C" fn sphi_mt(k: usize) -> f64 {
-    Moments::<WendlandC6, 3>::SQUARE.get(k).copied().unwrap_or(f64::NAN)
+    Moments::<WendlandC6, 3>::SQUARE
+        .get(k)
+        .copied()
+        .unwrap_or(f64::NAN)
 }
 
 /// A fixed-capacity particle set, cell list and FIT + D(u|φ) on a 4 × 4 lattice: the whole
@@ -65,6 +68,51 @@ pub extern "C" fn sphi_fixed_pipeline() -> f64 {
         let mut div = [0.0; 16];
         sph.divergence(Par::Seq, &cells, &p.fields(), &mut div)?;
         Ok(rho.iter().sum::<f64>() / 16.0 + div[0] * 0.0)
+    };
+    run().unwrap_or(f64::NAN)
+}
+
+/// One time step of the SPH-i model (G₉ n = 1 at h/Δx 1.5, Laplacian viscosity, remeshed) on a periodic
+/// 8 × 8 lattice over fixed-capacity stores: the model without an allocator. Returns the
+/// kinetic energy after the step (NaN on any error).
+#[unsafe(no_mangle)]
+pub extern "C" fn sphi_fixed_model_step() -> f64 {
+    use sphi::model::{
+        Eos, Lambda42, LaplacianViscosity, Lattice, ModelParticles, Params, SphI, Terms, Viscous,
+        remesh,
+    };
+    use sphi::particles::Capacity;
+    use sphi::{Domain, Par};
+    type Store = Capacity<65, 16, 8192>;
+    let run = || -> Result<f64, sphi::Error> {
+        let dx = 1.0 / 8.0;
+        let mut p = ModelParticles::<f64, 2, sphi::particles::Fixed<65>>::default();
+        for k in 0..64 {
+            let x = Vector2::new((k % 8) as f64 + 0.5, (k / 8) as f64 + 0.5) * dx;
+            let u = Vector2::new(x.y - 0.5, 0.5 - x.x) * 0.1;
+            p.push(x, u, dx * dx, 1.0, 0.0)?;
+        }
+        let physics: Viscous<f64> = Terms::new(
+            LaplacianViscosity { mu: 0.01 },
+            Default::default(),
+            Default::default(),
+            Default::default(),
+        );
+        let domain = Domain::unit_periodic();
+        let eos = Eos::new(1.0, 10.0, 0.0)?;
+        let mut model =
+            SphI::<Rational<9>, 2, 1, f64, Viscous<f64>, sphi::model::Adjoint, Store>::new(
+                1.5 * dx,
+                eos,
+                physics,
+                Params::default(),
+                domain,
+                Par::Seq,
+            )?;
+        let dt = model.dt(&p)?;
+        model.step(&mut p, dt)?;
+        remesh::<Lambda42, f64, 2>(&mut p, &Lattice::new(domain, dx)?)?;
+        Ok(model.diagnostics(&p)?.kinetic_energy)
     };
     run().unwrap_or(f64::NAN)
 }

@@ -178,9 +178,10 @@ impl Csv {
         Ok(Csv { file })
     }
 
-    /// Appends one row, every value with 11 significant digits.
+    /// Appends one row, every value in the shortest decimal form that reads back to the same
+    /// f64 (so that two runs, or a run and another program, compare to the last bit).
     pub fn row(&mut self, values: &[f64]) -> io::Result<()> {
-        let line: Vec<String> = values.iter().map(|v| format!("{v:.10e}")).collect();
+        let line: Vec<String> = values.iter().map(|v| format!("{v:e}")).collect();
         writeln!(self.file, "{}", line.join(","))?;
         self.file.flush()
     }

@@ -60,7 +60,9 @@ struct Run<P> {
 }
 
 /// `STEPS` steps of the vortex with the model's own time step; every particle's x, u, ρ, p
-/// after each step under `name`, the ticks of the steps (remeshing included) as a note.
+/// after each step under `name`, the ticks of the steps (remeshing included) as a note. Not
+/// inlined: each run's model and stores then live in a frame of their own, one at a time.
+#[inline(never)]
 fn steps<F, const N: usize, P, S, M>(
     sink: &mut impl Sink,
     clock: &mut impl Clock,
@@ -146,21 +148,28 @@ pub fn models(sink: &mut impl Sink, clock: &mut impl Clock) -> Result<(), Error>
         remeshed: false,
     };
     steps::<WendlandC6, 0, _, Paper, TextbookStore>(sink, clock, "model_textbook", textbook)?;
-    // SPH-i's candidates in the textbook run's slots: a typed refusal, not a panic.
+    // A wider support than its slots were sized for (h/Δx 3.5: about 186 candidates per
+    // particle): a typed refusal, not a panic. The same model type as the run above, so that
+    // it costs no build time.
     let refused = Run {
-        hdx: 3.0,
+        hdx: 3.5,
         physics: viscous,
         params: Params::default(),
         remeshed: false,
     };
-    match steps::<Rational<9>, 1, _, Adjoint, TextbookStore>(sink, clock, "unused", refused) {
+    match steps::<Rational<9>, 1, _, Adjoint, SphIStore>(sink, clock, "unused", refused) {
         Err(e) => sink.note("refused", format_args!("{e}")),
         Ok(()) => sink.note(
             "refused",
             format_args!("nothing (a bug: the slots were too few)"),
         ),
     }
-    // A step far above the stable limit, and a state with a non-finite velocity.
+    refusals(sink, shifted)
+}
+
+/// A step far above the stable limit, and a state with a non-finite velocity: refused.
+#[inline(never)]
+fn refusals(sink: &mut impl Sink, shifted: ShiftedViscous<f32>) -> Result<(), Error> {
     let (mut p, eos) = vortex::<TextbookStore>()?;
     let mut model = Model::<WendlandC6, 2, 0, f32, _, Paper, TextbookStore>::new(
         1.5 / SIDE as f32,

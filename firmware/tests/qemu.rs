@@ -167,7 +167,7 @@ fn the_device_computes_what_the_host_computes_to_the_last_bit() {
     assert!(
         host_refused
             .iter()
-            .any(|m| m.contains("pair storage full: capacity 12288,")),
+            .any(|m| m.contains("pair storage full: capacity 40960,")),
         "{host_refused:?}"
     );
     // A step above MAX_CFL and a non-finite velocity: refused, not run.

@@ -14,8 +14,9 @@ use sphi::{Error, Filter, Par, Rational, WendlandC6};
 /// 16 × 16 particles, as on the device.
 const SIDE: usize = 16;
 const COUNT: usize = SIDE * SIDE;
-/// Room for the SPH-i run's candidates (G₉ at h/Δx 3), checked against the growable run.
-const SLOTS: usize = 48 * 1024;
+/// Room for the SPH-i run's candidates (G₉ at h/Δx 3: 35,072), checked against the growable
+/// run; not for those at h/Δx 3.5.
+const SLOTS: usize = 40 * 1024;
 /// One entry more than particles per column: the Verlet list's row offsets.
 type Fits = Capacity<{ COUNT + 1 }, 64, SLOTS>;
 
@@ -161,14 +162,16 @@ fn a_model_over_fixed_storage_steps_as_the_growable_one_does_bit_for_bit() {
     });
 }
 
-/// The first step of SPH-i over the stores `M`: its error and whether the particles kept their
-/// state (as a set: the cell list sorts them before a later refusal).
-fn first_step<M: ModelStore>() -> (Error, bool) {
+/// The first step of SPH-i over the run's stores at h/Δx `hdx`: its error and whether the
+/// particles kept their state (as a set: the cell list sorts them before a later refusal). The
+/// same model type as the run: a capacity is exceeded by the support, not by another type.
+fn first_step(hdx: f64) -> (Error, bool) {
+    type M = Fits;
     let tg = TaylorGreen::default();
     let dx = 1.0 / SIDE as f64;
     let cfg = sph_i();
     let mut model = Model::<Rational<9>, 2, 1, f64, Viscous<f64>, Adjoint, M>::new(
-        cfg.hdx * dx,
+        hdx * dx,
         tg.eos(),
         cfg.physics,
         cfg.params,
@@ -176,8 +179,8 @@ fn first_step<M: ModelStore>() -> (Error, bool) {
         Par::Seq,
     )
     .unwrap();
-    let mut p = particles::<M::Particles>();
-    let sorted = |p: &ModelParticles<f64, 2, M::Particles>| {
+    let mut p = particles::<<M as ModelStore>::Particles>();
+    let sorted = |p: &ModelParticles<f64, 2, <M as ModelStore>::Particles>| {
         let mut s = state(p);
         s.sort_unstable();
         s
@@ -191,30 +194,30 @@ fn first_step<M: ModelStore>() -> (Error, bool) {
 #[test]
 fn capacities_too_small_for_the_run_are_refused_by_name_and_leave_the_state() {
     on_big_stack(|| {
-        // Candidates: about 160 per particle do not fit 8 each.
-        let (e, kept) = first_step::<Capacity<{ COUNT + 1 }, 64, { 8 * COUNT }>>();
+        // Candidates: a support of h/Δx 3.5 has more than the slots sized for 3.
+        let (e, kept) = first_step(3.5);
         assert!(
             matches!(
                 e,
                 Error::CapacityExceeded {
                     storage: Storage::Pairs,
-                    capacity: 2048,
+                    capacity: SLOTS,
                     required,
-                } if required > 2048
+                } if required > SLOTS
             ),
             "{e:?}"
         );
         assert!(kept, "the refused step changed the particles");
-        // Cells: the grid at the support and its skin, with its end marker, needs more than 4.
-        let (e, kept) = first_step::<Capacity<{ COUNT + 1 }, 4, SLOTS>>();
+        // Cells: at h/Δx 0.5 the grid of the support and its skin has 14 × 14 cells, not 63.
+        let (e, kept) = first_step(0.5);
         assert!(
             matches!(
                 e,
                 Error::CapacityExceeded {
                     storage: Storage::Cells,
-                    capacity: 4,
-                    ..
-                }
+                    capacity: 64,
+                    required,
+                } if required > 64
             ),
             "{e:?}"
         );

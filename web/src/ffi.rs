@@ -38,7 +38,23 @@ fn on<R>(h: i32, fallback: R, f: impl FnOnce(&mut Pane, &mut String) -> R) -> R 
     })
 }
 
-/// A new pane: `scene` 0 Taylor–Green, 1 double shear layer; `filter` 0 rational-9,
+fn scene_kind(scene: u32) -> SceneKind {
+    match scene {
+        0 => SceneKind::TaylorGreen,
+        1 => SceneKind::DoubleShearLayer,
+        _ => SceneKind::DamBreak,
+    }
+}
+
+/// The driver's default resolution (`k` = 0) and end time (`k` = 1) of `scene` (numbered as
+/// for [`sphi_new`]).
+#[unsafe(no_mangle)]
+pub extern "C" fn sphi_scene_default(scene: u32, k: u32) -> f64 {
+    let (n, t_end) = scene_kind(scene).defaults();
+    if k == 0 { n as f64 } else { t_end }
+}
+
+/// A new pane: `scene` 0 Taylor–Green, 1 double shear layer, 2 dam break; `filter` 0 rational-9,
 /// 1 wendland-c6; `baseline` 1 for textbook SPH. Its handle, or −1 with the refusal in the
 /// text buffer.
 #[unsafe(no_mangle)]
@@ -51,10 +67,7 @@ pub extern "C" fn sphi_new(
     t_end: f64,
     outputs: u32,
 ) -> i32 {
-    let scene = match scene {
-        0 => SceneKind::TaylorGreen,
-        _ => SceneKind::DoubleShearLayer,
-    };
+    let scene = scene_kind(scene);
     let filter = match filter {
         0 => FilterKind::Rational9,
         _ => FilterKind::WendlandC6,
@@ -182,10 +195,31 @@ pub extern "C" fn sphi_positions(h: i32) -> *const f64 {
     on(h, core::ptr::null(), |p, _| p.draw_buffers().0.as_ptr())
 }
 
-/// A pointer to pane `h`'s speeds ([`sphi_len`] f64) as of the last [`sphi_positions`].
+/// A pointer to pane `h`'s speeds ([`sphi_len`] f64; NaN for a wall particle) as of the last
+/// [`sphi_positions`].
 #[unsafe(no_mangle)]
 pub extern "C" fn sphi_speeds(h: i32) -> *const f64 {
-    on(h, core::ptr::null(), |p, _| p.draw_buffers().1.as_ptr())
+    on(h, core::ptr::null(), |p, _| p.speeds().as_ptr())
+}
+
+/// The velocity scale of pane `h`'s scene (for colours).
+#[unsafe(no_mangle)]
+pub extern "C" fn sphi_speed_scale(h: i32) -> f64 {
+    on(h, f64::NAN, |p, _| p.speed_scale())
+}
+
+/// The particle spacing Δx of pane `h`.
+#[unsafe(no_mangle)]
+pub extern "C" fn sphi_spacing(h: i32) -> f64 {
+    on(h, f64::NAN, |p, _| p.spacing())
+}
+
+/// Coordinate `k` of pane `h`'s domain box: 0 x_lo, 1 y_lo, 2 x_hi, 3 y_hi (NaN beyond).
+#[unsafe(no_mangle)]
+pub extern "C" fn sphi_bounds(h: i32, k: u32) -> f64 {
+    on(h, f64::NAN, |p, _| {
+        p.bounds().get(k as usize).copied().unwrap_or(f64::NAN)
+    })
 }
 
 /// The text buffer: the last error message or summary.

@@ -3,11 +3,12 @@
 //! page's numbers are the driver's to the bit.
 
 use sphi::model::{
-    Adjoint, AtWalls, BodyForce, Eos, FickianShifting, Integrator, Lambda42, LaplacianViscosity,
-    Lattice, Model, ModelParticles, NoDiffusion, NoShifting, NodeDensity, Paper, Params, Physics,
-    Scheme, Terms, UniformBody, remesh_at_walls,
+    Adjoint, AtWalls, BodyForce, Diffusion, FickianShifting, Integrator, Lambda42,
+    LaplacianViscosity, Lattice, Model, ModelParticles, NoDiffusion, NoShifting, NodeDensity,
+    Paper, Params, Physics, Scheme, Terms, ThermalDiffusion, UniformBody, remesh_at_walls,
 };
-use sphi::scene::{DoubleShearLayer, Sample, Scene, TaylorGreen, wall_layers};
+use sphi::ops::FitForm;
+use sphi::scene::{DamBreak, DoubleShearLayer, Sample, Scene, Setup, TaylorGreen, wall_layers};
 use sphi::{Error, Filter, Par, Rational, WendlandC6};
 
 /// The scenes the page offers.
@@ -17,6 +18,8 @@ pub enum SceneKind {
     TaylorGreen,
     /// The double shear layer at Re 10⁴ (Brown & Minion's thick layer).
     DoubleShearLayer,
+    /// The dam break (Koshizuka & Oka's column): walls and a free surface, not remeshed.
+    DamBreak,
 }
 
 /// The filters the page compiles (the native driver's default build compiles the same two).
@@ -109,38 +112,24 @@ fn hdx(order: usize) -> f64 {
 type Remeshed = Terms<LaplacianViscosity<f64>, NoDiffusion, UniformBody<f64, 2>, NoShifting>;
 type Shifted =
     Terms<LaplacianViscosity<f64>, NoDiffusion, UniformBody<f64, 2>, FickianShifting<f64>>;
+/// The driver's physics for a free surface: the artificial (Laplacian) viscosity, δ-SPH's
+/// diffusion (δ = 0.1, γ = 1.4), gravity, no shifting.
+type Surface =
+    Terms<LaplacianViscosity<f64>, ThermalDiffusion<f64>, UniformBody<f64, 2>, NoShifting>;
 
-/// A model of the configuration, for a scene with viscosity `mu`, equation of state `eos` at
-/// spacing `dx`.
-fn model(cfg: &Config, mu: f64, eos: Eos<f64>, dx: f64) -> Result<Box<dyn Stepper>, Error> {
-    let domain = sphi::Domain::unit_periodic();
-    let h = hdx(cfg.order) * dx;
-    let body = UniformBody::with_acceleration(Default::default());
-    if cfg.baseline {
-        let physics: Shifted = Terms::new(
-            LaplacianViscosity { mu },
-            NoDiffusion,
-            body,
-            FickianShifting { coefficient: 0.3 },
-        );
-        let m = Model::<WendlandC6, 2, 0, f64, Shifted, Paper>::new(
-            h,
-            eos,
-            physics,
-            Params::textbook(),
-            domain,
-            Par::Seq,
-        )?;
-        return Ok(Box::new(m));
-    }
-    let physics: Remeshed = Terms::new(LaplacianViscosity { mu }, NoDiffusion, body, NoShifting);
-    let params = Params {
-        integrator: Integrator::Symplectic,
-        ..Params::default()
-    };
-    macro_rules! sph_i {
+/// SPH-i at the configuration's filter and order with `physics` and `params`, the adjoint
+/// scheme; `h` the smoothing length.
+fn sph_i<P: Physics<f64, 2> + 'static>(
+    cfg: &Config,
+    h: f64,
+    setup: &Setup,
+    physics: P,
+    params: Params<f64>,
+) -> Result<Box<dyn Stepper>, Error> {
+    let (eos, domain) = (setup.eos, setup.domain);
+    macro_rules! build {
         ($f:ty, $n:literal) => {
-            Box::new(Model::<$f, 2, $n, f64, Remeshed, Adjoint>::new(
+            Box::new(Model::<$f, 2, $n, f64, P, Adjoint>::new(
                 h,
                 eos,
                 physics,
@@ -151,14 +140,62 @@ fn model(cfg: &Config, mu: f64, eos: Eos<f64>, dx: f64) -> Result<Box<dyn Steppe
         };
     }
     Ok(match (cfg.filter, cfg.order) {
-        (FilterKind::Rational9, 0) => sph_i!(Rational<9>, 0),
-        (FilterKind::Rational9, 1) => sph_i!(Rational<9>, 1),
-        (FilterKind::Rational9, 2) => sph_i!(Rational<9>, 2),
-        (FilterKind::WendlandC6, 0) => sph_i!(WendlandC6, 0),
-        (FilterKind::WendlandC6, 1) => sph_i!(WendlandC6, 1),
-        (FilterKind::WendlandC6, 2) => sph_i!(WendlandC6, 2),
+        (FilterKind::Rational9, 0) => build!(Rational<9>, 0),
+        (FilterKind::Rational9, 1) => build!(Rational<9>, 1),
+        (FilterKind::Rational9, 2) => build!(Rational<9>, 2),
+        (FilterKind::WendlandC6, 0) => build!(WendlandC6, 0),
+        (FilterKind::WendlandC6, 1) => build!(WendlandC6, 1),
+        (FilterKind::WendlandC6, 2) => build!(WendlandC6, 2),
         (_, n) => return Err(order_refused(cfg.filter, n)),
     })
+}
+
+/// Textbook SPH as the driver's baseline runs it: Wendland C6, order 0, the paper's scheme.
+fn textbook<P: Physics<f64, 2> + 'static>(
+    h: f64,
+    setup: &Setup,
+    physics: P,
+) -> Result<Box<dyn Stepper>, Error> {
+    let m = Model::<WendlandC6, 2, 0, f64, P, Paper>::new(
+        h,
+        setup.eos,
+        physics,
+        Params::textbook(),
+        setup.domain,
+        Par::Seq,
+    )?;
+    Ok(Box::new(m))
+}
+
+/// The model the driver builds for the configuration (`sph2d`'s defaults, `dispatch.rs`).
+fn model(cfg: &Config, setup: &Setup) -> Result<Box<dyn Stepper>, Error> {
+    let h = hdx(cfg.order) * setup.dx;
+    let mu = setup.mu;
+    let body = UniformBody::with_acceleration(setup.body);
+    let symplectic = Params {
+        integrator: Integrator::Symplectic,
+        ..Params::default()
+    };
+    if cfg.scene == SceneKind::DamBreak {
+        let diffusion = ThermalDiffusion::from_delta(0.1, h, setup.eos.c0, 1.4);
+        let physics: Surface = Terms::new(LaplacianViscosity { mu }, diffusion, body, NoShifting);
+        if cfg.baseline {
+            return textbook(h, setup, physics);
+        }
+        // The truncated support of a free surface wants the FIT exact for constants.
+        let params = Params {
+            fit_form: FitForm::Difference,
+            ..symplectic
+        };
+        return sph_i(cfg, h, setup, physics, params);
+    }
+    if cfg.baseline {
+        let shifting = FickianShifting { coefficient: 0.3 };
+        let physics: Shifted = Terms::new(LaplacianViscosity { mu }, NoDiffusion, body, shifting);
+        return textbook(h, setup, physics);
+    }
+    let physics: Remeshed = Terms::new(LaplacianViscosity { mu }, NoDiffusion, body, NoShifting);
+    sph_i(cfg, h, setup, physics, symplectic)
 }
 
 /// The refusal of an order this page does not run.
@@ -177,6 +214,18 @@ fn order_refused(filter: FilterKind, n: usize) -> Error {
     }
 }
 
+impl SceneKind {
+    /// The scene's default resolution and end time in the driver (`SceneInfo`).
+    pub fn defaults(self) -> (usize, f64) {
+        let info = match self {
+            SceneKind::TaylorGreen => TaylorGreen::default().info(),
+            SceneKind::DoubleShearLayer => DoubleShearLayer::default().info(),
+            SceneKind::DamBreak => DamBreak::default().info(),
+        };
+        (info.resolution, info.t_end)
+    }
+}
+
 /// One scene run by one model.
 pub struct Pane {
     cfg: Config,
@@ -184,6 +233,14 @@ pub struct Pane {
     model: Box<dyn Stepper>,
     particles: ModelParticles<f64, 2>,
     lattice: Lattice<f64, 2>,
+    /// SPH-i on a periodic scene: remeshed after every step.
+    remeshed: bool,
+    /// The scene's velocity scale (c₀ Ma), for colours.
+    speed_scale: f64,
+    /// The domain's box: lo, hi.
+    bounds: [f64; 4],
+    /// The particle spacing Δx.
+    dx: f64,
     layers: usize,
     h: f64,
     /// The next output time's index (1-based, as the driver counts).
@@ -229,9 +286,19 @@ impl Pane {
                 requirement: "1 to 10000",
             });
         }
-        let scene: Box<dyn Scene> = match cfg.scene {
-            SceneKind::TaylorGreen => Box::new(TaylorGreen::default()),
-            SceneKind::DoubleShearLayer => Box::new(DoubleShearLayer::default()),
+        let (scene, mach): (Box<dyn Scene>, f64) = match cfg.scene {
+            SceneKind::TaylorGreen => {
+                let s = TaylorGreen::default();
+                (Box::new(s), s.mach)
+            }
+            SceneKind::DoubleShearLayer => {
+                let s = DoubleShearLayer::default();
+                (Box::new(s), s.mach)
+            }
+            SceneKind::DamBreak => {
+                let s = DamBreak::default();
+                (Box::new(s), s.mach)
+            }
         };
         let filter_support = if cfg.baseline {
             WendlandC6::SUPPORT
@@ -243,15 +310,20 @@ impl Pane {
         };
         let layers = wall_layers(hdx(cfg.order) * filter_support)?;
         let setup = scene.setup(cfg.resolution, layers)?;
-        let model = model(&cfg, setup.mu, setup.eos, setup.dx)?;
+        let model = model(&cfg, &setup)?;
         let now = Sample {
             time: model.time(),
             kinetic_energy: model.kinetic_energy(&setup.particles)?,
             enstrophy: None,
         };
         let diag = scene.diagnostics(cfg.resolution, now, &setup.particles, now, None)?;
+        let (lo, hi) = (setup.domain.lo(), setup.domain.hi());
         Ok(Pane {
             cfg,
+            remeshed: !cfg.baseline && scene.info().remeshed,
+            speed_scale: setup.eos.c0 * mach,
+            bounds: [lo[0], lo[1], hi[0], hi[1]],
+            dx: setup.dx,
             scene,
             model,
             h: hdx(cfg.order) * setup.dx,
@@ -305,7 +377,7 @@ impl Pane {
             .dt(&self.particles)?
             .min(target - self.model.time());
         self.model.step(&mut self.particles, dt)?;
-        if !self.cfg.baseline {
+        if self.remeshed {
             remesh_at_walls::<Lambda42, f64, 2>(
                 &mut self.particles,
                 &self.lattice,
@@ -391,12 +463,31 @@ impl Pane {
         self.stopped
     }
 
-    /// Positions (x, y interleaved) and speeds of every particle, for drawing.
+    /// The scene's velocity scale, for colours.
+    pub fn speed_scale(&self) -> f64 {
+        self.speed_scale
+    }
+    /// The domain's box: x_lo, y_lo, x_hi, y_hi.
+    pub fn bounds(&self) -> [f64; 4] {
+        self.bounds
+    }
+    /// The particle spacing Δx.
+    pub fn spacing(&self) -> f64 {
+        self.dx
+    }
+
+    /// The speeds of the last [`Pane::draw_buffers`].
+    pub fn speeds(&self) -> &[f64] {
+        &self.speed
+    }
+
+    /// Positions (x, y interleaved) and speeds of every particle (NaN for a wall particle),
+    /// for drawing.
     pub fn draw_buffers(&mut self) -> (&[f64], &[f64]) {
         self.xy.clear();
         self.speed.clear();
-        for u in self.particles.u() {
-            self.speed.push(u.norm());
+        for (u, t) in self.particles.u().iter().zip(self.particles.extra()) {
+            self.speed.push(if t.wall { f64::NAN } else { u.norm() });
         }
         for x in self.particles.x() {
             self.xy.extend([x.x, x.y]);

@@ -339,13 +339,25 @@ impl Drop for Browser {
 }
 
 /// The native driver's kinetic energy at the last output, its steps and its summary line, for
-/// the test's configuration.
+/// the test's Taylor–Green configuration.
 fn driver(baseline: bool) -> (f64, usize, String) {
     driver_at(baseline, RESOLUTION, T_END, &[])
 }
 
 /// The same at resolution `n` to `t_end`, with `extra` options.
 fn driver_at(baseline: bool, n: usize, t_end: f64, extra: &[&str]) -> (f64, usize, String) {
+    let mut args = vec!["taylor-green".to_string()];
+    args.extend(["--resolution".into(), n.to_string()]);
+    args.extend(["--t-end".into(), t_end.to_string()]);
+    args.extend(extra.iter().map(|a| a.to_string()));
+    if baseline {
+        args.push("--baseline".into());
+    }
+    driver_run(&args)
+}
+
+/// `sph2d <args> --quiet --outputs 1`: the kinetic energy at its end, its steps and its line.
+fn driver_run(args: &[String]) -> (f64, usize, String) {
     let program = std::env::var_os("SPHI_SPH2D")
         .map(PathBuf::from)
         .unwrap_or_else(|| here().join("../target/release/examples/sph2d"));
@@ -354,23 +366,13 @@ fn driver_at(baseline: bool, n: usize, t_end: f64, extra: &[&str]) -> (f64, usiz
         "{} does not exist: build the driver (cargo build --release --example sph2d)",
         program.display()
     );
-    let out =
-        std::env::temp_dir().join(format!("sphi-web-driver-{}-{baseline}", std::process::id()));
-    let mut args: Vec<String> = ["taylor-green", "--quiet", "--outputs", "1"]
-        .map(String::from)
-        .to_vec();
-    args.extend([
-        "--resolution".into(),
-        n.to_string(),
-        "--t-end".into(),
-        t_end.to_string(),
-        "--out".into(),
-        out.display().to_string(),
-    ]);
-    args.extend(extra.iter().map(|a| a.to_string()));
-    if baseline {
-        args.push("--baseline".into());
-    }
+    // A directory per call: the tests run in parallel.
+    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let out = std::env::temp_dir().join(format!("sphi-web-driver-{}-{call}", std::process::id()));
+    let mut args = args.to_vec();
+    args.extend(["--quiet", "--outputs", "1", "--out"].map(String::from));
+    args.push(out.display().to_string());
     let line = run(&program, &args, Duration::from_secs(60));
     let csv = std::fs::read_to_string(out.join("diagnostics.csv")).unwrap();
     let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
@@ -409,22 +411,43 @@ fn close(a: f64, b: f64) -> bool {
 
 #[test]
 fn the_panes_step_as_the_native_driver_does() {
+    let dam = |baseline: bool| Config {
+        scene: SceneKind::DamBreak,
+        filter: FilterKind::WendlandC6,
+        order: usize::from(!baseline),
+        resolution: 10,
+        ..config(baseline)
+    };
+    let dam_args = |baseline: bool| {
+        let mut a: Vec<String> = ["dam-break", "--resolution", "10", "--t-end"]
+            .map(String::from)
+            .to_vec();
+        a.push(T_END.to_string());
+        // The driver's dam break is textbook SPH unless an order is given (then Wendland C6).
+        let mode: &[&str] = if baseline {
+            &["--baseline", "--order", "0"]
+        } else {
+            &["--order", "1", "--filter", "wendland-c6"]
+        };
+        a.extend(mode.iter().map(|m| m.to_string()));
+        a
+    };
     for baseline in [false, true] {
-        let mut pane = Pane::new(config(baseline)).unwrap();
-        while !pane.done() {
-            pane.advance(100).unwrap();
+        for (cfg, (ke, steps, line)) in [
+            (config(baseline), driver(baseline)),
+            (dam(baseline), driver_run(&dam_args(baseline))),
+        ] {
+            let mut pane = Pane::new(cfg).unwrap();
+            while !pane.done() {
+                pane.advance(100).unwrap();
+            }
+            let own = pane.kinetic_energy().unwrap();
+            assert_eq!(pane.steps(), steps, "{cfg:?}");
+            // Natively the same code on the same maths: the same number.
+            assert_eq!(own.to_bits(), ke.to_bits(), "{cfg:?}: {own} against {ke}");
+            let summary = pane.summary().unwrap();
+            assert!(line.contains(&summary), "{summary:?} not in {line:?}");
         }
-        let (ke, steps, line) = driver(baseline);
-        let own = pane.kinetic_energy().unwrap();
-        assert_eq!(pane.steps(), steps, "baseline {baseline}");
-        // Natively the same code on the same maths: the same number.
-        assert_eq!(
-            own.to_bits(),
-            ke.to_bits(),
-            "baseline {baseline}: {own} against {ke}"
-        );
-        let summary = pane.summary().unwrap();
-        assert!(line.contains(&summary), "{summary:?} not in {line:?}");
     }
 }
 

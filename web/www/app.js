@@ -6,7 +6,7 @@
 // runs both panes to the end at once and writes the numbers into #result (tests/page.rs).
 "use strict";
 
-const SCENES = { "taylor-green": 0, "double-shear-layer": 1 };
+const SCENES = { "taylor-green": 0, "double-shear-layer": 1, "dam-break": 2 };
 const FILTERS = { "rational-9": 0, "wendland-c6": 1 };
 const COLOURS = { sphi: "#1f77b4", textbook: "#d62728" };
 
@@ -17,8 +17,7 @@ let playing = false;
 const $ = (id) => document.getElementById(id);
 
 function text() {
-  const ptr = wasm.sphi_text();
-  const len = wasm.sphi_text_len();
+  const [ptr, len] = [wasm.sphi_text(), wasm.sphi_text_len()];
   return new TextDecoder().decode(new Uint8Array(wasm.memory.buffer, ptr, len));
 }
 
@@ -71,23 +70,34 @@ class Pane {
     s += `kinetic energy ${ke.toExponential(6)}`;
     if (!Number.isNaN(exact)) s += ` (exact ${exact.toExponential(6)})`;
     if (!Number.isNaN(l2)) s += `\nL2 velocity error ${l2.toExponential(3)}`;
-    s += `\n${rate.toExponential(3)} particle-steps/s in this browser`;
+    s += Number.isFinite(rate)
+      ? `\n${rate.toExponential(3)} particle-steps/s in this browser`
+      : "\nparticle-steps/s: no time measured (a browser in virtual time)";
     s += `\nat the last output: ${this.summary()}`;
     if (this.failure) s += `\nSTOPPED: ${this.failure}`;
     return s;
   }
-  draw(canvas, resolution) {
-    const n = wasm.sphi_len(this.handle);
-    const xy = new Float64Array(wasm.memory.buffer, wasm.sphi_positions(this.handle), 2 * n);
-    const speed = new Float64Array(wasm.memory.buffer, wasm.sphi_speeds(this.handle), n);
+  // The particles in the domain's box, scaled to fit, coloured by speed over the scene's
+  // velocity scale; wall particles grey.
+  draw(canvas) {
+    const h = this.handle;
+    const n = wasm.sphi_len(h);
+    const [x0, y0, x1, y1] = [0, 1, 2, 3].map((k) => wasm.sphi_bounds(h, k));
+    const [scale, spacing] = [wasm.sphi_speed_scale(h), wasm.sphi_spacing(h)];
+    // Every call first: one that allocates may grow the memory and detach older views.
+    const [pxy, psp] = [wasm.sphi_positions(h), wasm.sphi_speeds(h)];
+    const xy = new Float64Array(wasm.memory.buffer, pxy, 2 * n);
+    const speed = new Float64Array(wasm.memory.buffer, psp, n);
     const ctx = canvas.getContext("2d");
     const w = canvas.width, hgt = canvas.height;
     ctx.fillStyle = "#fff";
     ctx.fillRect(0, 0, w, hgt);
-    const size = Math.max(1.5, w / resolution);
+    const px = Math.min(w / (x1 - x0), hgt / (y1 - y0));
+    const size = Math.max(1.5, spacing * px);
     for (let i = 0; i < n; i++) {
-      ctx.fillStyle = colour(speed[i]);
-      ctx.fillRect(xy[2 * i] * w - size / 2, (1 - xy[2 * i + 1]) * hgt - size / 2, size, size);
+      ctx.fillStyle = Number.isNaN(speed[i]) ? "#888" : colour(speed[i] / scale);
+      const x = (xy[2 * i] - x0) * px, y = hgt - (xy[2 * i + 1] - y0) * px;
+      ctx.fillRect(x - size / 2, y - size / 2, size, size);
     }
   }
 }
@@ -184,10 +194,9 @@ function reset() {
 
 function draw() {
   if (!panes) return;
-  const c = config();
   for (const p of Object.values(panes)) {
     $(`title-${p.name}`).textContent = p.label;
-    p.draw($(`flow-${p.name}`), c.resolution);
+    p.draw($(`flow-${p.name}`));
     $(`stats-${p.name}`).textContent = p.stats();
   }
   const all = Object.values(panes);
@@ -239,6 +248,17 @@ async function main() {
     $("result").textContent = "failed to load";
     return;
   }
+  // A scene's own resolution and end time, the driver's defaults, when it is chosen.
+  const defaults = () => {
+    const k = SCENES[$("scene").value];
+    $("resolution").value = wasm.sphi_scene_default(k, 0);
+    $("t_end").value = Number(wasm.sphi_scene_default(k, 1).toPrecision(6));
+  };
+  $("scene").addEventListener("change", () => {
+    defaults();
+    reset();
+  });
+  if (!params.has("resolution") && !params.has("t_end")) defaults();
   $("form").addEventListener("submit", (ev) => {
     ev.preventDefault();
     reset();

@@ -11,7 +11,9 @@
 //! σ the Newtonian deviatoric stress of the de-filtered velocity gradient (or the viscous term
 //! in Laplacian form, see [`Viscosity`]), and the filtered
 //! fields from the FIT at every stage. Which terms a scene has is fixed at compile time by
-//! [`Terms`]; a term that is off costs no memory and no pass over the neighbours.
+//! [`Terms`]; a term that is off costs no pass over the neighbours, and over growable storage
+//! no memory (over a fixed [`Capacity`](crate::particles::Capacity) every scratch column keeps
+//! its compile-time capacity, used or not).
 //!
 //! **Walls** are fixed particles tagged in [`Tag`], treated with the generalised wall boundary
 //! condition of Adami, Hu & Adams (J. Comput. Phys. 231 (2012) 7057–7075): before every

@@ -123,7 +123,10 @@ impl ModelStore for Heap {
 /// (4π/3)(1.1 R/Δx)³ in 3D, R the support radius; [`Model::neighbour_slots`] tells a run's).
 /// A run that needs more is refused with
 /// [`Error::CapacityExceeded`](crate::Error::CapacityExceeded) naming the storage and what it
-/// lacked, the particles left as the step found them.
+/// lacked, the particles left as the step found them. Fixed columns hold their capacity inline,
+/// so a model's scratch columns for terms that are off still take their space (about 180 bytes
+/// per particle in 2D `f32`, all columns together), and the Verlet list and the weights take
+/// `SLOTS` × 8 bytes in `f32`.
 ///
 /// [`Model::neighbour_slots`]: crate::model::Model::neighbour_slots
 #[derive(Clone, Copy, Debug, Default)]

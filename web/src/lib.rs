@@ -6,5 +6,8 @@
 //! Build: `bash web/build.sh` (adds the `wasm32-unknown-unknown` target, builds, copies the
 //! module into `www/`). Serve `www/` with any static server on the loopback address.
 
+// The driver's default h/Δx, the same file `sphi_drivers` includes.
+#[path = "../../examples/shared/defaults.rs"]
+mod defaults;
 pub mod ffi;
 pub mod sim;

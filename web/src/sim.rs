@@ -102,9 +102,14 @@ impl<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64>> Stepper
     }
 }
 
-/// The driver's default h/Δx (`examples/shared/defaults.rs`): 1.5 at order 0, 3 at n = 1, 2.
-fn hdx(order: usize) -> f64 {
-    if order == 0 { 1.5 } else { 3.0 }
+/// The driver's default h/Δx for the configuration's model (textbook SPH: Wendland C6).
+fn hdx(cfg: &Config) -> f64 {
+    let filter = if cfg.baseline {
+        FilterKind::WendlandC6
+    } else {
+        cfg.filter
+    };
+    crate::defaults::default_hdx(filter.name(), cfg.order)
 }
 
 /// The driver's physics for a periodic scene: Laplacian viscosity, no diffusion, the uniform
@@ -169,7 +174,7 @@ fn textbook<P: Physics<f64, 2> + 'static>(
 
 /// The model the driver builds for the configuration (`sph2d`'s defaults, `dispatch.rs`).
 fn model(cfg: &Config, setup: &Setup) -> Result<Box<dyn Stepper>, Error> {
-    let h = hdx(cfg.order) * setup.dx;
+    let h = hdx(cfg) * setup.dx;
     let mu = setup.mu;
     let body = UniformBody::with_acceleration(setup.body);
     let symplectic = Params {
@@ -308,7 +313,7 @@ impl Pane {
                 FilterKind::WendlandC6 => WendlandC6::SUPPORT,
             }
         };
-        let layers = wall_layers(hdx(cfg.order) * filter_support)?;
+        let layers = wall_layers(hdx(&cfg) * filter_support)?;
         let setup = scene.setup(cfg.resolution, layers)?;
         let model = model(&cfg, &setup)?;
         let now = Sample {
@@ -326,7 +331,7 @@ impl Pane {
             dx: setup.dx,
             scene,
             model,
-            h: hdx(cfg.order) * setup.dx,
+            h: hdx(&cfg) * setup.dx,
             particles: setup.particles,
             lattice: setup.lattice,
             layers,

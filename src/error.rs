@@ -249,6 +249,12 @@ pub enum Error {
         /// Particles passed now.
         given: usize,
     },
+    /// Another rank of a domain decomposition failed during the step, which this rank left at
+    /// the next halo exchange ([`Halo`](crate::model::Halo)).
+    PeerFailed {
+        /// The lowest rank that failed.
+        rank: usize,
+    },
 }
 
 impl fmt::Display for Error {
@@ -376,6 +382,9 @@ impl fmt::Display for Error {
                 f,
                 "neighbour structure built for {built_for} particles, called with {given}: rebuild it"
             ),
+            Error::PeerFailed { rank } => {
+                write!(f, "rank {rank} failed during the step: this rank left it")
+            }
         }
     }
 }

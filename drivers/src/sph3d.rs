@@ -24,9 +24,8 @@ use crate::sph2d::report::remesh_named;
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
 use sphi::model::{
-    Adjoint, Diagnostics, Eos, FickianShifting, Integrator, LaplacianViscosity, Model,
-    ModelParticles, NoBodyForce, NoDiffusion, NoShifting, Paper, Params, Physics, Scheme, Shifting,
-    Terms, Viscosity,
+    Adjoint, FickianShifting, Integrator, LaplacianViscosity, Model, ModelParticles, NoBodyForce,
+    NoDiffusion, NoShifting, Paper, Params, Physics, Scheme, Shifting, Stepper, Terms, Viscosity,
 };
 use sphi::scene::{Sample, TGV_RE1600, TaylorGreen3d, energy_budget, enstrophy};
 use sphi::{Filter, FitForm, Par};
@@ -324,16 +323,9 @@ fn io(e: impl std::fmt::Display) -> String {
     e.to_string()
 }
 
-/// What the run loop needs from a model: object safe, so that the loop and its outputs compile
-/// once for every model type.
-trait Stepper {
-    fn time(&self) -> f64;
-    fn steps(&self) -> usize;
-    fn dt(&self, p: &ModelParticles<f64, 3>) -> Result<f64, sphi::Error>;
-    fn step(&mut self, p: &mut ModelParticles<f64, 3>, dt: f64) -> Result<(), sphi::Error>;
-    fn eos(&self) -> Eos<f64>;
-    /// Mass, momentum, kinetic and internal energy of the fluid.
-    fn diagnostics(&self, p: &ModelParticles<f64, 3>) -> Result<Diagnostics<f64, 3>, sphi::Error>;
+/// What the run loop needs from a model beyond the library's [`Stepper`]: object safe, so that
+/// the loop and its outputs compile once for every model type.
+trait Gradient: Stepper<f64, 3> {
     /// The scheme's velocity gradient of `q`, sorted by a cell list of its own: the de-filtered
     /// one of SPH-i from a fresh FIT, the textbook one for the baseline.
     fn velocity_gradient(
@@ -343,27 +335,9 @@ trait Stepper {
     ) -> Result<Vec<nalgebra::Matrix3<f64>>, sphi::Error>;
 }
 
-impl<F: Filter, const N: usize, P: Physics<f64, 3>, S: Scheme<f64>> Stepper
+impl<F: Filter, const N: usize, P: Physics<f64, 3>, S: Scheme<f64>> Gradient
     for Model<F, 3, N, f64, P, S>
 {
-    fn time(&self) -> f64 {
-        Model::time(self)
-    }
-    fn steps(&self) -> usize {
-        Model::steps(self)
-    }
-    fn dt(&self, p: &ModelParticles<f64, 3>) -> Result<f64, sphi::Error> {
-        Model::dt(self, p)
-    }
-    fn step(&mut self, p: &mut ModelParticles<f64, 3>, dt: f64) -> Result<(), sphi::Error> {
-        Model::step(self, p, dt)
-    }
-    fn eos(&self) -> Eos<f64> {
-        *Model::eos(self)
-    }
-    fn diagnostics(&self, p: &ModelParticles<f64, 3>) -> Result<Diagnostics<f64, 3>, sphi::Error> {
-        Model::diagnostics(self, p)
-    }
     fn velocity_gradient(
         &self,
         par: Par,
@@ -375,7 +349,7 @@ impl<F: Filter, const N: usize, P: Physics<f64, 3>, S: Scheme<f64>> Stepper
 
 fn simulate(
     cfg: &Config,
-    model: &mut dyn Stepper,
+    model: &mut dyn Gradient,
     mut p: ModelParticles<f64, 3>,
     lattice: &sphi::model::Lattice<f64, 3>,
     scene: &TaylorGreen3d,
@@ -407,7 +381,7 @@ fn simulate(
     let mut outputs = 0usize;
     // What the remeshing alone changed of the energies (per unit mass, summed since t = 0).
     let mut by_remeshing = [0.0; 2];
-    let mut record = |model: &dyn Stepper,
+    let mut record = |model: &dyn Gradient,
                       p: &ModelParticles<f64, 3>,
                       by_remeshing: [f64; 2]|
      -> Result<(), String> {

@@ -70,14 +70,17 @@
 //! # Ok::<(), sphi::Error>(())
 //! ```
 
+pub mod halo;
 pub mod remesh;
 pub mod scheme;
 mod stepper;
+mod stepping;
 pub mod terms;
 
+pub use halo::{Halo, NoHalo};
 pub use remesh::{
     AtWalls, Lambda42, Lattice, M4, M4Prime, NodeDensity, RemeshKernel, remesh, remesh_at_walls,
-    remesh_bounded, remesh_with,
+    remesh_bounded, remesh_nodes, remesh_with,
 };
 pub use scheme::{
     Adjoint, AdjointOnW, AdjointSurfaceCorrected, AdjointSurfaceOnW, AdmRelaxation,
@@ -85,6 +88,7 @@ pub use scheme::{
     PlainSurface, Relaxation, Scheme, Surface, SurfaceOnW,
 };
 pub use stepper::{Diagnostics, MAX_CFL, Model, Rates, SphI, TimeStepLimits, Wcsph};
+pub use stepping::Stepper;
 pub use terms::{
     BodyForce, Diffusion, Driven, Euler, FickianShifting, FreeSurface, Inviscid,
     LaplacianViscosity, Newtonian, NoBodyForce, NoDiffusion, NoShifting, NoTensileTreatment,

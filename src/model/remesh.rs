@@ -29,6 +29,7 @@ use crate::error::{Error, Quantity};
 use crate::math::real::Real;
 use crate::neighbours::{CellList, PointNeighbours};
 use crate::particles::{Column, Domain, Particles, Store, layout_count, layout_size};
+use core::ops::Range;
 use nalgebra::SVector;
 
 /// A one-dimensional interpolation kernel of the lattice spacing, used as a tensor product.
@@ -349,9 +350,37 @@ pub fn remesh_at_walls<K: RemeshKernel, T: Real, const D: usize>(
     density: NodeDensity<T>,
     walls: AtWalls,
 ) -> Result<(), Error> {
+    remesh_nodes::<K, T, D>(particles, lattice, 0..lattice.len(), density, walls)
+}
+
+/// [`remesh_at_walls`] onto the nodes `nodes` of the lattice only (in the lattice's order,
+/// axis 0 fastest): what one rank of a domain decomposition does with its own particles and
+/// its ghosts, which must cover the kernel's reach around those nodes. Each node gathers the
+/// same particles in the same order as in the whole lattice's remeshing, so its values are
+/// the same to the bit; a node's index in an error is its index in the lattice. Refused with
+/// [`Error::InvalidParameter`] (`"nodes"`) for a range outside the lattice, or a part of it
+/// with [`NodeDensity::Shepard`] (whose mass offset is a sum over the whole lattice).
+pub fn remesh_nodes<K: RemeshKernel, T: Real, const D: usize>(
+    particles: &mut ModelParticles<T, D, impl Store>,
+    lattice: &Lattice<T, D>,
+    nodes: Range<usize>,
+    density: NodeDensity<T>,
+    walls: AtWalls,
+) -> Result<(), Error> {
+    let whole = nodes == (0..lattice.len());
+    if nodes.start > nodes.end
+        || nodes.end > lattice.len()
+        || (!whole && matches!(density, NodeDensity::Shepard(_)))
+    {
+        return Err(Error::InvalidParameter {
+            name: "nodes",
+            value: nodes.end as f64,
+            requirement: "a range of the lattice's nodes (all of them for the Shepard density)",
+        });
+    }
     let faces = walls_of(particles, lattice, walls, K::SUPPORT)?;
-    let sums = gather::<K, T, D, _>(particles, lattice, &faces)?;
-    let nodes = finish(particles, lattice, density, &sums)?;
+    let sums = gather::<K, T, D, _>(particles, lattice, &faces, nodes.clone())?;
+    let nodes = finish(particles, lattice, density, &sums, nodes.start)?;
     replace(particles, &nodes)
 }
 
@@ -382,7 +411,8 @@ pub fn remesh_bounded<K: RemeshKernel, P: RemeshKernel, T: Real, const D: usize>
 ) -> Result<T, Error> {
     // One wall scan for both kernels, checked against the wider stencil.
     let faces = walls_of(particles, lattice, walls, K::SUPPORT.max(P::SUPPORT))?;
-    let by_k = gather::<K, T, D, _>(particles, lattice, &faces)?;
+    let all = 0..lattice.len();
+    let by_k = gather::<K, T, D, _>(particles, lattice, &faces, all.clone())?;
     let before = particles
         .m()
         .iter()
@@ -392,7 +422,7 @@ pub fn remesh_bounded<K: RemeshKernel, P: RemeshKernel, T: Real, const D: usize>
         .fold(T::zero(), |e, ((&m, u), _)| e + m * u.dot(u));
     // The nodes from the sums if they carry no more kinetic energy than the particles did.
     let within = |sums: &[Sums<T, D>]| {
-        let nodes = finish(particles, lattice, density, sums).ok()?;
+        let nodes = finish(particles, lattice, density, sums, 0).ok()?;
         let after = nodes
             .iter()
             .fold(T::zero(), |e, (_, u, m, ..)| e + *m * u.dot(u));
@@ -402,7 +432,7 @@ pub fn remesh_bounded<K: RemeshKernel, P: RemeshKernel, T: Real, const D: usize>
         replace(particles, &nodes)?;
         return Ok(T::one());
     }
-    let by_p = gather::<P, T, D, _>(particles, lattice, &faces)?;
+    let by_p = gather::<P, T, D, _>(particles, lattice, &faces, all)?;
     let blend = |s: T| {
         let mut out = by_p.clone();
         for (o, k) in out.iter_mut().zip(by_k.iter()) {
@@ -434,7 +464,7 @@ pub fn remesh_bounded<K: RemeshKernel, P: RemeshKernel, T: Real, const D: usize>
     }
     let nodes = match nodes {
         Some(n) => n,
-        None => finish(particles, lattice, density, &blend(lo))?,
+        None => finish(particles, lattice, density, &blend(lo), 0)?,
     };
     replace(particles, &nodes)?;
     Ok(lo)
@@ -473,11 +503,12 @@ struct Sums<T: Real, const D: usize> {
     vw: T,
 }
 
-/// Every node's sums with the kernel `K`, its stencil folded across `faces`.
+/// The sums of the nodes `nodes` with the kernel `K`, its stencil folded across `faces`.
 fn gather<K: RemeshKernel, T: Real, const D: usize, S: Store>(
     particles: &ModelParticles<T, D, S>,
     lattice: &Lattice<T, D>,
     faces: &[[Option<Face<T, D>>; 2]; D],
+    nodes: Range<usize>,
 ) -> Result<S::Col<Sums<T, D>>, Error> {
     let dx = lattice.spacing;
     let inv = dx.recip();
@@ -535,7 +566,7 @@ fn gather<K: RemeshKernel, T: Real, const D: usize, S: Store>(
     let mut cells = CellList::<T, D, S, S>::default();
     cells.rebuild(&mut fluid, &lattice.domain, radius)?;
     let mut sums = S::Col::<Sums<T, D>>::default();
-    for k in 0..lattice.len() {
+    for k in nodes {
         let xk = lattice.node(k);
         let (mut m, mut mom, mut pv) = (T::zero(), SVector::<T, D>::zeros(), T::zero());
         let mut vw = T::zero();
@@ -633,11 +664,13 @@ fn finish<T: Real, const D: usize, S: Store>(
     lattice: &Lattice<T, D>,
     density: NodeDensity<T>,
     sums: &[Sums<T, D>],
+    first: usize,
 ) -> Result<S::Col<Node<T, D>>, Error> {
     let dx = lattice.spacing;
     let cell_volume = (0..D).fold(T::one(), |v, _| v * dx);
     let mut nodes = S::Col::<Node<T, D>>::default();
     for (k, &Sums { m, mom, pv, vw }) in sums.iter().enumerate() {
+        let k = first + k;
         let xk = lattice.node(k);
         if !(m.is_finite() && m > T::zero()) {
             return Err(Error::NonPositive {

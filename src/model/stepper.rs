@@ -1,5 +1,6 @@
 //! The position-Verlet stepper for the SPH-i model.
 
+use super::halo::{Column as HaloColumn, Halo, NoHalo};
 use super::scheme::{Paper, Relaxation, Scheme};
 use super::terms::{BodyForce, Diffusion, Physics, ShiftedViscous, Shifting, Tensile, Viscosity};
 use super::{Eos, Integrator, ModelParticles, Params};
@@ -430,6 +431,11 @@ where
         })
     }
 
+    /// The search radius of the step's cell and Verlet lists: the support with a skin of 10 %.
+    pub fn neighbour_radius(&self) -> T {
+        self.sph.radius() * T::of(1.0 + SKIN)
+    }
+
     /// The kernels.
     pub fn sph(&self) -> &Sph<F, D, N, T> {
         &self.sph
@@ -602,7 +608,7 @@ where
     ) -> Result<Rates<'_, T, D>, Error> {
         self.rebuild_neighbours(particles)?;
         self.resize(particles.len())?;
-        self.evaluate(particles, Want::All)?;
+        self.evaluate(particles, Want::All, &mut NoHalo)?;
         Ok(Rates {
             density: &self.work.drho,
             pressure: &self.work.dp,
@@ -638,6 +644,34 @@ where
         particles: &mut ModelParticles<T, D, M::Particles>,
         dt: T,
     ) -> Result<(), Error> {
+        self.step_with(particles, dt, &mut NoHalo)
+    }
+
+    /// [`Model::step`] on one rank of a domain decomposition: `particles` are the rank's own
+    /// and its ghosts (copies of other ranks' particles, [`Halo::is_ghost`]), and `halo`
+    /// overwrites the ghosts' entries of every column a later pass reads from a neighbour,
+    /// after the pass that wrote it ([`Halo::exchange`]; see the [halo module](super::halo)).
+    /// A step exchanges after the wall pass and the FIT of every evaluation, after the
+    /// momentum pass's Q where the adjoint needs ⟨Q⟩, after every other pass whose output a
+    /// neighbour sum reads (σ, the diffusion's FITs, the relaxation's sweeps, the shifting) and
+    /// after every update of the state: 11 exchanges for the default symplectic adjoint step.
+    /// The particles must already be in the order the step's cell list sorts them into (the
+    /// rebuild is then the identity and the ghosts stay where the halo put them). Refused with
+    /// [`Error::InvalidParameter`] (`"halo"`) for what an exchange cannot carry: the corrected
+    /// free-surface schemes and [`Params::reuse_neighbours`].
+    pub fn step_with(
+        &mut self,
+        particles: &mut ModelParticles<T, D, M::Particles>,
+        dt: T,
+        halo: &mut dyn Halo<T, D>,
+    ) -> Result<(), Error> {
+        if halo.distributed() && (S::SURFACE_CORRECTED.is_some() || self.params.reuse_neighbours) {
+            return Err(Error::InvalidParameter {
+                name: "halo",
+                value: 1.0,
+                requirement: "a distributed step without corrected surfaces or reused neighbours",
+            });
+        }
         if !(dt.is_finite() && dt > T::zero()) {
             return Err(bad("dt", dt, "finite and positive"));
         }
@@ -658,13 +692,13 @@ where
             self.work.rho0.copy_from_slice(c.rho);
             self.work.p0.copy_from_slice(c.p);
         }
-        let mut outcome = self.stages(particles, dt);
+        let mut outcome = self.stages(particles, dt, halo);
         if reused && matches!(outcome, Err(Error::MovedSinceRebuild { .. })) {
             // The kept lists did not cover this step's moves: the step again, from its start,
             // with lists built for it (what a step without reuse would have done).
             self.restore(particles);
             self.rebuild_neighbours(particles)?;
-            outcome = self.stages(particles, dt);
+            outcome = self.stages(particles, dt, halo);
         }
         if let Err(e) = outcome {
             // An operator that wrote a non-finite value is the run going unstable.
@@ -704,31 +738,32 @@ where
         &mut self,
         particles: &mut ModelParticles<T, D, M::Particles>,
         dt: T,
+        halo: &mut dyn Halo<T, D>,
     ) -> Result<(), Error> {
         let half = dt * T::of(0.5);
         match self.params.integrator {
             Integrator::Midpoint => {
-                self.evaluate(particles, Want::All)?;
-                self.advance(particles, half, Stage::Half);
-                self.evaluate(particles, Want::All)?;
-                self.advance(particles, dt, Stage::Full);
+                self.evaluate(particles, Want::All, halo)?;
+                self.advance(particles, half, Stage::Half, halo)?;
+                self.evaluate(particles, Want::All, halo)?;
+                self.advance(particles, dt, Stage::Full, halo)?;
             }
             Integrator::Symplectic => {
                 // (x, ρ, p) drift half a step, u kicks with the rates there, (x, ρ, p) drift
                 // again with the new u: Störmer–Verlet for the acoustic pair as well. The
                 // second drift reads dρ/dt and dp/dt only.
-                self.evaluate(particles, Want::All)?;
-                self.advance(particles, half, Stage::Half);
-                self.evaluate(particles, Want::All)?;
-                self.advance(particles, dt, Stage::Kick);
-                self.evaluate(particles, Want::Fields)?;
-                self.drift_fields(particles, half);
+                self.evaluate(particles, Want::All, halo)?;
+                self.advance(particles, half, Stage::Half, halo)?;
+                self.evaluate(particles, Want::All, halo)?;
+                self.advance(particles, dt, Stage::Kick, halo)?;
+                self.evaluate(particles, Want::Fields, halo)?;
+                self.drift_fields(particles, half, halo)?;
             }
         }
         if P::Shifting::ON {
-            self.shift(particles)?;
+            self.shift(particles, halo)?;
         }
-        self.check(particles)
+        self.check(particles, halo)
     }
 
     /// The cell list of the support and its skin (which sorts the particles by cell), and the
@@ -740,7 +775,7 @@ where
         particles: &mut ModelParticles<T, D, M::Particles>,
     ) -> Result<(), Error> {
         self.builds += 1;
-        let radius = self.sph.radius() * T::of(1.0 + SKIN);
+        let radius = self.neighbour_radius();
         self.cells.rebuild(particles, &self.domain, radius)?;
         if self.pairs.built_at(particles.x()) {
             return Ok(());
@@ -862,7 +897,11 @@ where
     /// drag the filtered velocity ũ of the fluid beside the wall towards zero. (The full mirror
     /// stays in the continuity equation: textbook SPH, which has no FIT, goes unstable in the dam
     /// break at N = 40 with the normal mirror there.)
-    fn walls(&mut self, particles: &mut ModelParticles<T, D, M::Particles>) -> Result<(), Error> {
+    fn walls(
+        &mut self,
+        particles: &mut ModelParticles<T, D, M::Particles>,
+        halo: &mut dyn Halo<T, D>,
+    ) -> Result<(), Error> {
         let b = self.physics.body().acceleration();
         let sph = &self.sph;
         let nb = &self.pairs;
@@ -917,7 +956,15 @@ where
                 c.u[i] = w.wall_u[i];
             }
         }
-        Ok(())
+        // A wall ghost's sums saw a cut support: its owner's values (and the slip velocity the
+        // FIT reads).
+        halo.exchange(&mut [
+            HaloColumn::Scalar(c.p),
+            HaloColumn::Scalar(c.rho),
+            HaloColumn::Vector(c.u),
+            HaloColumn::Vector(&mut w.wall_u),
+            HaloColumn::Vector(&mut w.wall_slip),
+        ])
     }
 
     /// Rates dρ/dt, dp/dt, du/dt of every fluid particle at the current state.
@@ -929,10 +976,11 @@ where
         &mut self,
         particles: &mut ModelParticles<T, D, M::Particles>,
         want: Want,
+        halo: &mut dyn Halo<T, D>,
     ) -> Result<(), Error> {
         let momentum = want == Want::All;
         self.refresh_pairs(particles.x())?;
-        self.walls(particles)?;
+        self.walls(particles, halo)?;
         {
             let c = particles.columns_mut();
             for ((v, &m), &rho) in c.vol.iter_mut().zip(c.m.iter()).zip(c.rho.iter()) {
@@ -984,6 +1032,11 @@ where
                         }
                     }
                 }
+                halo.exchange(&mut [
+                    HaloColumn::Scalar(c.rho_f),
+                    HaloColumn::Scalar(c.p_f),
+                    HaloColumn::Vector(c.u_f),
+                ])?;
             }
         }
         let bound = T::of(0.95 * D as f64);
@@ -1001,6 +1054,7 @@ where
                 |_, d| d,
             );
             sph.gather(par, nb, x, &op, &mut self.work.near[..])?;
+            halo.exchange(&mut [HaloColumn::Scalar(&mut self.work.near)])?;
         }
         #[cfg(feature = "alloc")]
         if let Some(degree) = S::SURFACE_CORRECTED {
@@ -1054,6 +1108,10 @@ where
                 let ws = &w.weights;
                 sph.fit_scalar_weighted(par, nb, ws, form, &w.kappa, &mut w.kappa_f)?;
                 sph.fit_scalar_weighted(par, nb, ws, form, &w.inv_rho, &mut w.inv_rho_f)?;
+                halo.exchange(&mut [
+                    HaloColumn::Scalar(&mut w.kappa_f),
+                    HaloColumn::Scalar(&mut w.inv_rho_f),
+                ])?;
             }
         }
         if P::Viscosity::ON && !P::Viscosity::LAPLACIAN && momentum {
@@ -1063,6 +1121,7 @@ where
             for (s, g) in w.sigma.iter_mut().zip(w.grad_u.iter()) {
                 *s = (g + g.transpose() - SMatrix::identity() * (g.trace() * third)) * mu;
             }
+            halo.exchange(&mut [HaloColumn::Matrix(&mut w.sigma)])?;
         }
         let tag = particles.extra();
         let mu = self.physics.viscosity().mu();
@@ -1305,6 +1364,9 @@ where
         );
         let outs = (&mut w.drho[..], &mut w.dp[..], &mut w.du[..], &mut w.q[..]);
         sph.gather(par, nb, x, &op, outs)?;
+        if S::ADJOINT && momentum && !self.params.textbook {
+            halo.exchange(&mut [HaloColumn::Vector(&mut w.q)])?;
+        }
         if S::ADJOINT && momentum {
             // du −= ⟨Q⟩ (the FIT of Q; Q itself for textbook SPH).
             let (q, du) = (&w.q, &mut w.du);
@@ -1389,6 +1451,7 @@ where
                     );
                     sph.replay(par, nb, &w.weights, &op, &mut w.relax_next[..])?;
                 }
+                halo.exchange(&mut [HaloColumn::Vector(&mut w.relax_next)])?;
                 core::mem::swap(&mut w.relax, &mut w.relax_next);
             }
             for ((d, v), t) in w.du.iter_mut().zip(w.relax.iter()).zip(tag) {
@@ -1407,7 +1470,13 @@ where
     /// √(1 + (ωΔt)⁴/4) per step, which the acoustic modes of weakly compressible SPH do not
     /// survive.) [`Stage::Kick`] is the full step of u and x only: the kick of
     /// [`Integrator::Symplectic`], whose ρ and p keep their half-step values for the second drift.
-    fn advance(&mut self, particles: &mut ModelParticles<T, D, M::Particles>, h: T, stage: Stage) {
+    fn advance(
+        &mut self,
+        particles: &mut ModelParticles<T, D, M::Particles>,
+        h: T,
+        stage: Stage,
+        halo: &mut dyn Halo<T, D>,
+    ) -> Result<(), Error> {
         let w = &self.work;
         let c = particles.columns_mut();
         let half = T::of(0.5);
@@ -1427,11 +1496,22 @@ where
                 c.p[i] = w.p0[i] + w.dp[i] * h;
             }
         }
+        halo.exchange(&mut [
+            HaloColumn::Vector(c.x),
+            HaloColumn::Vector(c.u),
+            HaloColumn::Scalar(c.rho),
+            HaloColumn::Scalar(c.p),
+        ])
     }
 
     /// The second drift of [`Integrator::Symplectic`]: ρ and p by half a step with the rates at
     /// (xⁿ⁺¹, uⁿ⁺¹).
-    fn drift_fields(&mut self, particles: &mut ModelParticles<T, D, M::Particles>, h: T) {
+    fn drift_fields(
+        &mut self,
+        particles: &mut ModelParticles<T, D, M::Particles>,
+        h: T,
+        halo: &mut dyn Halo<T, D>,
+    ) -> Result<(), Error> {
         let w = &self.work;
         let c = particles.columns_mut();
         for i in 0..c.x.len() {
@@ -1441,12 +1521,17 @@ where
             c.rho[i] += w.drho[i] * h;
             c.p[i] += w.dp[i] * h;
         }
+        halo.exchange(&mut [HaloColumn::Scalar(c.rho), HaloColumn::Scalar(c.p)])
     }
 
     /// Fickian shifting δr = −A h² ∇C, ∇C_i = Σ_j V_j ∇w_ij, capped at 0.1 h; with
     /// [`Shifting::SURFACE`], projected onto the tangent where ∇·r_i = −Σ_j V_j r_ij·∇w_ij is
     /// below the threshold (the same pass computes both sums).
-    fn shift(&mut self, particles: &mut ModelParticles<T, D, M::Particles>) -> Result<(), Error> {
+    fn shift(
+        &mut self,
+        particles: &mut ModelParticles<T, D, M::Particles>,
+        halo: &mut dyn Halo<T, D>,
+    ) -> Result<(), Error> {
         self.refresh_pairs(particles.x())?;
         let h = self.sph.h();
         let a = self.physics.shifting().coefficient() * h * h;
@@ -1487,12 +1572,16 @@ where
         for (x, d) in c.x.iter_mut().zip(self.work.shift.iter()) {
             *x += d;
         }
-        Ok(())
+        halo.exchange(&mut [HaloColumn::Vector(c.x)])
     }
 
     /// The first fluid particle with a non-finite field, a density outside the band, a speed
     /// above the Mach limit or a position outside a non-periodic domain.
-    fn check(&self, particles: &ModelParticles<T, D, M::Particles>) -> Result<(), Error> {
+    fn check(
+        &self,
+        particles: &ModelParticles<T, D, M::Particles>,
+        halo: &dyn Halo<T, D>,
+    ) -> Result<(), Error> {
         let (lo, hi) = (
             self.params.density_band.0 * self.eos.rho0,
             self.params.density_band.1 * self.eos.rho0,
@@ -1509,7 +1598,7 @@ where
             value: value.as_f64(),
         };
         for i in 0..particles.len() {
-            if particles.extra()[i].wall {
+            if particles.extra()[i].wall || halo.is_ghost(i) {
                 continue;
             }
             let x = particles.x()[i];

@@ -199,6 +199,14 @@ impl<T: Real, const D: usize, S: Store, C: Store> CellList<T, D, S, C> {
         Ok(())
     }
 
+    /// The flat index (axis 0 fastest) of the cell of the current grid that holds `x`, a
+    /// position inside the box (periodic coordinates wrapped, as [`CellList::rebuild`] does
+    /// before it bins): the key the rebuild sorts by, for code that must order particles as a
+    /// rebuild would (a domain decomposition's ranks).
+    pub fn cell_of(&self, x: &SVector<T, D>) -> usize {
+        self.flat_cell(x)
+    }
+
     #[inline]
     fn flat_cell(&self, x: &SVector<T, D>) -> usize {
         let mut c = 0;

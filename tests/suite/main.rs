@@ -15,6 +15,7 @@ mod corrected;
 mod dam_break;
 mod downstream;
 mod extremes;
+mod halo;
 mod layers;
 mod model;
 mod moments;

@@ -5,7 +5,7 @@
 use sphi::model::{
     Adjoint, AtWalls, BodyForce, Diffusion, FickianShifting, Integrator, Lambda42,
     LaplacianViscosity, Lattice, Model, ModelParticles, NoDiffusion, NoShifting, NodeDensity,
-    Paper, Params, Physics, Scheme, Terms, ThermalDiffusion, UniformBody, remesh_at_walls,
+    Paper, Params, Physics, Stepper, Terms, ThermalDiffusion, UniformBody, remesh_at_walls,
 };
 use sphi::ops::FitForm;
 use sphi::scene::{DamBreak, DoubleShearLayer, Sample, Scene, Setup, TaylorGreen, wall_layers};
@@ -73,35 +73,6 @@ pub struct Config {
     pub outputs: usize,
 }
 
-/// What the pane's loop needs from a model: object safe, so that the loop is compiled once.
-trait Stepper {
-    fn time(&self) -> f64;
-    fn steps(&self) -> usize;
-    fn dt(&self, p: &ModelParticles<f64, 2>) -> Result<f64, Error>;
-    fn step(&mut self, p: &mut ModelParticles<f64, 2>, dt: f64) -> Result<(), Error>;
-    fn kinetic_energy(&self, p: &ModelParticles<f64, 2>) -> Result<f64, Error>;
-}
-
-impl<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64>> Stepper
-    for Model<F, 2, N, f64, P, S>
-{
-    fn time(&self) -> f64 {
-        Model::time(self)
-    }
-    fn steps(&self) -> usize {
-        Model::steps(self)
-    }
-    fn dt(&self, p: &ModelParticles<f64, 2>) -> Result<f64, Error> {
-        Model::dt(self, p)
-    }
-    fn step(&mut self, p: &mut ModelParticles<f64, 2>, dt: f64) -> Result<(), Error> {
-        Model::step(self, p, dt)
-    }
-    fn kinetic_energy(&self, p: &ModelParticles<f64, 2>) -> Result<f64, Error> {
-        Ok(self.diagnostics(p)?.kinetic_energy)
-    }
-}
-
 /// The driver's default h/Δx for the configuration's model (textbook SPH: Wendland C6).
 fn hdx(cfg: &Config) -> f64 {
     let filter = if cfg.baseline {
@@ -130,7 +101,7 @@ fn sph_i<P: Physics<f64, 2> + 'static>(
     setup: &Setup,
     physics: P,
     params: Params<f64>,
-) -> Result<Box<dyn Stepper>, Error> {
+) -> Result<Box<dyn Stepper<f64, 2>>, Error> {
     let (eos, domain) = (setup.eos, setup.domain);
     macro_rules! build {
         ($f:ty, $n:literal) => {
@@ -160,7 +131,7 @@ fn textbook<P: Physics<f64, 2> + 'static>(
     h: f64,
     setup: &Setup,
     physics: P,
-) -> Result<Box<dyn Stepper>, Error> {
+) -> Result<Box<dyn Stepper<f64, 2>>, Error> {
     let m = Model::<WendlandC6, 2, 0, f64, P, Paper>::new(
         h,
         setup.eos,
@@ -173,7 +144,7 @@ fn textbook<P: Physics<f64, 2> + 'static>(
 }
 
 /// The model the driver builds for the configuration (`sph2d`'s defaults, `dispatch.rs`).
-fn model(cfg: &Config, setup: &Setup) -> Result<Box<dyn Stepper>, Error> {
+fn model(cfg: &Config, setup: &Setup) -> Result<Box<dyn Stepper<f64, 2>>, Error> {
     let h = hdx(cfg) * setup.dx;
     let mu = setup.mu;
     let body = UniformBody::with_acceleration(setup.body);
@@ -235,7 +206,7 @@ impl SceneKind {
 pub struct Pane {
     cfg: Config,
     scene: Box<dyn Scene>,
-    model: Box<dyn Stepper>,
+    model: Box<dyn Stepper<f64, 2>>,
     particles: ModelParticles<f64, 2>,
     lattice: Lattice<f64, 2>,
     /// SPH-i on a periodic scene: remeshed after every step.
@@ -318,7 +289,7 @@ impl Pane {
         let model = model(&cfg, &setup)?;
         let now = Sample {
             time: model.time(),
-            kinetic_energy: model.kinetic_energy(&setup.particles)?,
+            kinetic_energy: model.diagnostics(&setup.particles)?.kinetic_energy,
             enstrophy: None,
         };
         let diag = scene.diagnostics(cfg.resolution, now, &setup.particles, now, None)?;
@@ -408,7 +379,7 @@ impl Pane {
     fn sample(&self) -> Result<Sample, Error> {
         Ok(Sample {
             time: self.model.time(),
-            kinetic_energy: self.model.kinetic_energy(&self.particles)?,
+            kinetic_energy: self.model.diagnostics(&self.particles)?.kinetic_energy,
             enstrophy: None,
         })
     }
@@ -431,7 +402,7 @@ impl Pane {
     }
     /// Σ ½ m |u|² of the fluid now, as the driver's `kinetic_energy` column.
     pub fn kinetic_energy(&self) -> Result<f64, Error> {
-        self.model.kinetic_energy(&self.particles)
+        Ok(self.model.diagnostics(&self.particles)?.kinetic_energy)
     }
     /// The exact kinetic energy now (the Taylor–Green vortex's; `None` for a scene without).
     pub fn exact_kinetic_energy(&self) -> Option<f64> {

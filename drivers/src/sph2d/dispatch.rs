@@ -9,6 +9,7 @@
 //! and `--features all-terms` every physics bundle. A configuration that is not compiled in is
 //! refused before the run with the feature that enables it.
 
+use super::backend::{Backend, Serial};
 use super::cli::{Config, SchemeName, TensileName, ViscousForm};
 use super::report::{self, Summary};
 use sphi::Filter;
@@ -45,10 +46,10 @@ sphi::filters! {offered: "gaussian", "wendland-c2", "wendland-c4", "wendland-c6"
 /// The filters compiled into this build: the dispatch to `physics::<F, N>`.
 macro_rules! compiled {
     ($($name:literal => $f:ty: [$($n:literal)*];)*) => {
-        /// Runs the configuration with its monomorphised filter and order.
-        pub fn dispatch(cfg: &Config) -> Result<Summary, String> {
+        /// Runs the configuration with its monomorphised filter and order on `backend`.
+        pub fn dispatch_on(cfg: &Config, backend: &mut dyn Backend) -> Result<Summary, String> {
             match (cfg.filter.as_str(), cfg.order) {
-                $($(($name, $n) => physics::<$f, $n>(cfg),)*)*
+                $($(($name, $n) => physics::<$f, $n>(cfg, backend),)*)*
                 (f, _) => Err(format!(
                     "filter {f} is not compiled into this build of the driver: rebuild with --features all-filters"
                 )),
@@ -69,11 +70,19 @@ sphi::filters! {compiled: "gaussian", "wendland-c2", "wendland-c4", "wendland-c6
 #[cfg(not(feature = "all-filters"))]
 sphi::filters! {compiled: "wendland-c6", "rational-9"}
 
-fn physics<F: Filter, const N: usize>(cfg: &Config) -> Result<Summary, String> {
+/// Runs the configuration in this process.
+pub fn dispatch(cfg: &Config) -> Result<Summary, String> {
+    dispatch_on(cfg, &mut Serial::default())
+}
+
+fn physics<F: Filter, const N: usize>(
+    cfg: &Config,
+    backend: &mut dyn Backend,
+) -> Result<Summary, String> {
     // Textbook SPH has the same operators in both schemes: one monomorphisation serves.
     match (cfg.scheme, cfg.baseline) {
-        (SchemeName::Adjoint, false) => terms::<F, N, Adjoint>(cfg),
-        _ => terms::<F, N, Paper>(cfg),
+        (SchemeName::Adjoint, false) => terms::<F, N, Adjoint>(cfg, backend),
+        _ => terms::<F, N, Paper>(cfg, backend),
     }
 }
 
@@ -87,6 +96,7 @@ fn not_compiled(what: &str) -> String {
 
 fn terms<F: Filter, const N: usize, S: Scheme<f64> + Default>(
     cfg: &Config,
+    backend: &mut dyn Backend,
 ) -> Result<Summary, String> {
     type L = LaplacianViscosity<f64>;
     type H = ThermalDiffusion<f64>;
@@ -95,10 +105,10 @@ fn terms<F: Filter, const N: usize, S: Scheme<f64> + Default>(
     macro_rules! with_terms {
         ($v:ty) => {
             match (cfg.diffusion > 0.0, cfg.shifting > 0.0) {
-                (true, true) => run::<F, N, S, $v, H, Fs, Nt>(cfg),
-                (true, false) => run::<F, N, S, $v, H, NoShifting, Nt>(cfg),
-                (false, true) => run::<F, N, S, $v, NoDiffusion, Fs, Nt>(cfg),
-                (false, false) => run::<F, N, S, $v, NoDiffusion, NoShifting, Nt>(cfg),
+                (true, true) => run::<F, N, S, $v, H, Fs, Nt>(cfg, backend),
+                (true, false) => run::<F, N, S, $v, H, NoShifting, Nt>(cfg, backend),
+                (false, true) => run::<F, N, S, $v, NoDiffusion, Fs, Nt>(cfg, backend),
+                (false, false) => run::<F, N, S, $v, NoDiffusion, NoShifting, Nt>(cfg, backend),
             }
         };
     }
@@ -110,15 +120,17 @@ fn terms<F: Filter, const N: usize, S: Scheme<f64> + Default>(
             use sphi::model::{PressureFloor, SurfaceShifting};
             type Sh = SurfaceShifting<f64>;
             return match (cfg.shifting > 0.0, cfg.tensile) {
-                (true, TensileName::Floor) => run::<F, N, S, L, H, Sh, PressureFloor>(cfg),
-                (true, TensileName::None) => run::<F, N, S, L, H, Sh, Nt>(cfg),
-                (false, TensileName::Floor) => run::<F, N, S, L, H, NoShifting, PressureFloor>(cfg),
-                (false, TensileName::None) => run::<F, N, S, L, H, NoShifting, Nt>(cfg),
+                (true, TensileName::Floor) => run::<F, N, S, L, H, Sh, PressureFloor>(cfg, backend),
+                (true, TensileName::None) => run::<F, N, S, L, H, Sh, Nt>(cfg, backend),
+                (false, TensileName::Floor) => {
+                    run::<F, N, S, L, H, NoShifting, PressureFloor>(cfg, backend)
+                }
+                (false, TensileName::None) => run::<F, N, S, L, H, NoShifting, Nt>(cfg, backend),
             };
         }
         #[cfg(not(feature = "all-terms"))]
         return match (cfg.shifting > 0.0, cfg.tensile) {
-            (false, TensileName::None) => run::<F, N, S, L, H, NoShifting, Nt>(cfg),
+            (false, TensileName::None) => run::<F, N, S, L, H, NoShifting, Nt>(cfg, backend),
             (true, _) => Err(not_compiled("--shifting on a free surface")),
             (false, TensileName::Floor) => Err(not_compiled("--tensile floor")),
         };
@@ -135,7 +147,10 @@ fn terms<F: Filter, const N: usize, S: Scheme<f64> + Default>(
 /// Builds the scene and its physics. Every scene gets the same body-force type (zero where a
 /// scene has none) to halve the number of monomorphisations; the library's `NoBodyForce`
 /// removes the term entirely (see `benches/steps.rs`).
-fn run<F, const N: usize, Sc, V, H, S, W>(cfg: &Config) -> Result<Summary, String>
+fn run<F, const N: usize, Sc, V, H, S, W>(
+    cfg: &Config,
+    backend: &mut dyn Backend,
+) -> Result<Summary, String>
 where
     F: Filter,
     Sc: Scheme<f64> + Default,
@@ -157,5 +172,5 @@ where
         S::with_coefficient(cfg.shifting),
     )
     .with_tensile(W::default());
-    report::run::<F, N, _, Sc>(cfg, &*scene, setup, layers, physics)
+    report::run::<F, N, _, Sc>(cfg, &*scene, setup, layers, physics, backend)
 }

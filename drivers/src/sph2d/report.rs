@@ -1,6 +1,7 @@
 //! One run of a scene and everything it writes: the diagnostics CSV and VTK series while it
 //! runs, then the scene's tables, a snapshot and a diagnostics plot, and the summary line.
 
+use super::backend::Backend;
 use super::budget::{self, Estimate};
 use super::cli::{
     Config, FitName, IntegratorName, RemeshDensityName, RemeshKernelName, RemeshWallsName,
@@ -8,7 +9,7 @@ use super::cli::{
 use indicatif::{ProgressBar, ProgressStyle};
 use sphi::model::{
     AtWalls, Eos, Integrator, Lambda42, Lattice, M4, M4Prime, Model, ModelParticles, NodeDensity,
-    Params, Physics, Scheme, TimeStepLimits, remesh_at_walls, remesh_bounded,
+    Params, Physics, Scheme, Stepper, remesh_at_walls, remesh_bounded,
 };
 use sphi::scene::{Sample, Scene, Setup};
 use sphi::{CellList, Filter, FitForm, Real};
@@ -18,7 +19,8 @@ use std::time::Instant;
 
 /// What a finished (or stopped) run leaves.
 struct Outcome {
-    particles: ModelParticles<f64, 2>,
+    /// The whole set at the end (`None` on a process that does not write).
+    particles: Option<ModelParticles<f64, 2>>,
     time: f64,
     steps: usize,
     /// Per output time: (sample, the scene's diagnostics).
@@ -31,8 +33,6 @@ fn io(e: impl std::fmt::Display) -> String {
     e.to_string()
 }
 
-/// What the run loop needs from a model. Object safe: the loop, the outputs and the summary
-/// are compiled once, not once per model type (each of which costs compile time).
 /// The remeshing with the kernel, node density and wall treatment named on the command line
 /// (both drivers); `eos` is the model's, for the density from the pressure.
 pub(crate) fn remesh_named<const D: usize>(
@@ -64,28 +64,24 @@ pub(crate) fn remesh_named<const D: usize>(
     }
 }
 
-trait Stepper {
-    fn time(&self) -> f64;
-    fn steps(&self) -> usize;
-    fn dt(&self, p: &ModelParticles<f64, 2>) -> Result<f64, sphi::Error>;
-    fn worst_limits(&self) -> TimeStepLimits<f64>;
-    fn step(&mut self, p: &mut ModelParticles<f64, 2>, dt: f64) -> Result<(), sphi::Error>;
-    fn kinetic_energy(&self, p: &ModelParticles<f64, 2>) -> Result<f64, sphi::Error>;
-    fn eos(&self) -> Eos<f64>;
+/// What the outputs need from a model beyond the library's [`Stepper`]. Object safe: the run
+/// loop, the outputs and the summary are compiled once, not once per model type (each of which
+/// costs compile time).
+pub trait Outputs: Stepper<f64, 2> {
     /// The sub-particle stress (2.13) of `q`, which it sorts by a cell list of its own.
     fn sub_particle_stress(
         &self,
         par: sphi::Par,
         q: &mut ModelParticles<f64, 2>,
     ) -> Result<Vec<nalgebra::Matrix2<f64>>, sphi::Error>;
-    /// The scheme's velocity gradient of `q` (sorted as for [`Stepper::sub_particle_stress`]):
+    /// The scheme's velocity gradient of `q` (sorted as for [`Outputs::sub_particle_stress`]):
     /// the de-filtered one of SPH-i from a fresh FIT, the textbook one for the baseline.
     fn velocity_gradient(
         &self,
         par: sphi::Par,
         q: &mut ModelParticles<f64, 2>,
     ) -> Result<Vec<nalgebra::Matrix2<f64>>, sphi::Error>;
-    /// The velocity of `q` (sorted as for [`Stepper::sub_particle_stress`]) on the m × m grid
+    /// The velocity of `q` (sorted as for [`Outputs::sub_particle_stress`]) on the m × m grid
     /// of cell centres of the domain's box, row-major with rows along y, by the Shepard
     /// interpolation with w.
     fn grid_velocity(
@@ -95,30 +91,9 @@ trait Stepper {
     ) -> Result<(Vec<f64>, Vec<f64>), sphi::Error>;
 }
 
-impl<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64>> Stepper
+impl<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64>> Outputs
     for Model<F, 2, N, f64, P, S>
 {
-    fn time(&self) -> f64 {
-        Model::time(self)
-    }
-    fn steps(&self) -> usize {
-        Model::steps(self)
-    }
-    fn dt(&self, p: &ModelParticles<f64, 2>) -> Result<f64, sphi::Error> {
-        Model::dt(self, p)
-    }
-    fn worst_limits(&self) -> TimeStepLimits<f64> {
-        self.worst_time_step_limits()
-    }
-    fn step(&mut self, p: &mut ModelParticles<f64, 2>, dt: f64) -> Result<(), sphi::Error> {
-        Model::step(self, p, dt)
-    }
-    fn kinetic_energy(&self, p: &ModelParticles<f64, 2>) -> Result<f64, sphi::Error> {
-        Ok(self.diagnostics(p)?.kinetic_energy)
-    }
-    fn eos(&self) -> Eos<f64> {
-        *Model::eos(self)
-    }
     fn sub_particle_stress(
         &self,
         par: sphi::Par,
@@ -163,8 +138,8 @@ impl<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64>> Stepper
 }
 
 /// A cell list of the model's support radius and domain for `q`, which it sorts: the outputs
-/// computed on a copy of the state ([`Stepper::sub_particle_stress`],
-/// [`Stepper::velocity_gradient`]).
+/// computed on a copy of the state ([`Outputs::sub_particle_stress`],
+/// [`Outputs::velocity_gradient`]).
 fn sorted_by_cells<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64>>(
     model: &Model<F, 2, N, f64, P, S>,
     q: &mut ModelParticles<f64, 2>,
@@ -211,26 +186,38 @@ pub fn run<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64> + Defau
     setup: Setup,
     layers: usize,
     physics: P,
+    backend: &mut dyn Backend,
 ) -> Result<Summary, String> {
     let h = cfg.hdx * setup.dx;
     let mut model =
         Model::<F, 2, N, f64, P, S>::new(h, setup.eos, physics, params(cfg), setup.domain, cfg.par)
             .map_err(io)?;
-    report(cfg, scene, &mut model, setup, layers, h, (F::NAME, N))
+    report(
+        cfg,
+        scene,
+        &mut model,
+        setup,
+        layers,
+        h,
+        (F::NAME, N),
+        backend,
+    )
 }
 
 /// Runs the model and writes everything: the part of [`run`] that does not depend on the
 /// model's type.
+#[allow(clippy::too_many_arguments)]
 fn report(
     cfg: &Config,
     scene: &dyn Scene,
-    model: &mut dyn Stepper,
+    model: &mut dyn Outputs,
     setup: Setup,
     layers: usize,
     h: f64,
     (filter, order): (&str, usize),
+    backend: &mut dyn Backend,
 ) -> Result<Summary, String> {
-    let estimate = budget::estimate(cfg, setup.particles.len(), model.worst_limits())?;
+    let estimate = budget::estimate(cfg, setup.particles.len(), model.worst_time_step_limits())?;
     if !cfg.quiet {
         eprintln!("sph2d: {estimate}");
     }
@@ -241,12 +228,20 @@ fn report(
             estimate,
         });
     }
-    let o = simulate(cfg, scene, model, setup.particles, &setup.lattice)?;
+    let o = simulate(cfg, scene, model, setup.particles, &setup.lattice, backend)?;
+    let Some(particles) = &o.particles else {
+        // A process that does not write: the run's outcome without the outputs.
+        return match o.stopped {
+            Some(e) => Err(format!("STOPPED: {e}")),
+            None => Ok(Summary {
+                line: String::new(),
+                steps: o.steps,
+                estimate,
+            }),
+        };
+    };
     let n = cfg.resolution;
-    for t in scene
-        .tables(n, layers, h, o.time, &o.particles)
-        .map_err(io)?
-    {
+    for t in scene.tables(n, layers, h, o.time, particles).map_err(io)? {
         Csv::write(&cfg.out.join(t.file), t.header, &t.rows).map_err(io)?;
         table_figure(cfg, scene, &t)?;
     }
@@ -254,13 +249,13 @@ fn report(
         Csv::write(&cfg.out.join(t.file), t.header, &t.rows).map_err(io)?;
         table_figure(cfg, scene, &t)?;
     }
-    figures(cfg, scene, &o)?;
+    figures(cfg, scene, &o, particles)?;
     let (sample, last) = o.rows.last().cloned().ok_or("no output was recorded")?;
     let summary = scene
-        .summary(sample, &last, n, layers, h, &o.particles)
+        .summary(sample, &last, n, layers, h, particles)
         .map_err(io)?;
-    let fluid = o.particles.extra().iter().filter(|t| !t.wall).count();
-    let rate = o.particles.len() as f64 * o.steps as f64 / o.wall_seconds.max(1e-9);
+    let fluid = particles.extra().iter().filter(|t| !t.wall).count();
+    let rate = particles.len() as f64 * o.steps as f64 / o.wall_seconds.max(1e-9);
     let variant = if cfg.baseline {
         " (textbook SPH)".to_string()
     } else {
@@ -287,7 +282,7 @@ fn report(
         },
         remeshing,
         cfg.integrator,
-        o.particles.len(),
+        particles.len(),
         fluid,
         o.steps,
         o.time,
@@ -308,14 +303,18 @@ fn report(
     }
 }
 
-/// Steps the model to the end time (or a steady state), recording at every output time.
+/// Steps the model to the end time (or a steady state), recording at every output time (on
+/// the process that writes).
 fn simulate(
     cfg: &Config,
     scene: &dyn Scene,
-    model: &mut dyn Stepper,
-    mut p: ModelParticles<f64, 2>,
+    model: &mut dyn Outputs,
+    p: ModelParticles<f64, 2>,
     lattice: &Lattice<f64, 2>,
+    backend: &mut dyn Backend,
 ) -> Result<Outcome, String> {
+    backend.start(model, p)?;
+    let writes = backend.writes();
     let mut header = vec![
         "time",
         "step",
@@ -324,7 +323,11 @@ fn simulate(
         "sub_particle_stress",
     ];
     header.extend(scene.columns());
-    let mut csv = Csv::create(&cfg.out.join("diagnostics.csv"), &header).map_err(io)?;
+    let mut csv = if writes {
+        Some(Csv::create(&cfg.out.join("diagnostics.csv"), &header).map_err(io)?)
+    } else {
+        None
+    };
     let mut vtk = VtkSeries::new(&cfg.out);
     let bar = if cfg.quiet {
         ProgressBar::hidden()
@@ -336,10 +339,13 @@ fn simulate(
             .map_err(io)?,
     );
     let mut rows: Vec<(Sample, Vec<f64>)> = Vec::new();
-    let mut record = |model: &dyn Stepper,
+    let mut record = |model: &dyn Outputs,
                       p: &ModelParticles<f64, 2>,
                       rows: &mut Vec<(Sample, Vec<f64>)>|
      -> Result<(), String> {
+        let Some(csv) = csv.as_mut() else {
+            return Ok(());
+        };
         // The enstrophy from the scheme's velocity gradient, on a copy of its own (sorted by
         // its own cell list).
         let mut qg = p.clone();
@@ -348,7 +354,7 @@ fn simulate(
         let vorticity: Vec<f64> = grad.iter().map(|g| g[(1, 0)] - g[(0, 1)]).collect();
         let now = Sample {
             time: model.time(),
-            kinetic_energy: model.kinetic_energy(p).map_err(io)?,
+            kinetic_energy: model.diagnostics(p).map_err(io)?.kinetic_energy,
             enstrophy: Some(enstrophy),
         };
         let first = rows.first().map_or(now, |r| r.0);
@@ -407,36 +413,49 @@ fn simulate(
             None => Ok(()),
         }
     };
-    record(model, &p, &mut rows)?;
+    // Recorded where the whole set is; every process learns whether the writer went on (an
+    // output that failed there ends the run everywhere).
+    let mut checkpoint = |model: &dyn Outputs, backend: &mut dyn Backend, rows: &mut Vec<_>| {
+        let outcome = match backend.whole() {
+            Some(p) => record(model, &p, rows).map(|()| {
+                let own: Vec<Vec<f64>> = rows
+                    .iter()
+                    .map(|r: &(Sample, Vec<f64>)| r.1.clone())
+                    .collect();
+                !scene.steady(&own)
+            }),
+            None => Ok(true),
+        };
+        let go_on = backend.agree(matches!(outcome, Ok(true)));
+        outcome.map(|_| go_on)
+    };
+    checkpoint(model, backend, &mut rows)?;
     let start = Instant::now();
     let mut next = 1;
     let mut stopped = None;
     while model.time() < cfg.t_end * (1.0 - 1e-12) {
         let target = cfg.t_end * next as f64 / cfg.outputs as f64;
-        let dt = match model.dt(&p) {
+        let dt = match backend.dt(model) {
             Ok(dt) => dt.min(target - model.time()),
             Err(e) => {
-                stopped = Some(e.to_string());
+                stopped = Some(e);
                 break;
             }
         };
-        if let Err(e) = model.step(&mut p, dt) {
-            stopped = Some(e.to_string());
+        if let Err(e) = backend.step(model, dt) {
+            stopped = Some(e);
             break;
         }
-        if cfg.remesh > 0 && model.steps().is_multiple_of(cfg.remesh) {
-            let (kernel, density) = (cfg.remesh_kernel, cfg.remesh_density);
-            let walls = cfg.remesh_walls;
-            if let Err(e) = remesh_named(kernel, density, walls, model.eos(), &mut p, lattice) {
-                stopped = Some(format!("remeshing failed: {e}"));
-                break;
-            }
+        if cfg.remesh > 0
+            && model.steps().is_multiple_of(cfg.remesh)
+            && let Err(e) = backend.remesh(cfg, model, lattice)
+        {
+            stopped = Some(format!("remeshing failed: {e}"));
+            break;
         }
         if model.time() >= target * (1.0 - 1e-12) {
-            record(model, &p, &mut rows)?;
             next += 1;
-            let own: Vec<Vec<f64>> = rows.iter().map(|r| r.1.clone()).collect();
-            if scene.steady(&own) {
+            if !checkpoint(model, backend, &mut rows)? {
                 break;
             }
         }
@@ -452,7 +471,7 @@ fn simulate(
     Ok(Outcome {
         time: model.time(),
         steps: model.steps(),
-        particles: p,
+        particles: backend.whole(),
         rows,
         wall_seconds: start.elapsed().as_secs_f64(),
         stopped,
@@ -465,7 +484,7 @@ fn simulate(
 fn fields_at(
     cfg: &Config,
     scene: &dyn Scene,
-    model: &dyn Stepper,
+    model: &dyn Outputs,
     q: &mut ModelParticles<f64, 2>,
     vorticity: &[f64],
     t: f64,
@@ -567,8 +586,12 @@ fn table_figure(cfg: &Config, scene: &dyn Scene, t: &sphi::scene::Table) -> Resu
 
 /// `snapshot.png` (the final speed of every particle, walls grey) and `diagnostics.png` (the
 /// kinetic energy, beside the exact one where the scene has it).
-fn figures(cfg: &Config, scene: &dyn Scene, o: &Outcome) -> Result<(), String> {
-    let p = &o.particles;
+fn figures(
+    cfg: &Config,
+    scene: &dyn Scene,
+    o: &Outcome,
+    p: &ModelParticles<f64, 2>,
+) -> Result<(), String> {
     let x = xy(p.x());
     let speed: Vec<f64> = p.u().iter().map(|u| u.norm()).collect();
     let wall: Vec<bool> = p.extra().iter().map(|t| t.wall).collect();

@@ -1,0 +1,97 @@
+//! The 2D driver's steps on the ranks: [`Ranks2d`] is `sph2d`'s [`Backend`] over a [`Rank`],
+//! so that `sph2d-mpi` runs the driver's own loop, outputs and summary, written by rank 0 from
+//! the gathered set.
+
+use crate::{Failure, Rank};
+use mpi::topology::SimpleCommunicator;
+use mpi::traits::*;
+use sphi::model::{Eos, Lambda42, Lattice, M4, M4Prime, ModelParticles, NodeDensity, Stepper};
+use sphi_drivers::sph2d::Backend;
+use sphi_drivers::sph2d::cli::{Config, RemeshDensityName, RemeshKernelName};
+
+/// `sph2d`'s steps on the ranks of `world`.
+pub struct Ranks2d<'w> {
+    world: &'w SimpleCommunicator,
+    rank: Option<Rank<'w, 2>>,
+}
+
+impl<'w> Ranks2d<'w> {
+    /// The backend over every rank of `world`.
+    pub fn new(world: &'w SimpleCommunicator) -> Self {
+        Ranks2d { world, rank: None }
+    }
+
+    /// The rank, once the run has started.
+    pub fn rank(&self) -> Option<&Rank<'w, 2>> {
+        self.rank.as_ref()
+    }
+
+    fn rank_mut(&mut self) -> Result<&mut Rank<'w, 2>, String> {
+        self.rank
+            .as_mut()
+            .ok_or_else(|| "the run has not started".to_string())
+    }
+}
+
+/// The message the serial driver would print for the same failure: a model error's own text.
+fn text(f: Failure) -> String {
+    match f {
+        Failure::Model { error, .. } => error.to_string(),
+        f => f.to_string(),
+    }
+}
+
+impl Backend for Ranks2d<'_> {
+    fn start(
+        &mut self,
+        model: &dyn Stepper<f64, 2>,
+        particles: ModelParticles<f64, 2>,
+    ) -> Result<(), String> {
+        self.rank = Some(Rank::new(self.world, model, &particles).map_err(text)?);
+        Ok(())
+    }
+    fn dt(&mut self, model: &dyn Stepper<f64, 2>) -> Result<f64, String> {
+        self.rank_mut()?.dt(model).map_err(text)
+    }
+    fn step(&mut self, model: &mut dyn Stepper<f64, 2>, dt: f64) -> Result<(), String> {
+        self.rank_mut()?.step(model, dt).map_err(text)
+    }
+    fn remesh(
+        &mut self,
+        cfg: &Config,
+        model: &dyn Stepper<f64, 2>,
+        lattice: &Lattice<f64, 2>,
+    ) -> Result<(), String> {
+        let eos: Eos<f64> = model.eos();
+        let density = match cfg.remesh_density {
+            RemeshDensityName::Mass => NodeDensity::Mass,
+            RemeshDensityName::Pressure => NodeDensity::Pressure(eos),
+            RemeshDensityName::Shepard => {
+                return Err(text(Failure::Unsupported {
+                    what: "--remesh-density shepard (its mass offset is a sum over the whole lattice)",
+                }));
+            }
+        };
+        let rank = self.rank_mut()?;
+        match cfg.remesh_kernel {
+            RemeshKernelName::Lambda42 => rank.remesh::<Lambda42>(lattice, density),
+            RemeshKernelName::M4prime => rank.remesh::<M4Prime>(lattice, density),
+            RemeshKernelName::M4 => rank.remesh::<M4>(lattice, density),
+            RemeshKernelName::Lambda42Bounded => Err(Failure::Unsupported {
+                what: "--remesh-kernel lambda42-bounded (its energy bound is over the whole lattice)",
+            }),
+        }
+        .map_err(text)
+    }
+    fn whole(&mut self) -> Option<ModelParticles<f64, 2>> {
+        self.rank.as_ref()?.gather()
+    }
+    fn agree(&mut self, decision: bool) -> bool {
+        let mut d = u8::from(decision);
+        self.world.process_at_rank(0).broadcast_into(&mut d);
+        d != 0
+    }
+    fn writes(&self) -> bool {
+        self.world.rank() == 0
+    }
+}

@@ -5,7 +5,9 @@
 //! * [`sph2d`]: the 2D driver (`cargo run --release --example sph2d -- taylor-green`).
 //! * [`sph3d`]: the 3D driver, the Taylor–Green vortex at Re 1600
 //!   (`cargo run --release --features rayon --example sph3d -- taylor-green`).
+//! * [`backend`]: where both drivers' steps happen (this process, or MPI ranks in `sphi-mpi`).
 
+pub mod backend;
 #[path = "../../examples/shared/defaults.rs"]
 mod defaults;
 mod gradient;

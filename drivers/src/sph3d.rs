@@ -18,9 +18,9 @@
 //! rule); h/Δx defaults per order as in 2D. The build compiles rational-9 and wendland-c6 at
 //! n ≤ 2, without shifting for SPH-i and with or without it for the baseline.
 
+use crate::backend::{Backend, Remeshing, Serial};
 use crate::defaults::default_hdx;
 use crate::sph2d::cli::{RemeshDensityName, RemeshKernelName, RemeshWallsName};
-use crate::sph2d::report::remesh_named;
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
 use sphi::model::{
@@ -230,19 +230,25 @@ pub struct Summary {
     pub momentum_scale: f64,
 }
 
-/// Runs the configuration with its monomorphised model.
+/// Runs the configuration with its monomorphised model in this process.
 pub fn run(cfg: &Config) -> Result<Summary, String> {
+    run_on(cfg, &mut Serial::default())
+}
+
+/// Runs the configuration with its monomorphised model on `backend`.
+pub fn run_on(cfg: &Config, backend: &mut dyn Backend<3>) -> Result<Summary, String> {
     type R9 = sphi::Rational<9>;
     type C6 = sphi::WendlandC6;
+    let b = backend;
     match (cfg.filter.as_str(), cfg.order, cfg.cli.baseline) {
-        ("rational-9", 0, true) => baseline::<R9>(cfg),
-        ("wendland-c6", 0, true) => baseline::<C6>(cfg),
-        ("rational-9", 0, false) => sph_i::<R9, 0>(cfg),
-        ("rational-9", 1, false) => sph_i::<R9, 1>(cfg),
-        ("rational-9", 2, false) => sph_i::<R9, 2>(cfg),
-        ("wendland-c6", 0, false) => sph_i::<C6, 0>(cfg),
-        ("wendland-c6", 1, false) => sph_i::<C6, 1>(cfg),
-        ("wendland-c6", 2, false) => sph_i::<C6, 2>(cfg),
+        ("rational-9", 0, true) => baseline::<R9>(cfg, b),
+        ("wendland-c6", 0, true) => baseline::<C6>(cfg, b),
+        ("rational-9", 0, false) => sph_i::<R9, 0>(cfg, b),
+        ("rational-9", 1, false) => sph_i::<R9, 1>(cfg, b),
+        ("rational-9", 2, false) => sph_i::<R9, 2>(cfg, b),
+        ("wendland-c6", 0, false) => sph_i::<C6, 0>(cfg, b),
+        ("wendland-c6", 1, false) => sph_i::<C6, 1>(cfg, b),
+        ("wendland-c6", 2, false) => sph_i::<C6, 2>(cfg, b),
         (f, n, _) => Err(format!(
             "filter {f} at order {n} is not compiled into sph3d"
         )),
@@ -251,20 +257,24 @@ pub fn run(cfg: &Config) -> Result<Summary, String> {
 
 type Viscous = LaplacianViscosity<f64>;
 
-fn baseline<F: Filter>(cfg: &Config) -> Result<Summary, String> {
+fn baseline<F: Filter>(cfg: &Config, b: &mut dyn Backend<3>) -> Result<Summary, String> {
     if cfg.cli.shifting > 0.0 {
-        model::<F, 0, FickianShifting<f64>, Paper>(cfg)
+        model::<F, 0, FickianShifting<f64>, Paper>(cfg, b)
     } else {
-        model::<F, 0, NoShifting, Paper>(cfg)
+        model::<F, 0, NoShifting, Paper>(cfg, b)
     }
 }
 
-fn sph_i<F: Filter, const N: usize>(cfg: &Config) -> Result<Summary, String> {
-    model::<F, N, NoShifting, Adjoint>(cfg)
+fn sph_i<F: Filter, const N: usize>(
+    cfg: &Config,
+    b: &mut dyn Backend<3>,
+) -> Result<Summary, String> {
+    model::<F, N, NoShifting, Adjoint>(cfg, b)
 }
 
 fn model<F: Filter, const N: usize, Sh: Shifting<f64>, S: Scheme<f64> + Default>(
     cfg: &Config,
+    backend: &mut dyn Backend<3>,
 ) -> Result<Summary, String> {
     let scene = TaylorGreen3d {
         reynolds: cfg.cli.reynolds,
@@ -316,7 +326,15 @@ fn model<F: Filter, const N: usize, Sh: Shifting<f64>, S: Scheme<f64> + Default>
             String::new()
         },
     );
-    simulate(cfg, &mut m, setup.particles, &setup.lattice, &scene, &label)
+    simulate(
+        cfg,
+        &mut m,
+        setup.particles,
+        &setup.lattice,
+        &scene,
+        &label,
+        backend,
+    )
 }
 
 fn io(e: impl std::fmt::Display) -> String {
@@ -350,12 +368,16 @@ impl<F: Filter, const N: usize, P: Physics<f64, 3>, S: Scheme<f64>> Gradient
 fn simulate(
     cfg: &Config,
     model: &mut dyn Gradient,
-    mut p: ModelParticles<f64, 3>,
+    p: ModelParticles<f64, 3>,
     lattice: &sphi::model::Lattice<f64, 3>,
     scene: &TaylorGreen3d,
     label: &str,
+    backend: &mut dyn Backend<3>,
 ) -> Result<Summary, String> {
-    std::fs::create_dir_all(&cfg.out).map_err(io)?;
+    let writes = backend.writes();
+    if writes {
+        std::fs::create_dir_all(&cfg.out).map_err(io)?;
+    }
     let header = [
         "time",
         "step",
@@ -370,12 +392,18 @@ fn simulate(
         "internal_energy_by_remeshing",
         "mass_over_initial",
     ];
-    let mut csv = Csv::create(&cfg.out.join("diagnostics.csv"), &header).map_err(io)?;
+    let mut csv = if writes {
+        Some(Csv::create(&cfg.out.join("diagnostics.csv"), &header).map_err(io)?)
+    } else {
+        None
+    };
     let mut vtk = VtkSeries::new(&cfg.out);
     let nu = scene.nu();
     // K as the mean of |u|²/2 per unit mass (the volume mean at ρ = ρ₀).
     let mass: f64 = p.m().iter().sum();
     let momentum_scale: f64 = p.m().iter().zip(p.u()).map(|(m, u)| m * u.norm()).sum();
+    let n = p.len();
+    backend.start(model, p)?;
     let mut samples = Vec::new();
     let mut momentum = Vec::new();
     let mut outputs = 0usize;
@@ -385,6 +413,9 @@ fn simulate(
                       p: &ModelParticles<f64, 3>,
                       by_remeshing: [f64; 2]|
      -> Result<(), String> {
+        let Some(csv) = csv.as_mut() else {
+            return Ok(());
+        };
         let mut q = p.clone();
         let grad = model.velocity_gradient(cfg.par, &mut q).map_err(io)?;
         let omega = enstrophy(&q, &grad).map_err(io)?;
@@ -438,7 +469,16 @@ fn simulate(
         outputs += 1;
         Ok(())
     };
-    record(model, &p, by_remeshing)?;
+    // Recorded where the whole set is; every process learns whether that worked.
+    let mut checkpoint = |model: &dyn Gradient, backend: &mut dyn Backend<3>, by: [f64; 2]| {
+        let done = match backend.whole() {
+            Some(p) => record(model, &p, by),
+            None => Ok(()),
+        };
+        let go_on = backend.agree(done.is_ok());
+        done.map(|()| go_on)
+    };
+    let mut go_on = checkpoint(model, backend, by_remeshing)?;
     let bar = if cfg.cli.quiet {
         ProgressBar::hidden()
     } else {
@@ -452,42 +492,46 @@ fn simulate(
     let t_end = cfg.cli.t_end;
     let mut next = 1;
     let mut stopped = None;
-    while model.time() < t_end * (1.0 - 1e-12) {
+    while go_on && model.time() < t_end * (1.0 - 1e-12) {
         let target = t_end * next as f64 / cfg.cli.outputs as f64;
-        let step = model
-            .dt(&p)
-            .and_then(|dt| model.step(&mut p, dt.min(target - model.time())));
+        let left = target - model.time();
+        let step = backend
+            .dt(model)
+            .and_then(|dt| backend.step(model, dt.min(left)));
         if let Err(e) = step {
-            stopped = Some(e.to_string());
+            stopped = Some(e);
             break;
         }
         if cfg.remesh > 0 && model.steps().is_multiple_of(cfg.remesh) {
-            let energies = |p: &ModelParticles<f64, 3>| {
-                model
-                    .diagnostics(p)
+            let energies = |backend: &mut dyn Backend<3>| {
+                backend
+                    .diagnostics(model)
                     .map(|d| [d.kinetic_energy / mass, d.internal_energy / mass])
             };
-            let before = energies(&p);
-            let (kernel, density) = (cfg.cli.remesh_kernel, cfg.cli.remesh_density);
-            // The 3D vortex is periodic: no walls to mirror.
-            let walls = RemeshWallsName::Renormalise;
-            if let Err(e) = remesh_named(kernel, density, walls, model.eos(), &mut p, lattice) {
+            let before = energies(backend);
+            let how = Remeshing {
+                kernel: cfg.cli.remesh_kernel,
+                density: cfg.cli.remesh_density,
+                // The 3D vortex is periodic: no walls to mirror.
+                walls: RemeshWallsName::Renormalise,
+            };
+            if let Err(e) = backend.remesh(how, model, lattice) {
                 stopped = Some(format!("remeshing failed: {e}"));
                 break;
             }
-            match (before, energies(&p)) {
+            match (before, energies(backend)) {
                 (Ok(b), Ok(a)) => {
                     by_remeshing[0] += a[0] - b[0];
                     by_remeshing[1] += a[1] - b[1];
                 }
                 (Err(e), _) | (_, Err(e)) => {
-                    stopped = Some(e.to_string());
+                    stopped = Some(e);
                     break;
                 }
             }
         }
         if model.time() >= target * (1.0 - 1e-12) {
-            record(model, &p, by_remeshing)?;
+            go_on = checkpoint(model, backend, by_remeshing)?;
             next += 1;
         }
         bar.set_position((1000.0 * model.time() / t_end) as u64);
@@ -499,6 +543,19 @@ fn simulate(
     }
     bar.finish_and_clear();
     let wall_seconds = start.elapsed().as_secs_f64();
+    if !writes {
+        // A process that does not write: the run's outcome without the outputs.
+        return match stopped {
+            Some(e) => Err(format!("STOPPED: {e}")),
+            None => Ok(Summary {
+                line: String::new(),
+                steps: model.steps(),
+                samples: Vec::new(),
+                momentum: Vec::new(),
+                momentum_scale,
+            }),
+        };
+    }
     let budget: Vec<Sample> = samples
         .iter()
         .map(|&[time, kinetic_energy, omega]| Sample {
@@ -527,7 +584,6 @@ fn simulate(
             format!("{:.5} at t={:.2}", r[1], r[0])
         });
     let last = samples.last().copied().unwrap_or([0.0; 3]);
-    let n = p.len();
     let line = format!(
         "taylor-green-3d | {label} | {n} particles | {} steps to t={:.3} | K {:.5}, peak ε {peak} (DNS {:.5} at {:.2}) | {:.1} s, {:.3e} particle-steps/s",
         model.steps(),

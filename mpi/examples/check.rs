@@ -3,7 +3,10 @@
 //! with Λ₄,₂ every step), serial (`--serial`, no MPI) or over the ranks it is started on.
 //! Prints a line per step (step, time, kinetic energy, every digit) and a hash of every bit of
 //! the final state, or the error that stopped the run. `--poison i` gives particle i of the
-//! initial set a speed above the model's Mach limit, so that its rank fails.
+//! initial set a speed above the model's Mach limit, so that its rank fails at the step's last
+//! check; `--poison-pressure i` a pressure of 1e300, so that its neighbours are thrown beyond
+//! their cells within the step (its rank and its neighbours' fail there); `--stats` writes
+//! every rank's measurements (`ranks.csv`'s columns) to stderr.
 //!
 //! ```text
 //! cargo run --release -p sphi-mpi --example check -- --serial --dim 2 --n 32 --steps 10
@@ -26,6 +29,8 @@ struct Args {
     n: usize,
     steps: usize,
     poison: Option<usize>,
+    pressure: Option<usize>,
+    stats: bool,
 }
 
 fn args() -> Result<Args, String> {
@@ -39,16 +44,21 @@ fn args() -> Result<Args, String> {
             None => Ok(default),
         }
     };
-    let poison = match a.iter().any(|x| x == "--poison") {
-        true => Some(value("--poison", 0)?),
-        false => None,
+    let given = |name: &str| -> Result<Option<usize>, String> {
+        match a.iter().any(|x| x == name) {
+            true => Ok(Some(value(name, 0)?)),
+            false => Ok(None),
+        }
     };
+    let (poison, pressure) = (given("--poison")?, given("--poison-pressure")?);
     Ok(Args {
         serial: a.iter().any(|x| x == "--serial"),
+        stats: a.iter().any(|x| x == "--stats"),
         dim: value("--dim", 2)?,
         n: value("--n", 32)?,
         steps: value("--steps", 10)?,
         poison,
+        pressure,
     })
 }
 
@@ -80,6 +90,9 @@ fn run<const D: usize>(
     if let Some(i) = a.poison {
         let c0 = model.eos().c0;
         setup.particles.columns_mut().u[i][0] = 0.6 * c0;
+    }
+    if let Some(i) = a.pressure {
+        setup.particles.columns_mut().p[i] = 1e300;
     }
     let line =
         |m: &dyn Stepper<f64, D>, p: &ModelParticles<f64, D>| -> Result<String, sphi::Error> {
@@ -119,6 +132,14 @@ fn run<const D: usize>(
     }
     if let Some(p) = rank.gather() {
         println!("hash {:016x}", hash(&p));
+    }
+    let table = rank.gather_stats();
+    if a.stats && !table.is_empty() {
+        // To stderr: stdout is compared with the serial run's.
+        let path = std::env::temp_dir().join(format!("sphi-check-{}.csv", std::process::id()));
+        sphi_mpi::write_ranks(&path, &table)?;
+        eprint!("{}", std::fs::read_to_string(&path)?);
+        std::fs::remove_file(&path)?;
     }
     Ok(())
 }

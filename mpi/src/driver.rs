@@ -1,32 +1,34 @@
-//! The 2D driver's steps on the ranks: [`Ranks2d`] is `sph2d`'s [`Backend`] over a [`Rank`],
-//! so that `sph2d-mpi` runs the driver's own loop, outputs and summary, written by rank 0 from
-//! the gathered set.
+//! The drivers' steps on the ranks: [`Ranks`] is `sph2d`'s and `sph3d`'s [`Backend`] over a
+//! [`Rank`], so that `sph2d-mpi` and `sph3d-mpi` run the drivers' own loops, outputs and
+//! summaries, written by rank 0 from the gathered set.
 
 use crate::{Failure, Rank};
 use mpi::topology::SimpleCommunicator;
 use mpi::traits::*;
-use sphi::model::{Eos, Lambda42, Lattice, M4, M4Prime, ModelParticles, NodeDensity, Stepper};
-use sphi_drivers::sph2d::Backend;
-use sphi_drivers::sph2d::cli::{Config, RemeshDensityName, RemeshKernelName};
+use sphi::model::{
+    Diagnostics, Eos, Lambda42, Lattice, M4, M4Prime, ModelParticles, NodeDensity, Stepper,
+};
+use sphi_drivers::backend::{Backend, Remeshing};
+use sphi_drivers::sph2d::cli::{RemeshDensityName, RemeshKernelName};
 
-/// `sph2d`'s steps on the ranks of `world`.
-pub struct Ranks2d<'w> {
+/// A driver's steps on the ranks of `world`.
+pub struct Ranks<'w, const D: usize> {
     world: &'w SimpleCommunicator,
-    rank: Option<Rank<'w, 2>>,
+    rank: Option<Rank<'w, D>>,
 }
 
-impl<'w> Ranks2d<'w> {
+impl<'w, const D: usize> Ranks<'w, D> {
     /// The backend over every rank of `world`.
     pub fn new(world: &'w SimpleCommunicator) -> Self {
-        Ranks2d { world, rank: None }
+        Ranks { world, rank: None }
     }
 
     /// The rank, once the run has started.
-    pub fn rank(&self) -> Option<&Rank<'w, 2>> {
+    pub fn rank(&self) -> Option<&Rank<'w, D>> {
         self.rank.as_ref()
     }
 
-    fn rank_mut(&mut self) -> Result<&mut Rank<'w, 2>, String> {
+    fn rank_mut(&mut self) -> Result<&mut Rank<'w, D>, String> {
         self.rank
             .as_mut()
             .ok_or_else(|| "the run has not started".to_string())
@@ -41,29 +43,29 @@ fn text(f: Failure) -> String {
     }
 }
 
-impl Backend for Ranks2d<'_> {
+impl<const D: usize> Backend<D> for Ranks<'_, D> {
     fn start(
         &mut self,
-        model: &dyn Stepper<f64, 2>,
-        particles: ModelParticles<f64, 2>,
+        model: &dyn Stepper<f64, D>,
+        particles: ModelParticles<f64, D>,
     ) -> Result<(), String> {
         self.rank = Some(Rank::new(self.world, model, &particles).map_err(text)?);
         Ok(())
     }
-    fn dt(&mut self, model: &dyn Stepper<f64, 2>) -> Result<f64, String> {
+    fn dt(&mut self, model: &dyn Stepper<f64, D>) -> Result<f64, String> {
         self.rank_mut()?.dt(model).map_err(text)
     }
-    fn step(&mut self, model: &mut dyn Stepper<f64, 2>, dt: f64) -> Result<(), String> {
+    fn step(&mut self, model: &mut dyn Stepper<f64, D>, dt: f64) -> Result<(), String> {
         self.rank_mut()?.step(model, dt).map_err(text)
     }
     fn remesh(
         &mut self,
-        cfg: &Config,
-        model: &dyn Stepper<f64, 2>,
-        lattice: &Lattice<f64, 2>,
+        how: Remeshing,
+        model: &dyn Stepper<f64, D>,
+        lattice: &Lattice<f64, D>,
     ) -> Result<(), String> {
         let eos: Eos<f64> = model.eos();
-        let density = match cfg.remesh_density {
+        let density = match how.density {
             RemeshDensityName::Mass => NodeDensity::Mass,
             RemeshDensityName::Pressure => NodeDensity::Pressure(eos),
             RemeshDensityName::Shepard => {
@@ -73,7 +75,7 @@ impl Backend for Ranks2d<'_> {
             }
         };
         let rank = self.rank_mut()?;
-        match cfg.remesh_kernel {
+        match how.kernel {
             RemeshKernelName::Lambda42 => rank.remesh::<Lambda42>(lattice, density),
             RemeshKernelName::M4prime => rank.remesh::<M4Prime>(lattice, density),
             RemeshKernelName::M4 => rank.remesh::<M4>(lattice, density),
@@ -83,7 +85,10 @@ impl Backend for Ranks2d<'_> {
         }
         .map_err(text)
     }
-    fn whole(&mut self) -> Option<ModelParticles<f64, 2>> {
+    fn diagnostics(&mut self, model: &dyn Stepper<f64, D>) -> Result<Diagnostics<f64, D>, String> {
+        self.rank_mut()?.diagnostics(model).map_err(text)
+    }
+    fn whole(&mut self) -> Option<ModelParticles<f64, D>> {
         self.rank.as_ref()?.gather()
     }
     fn agree(&mut self, decision: bool) -> bool {

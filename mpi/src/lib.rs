@@ -52,7 +52,7 @@ mod exchange;
 mod rank;
 mod slabs;
 
-pub use driver::Ranks2d;
+pub use driver::Ranks;
 pub use exchange::MpiHalo;
 pub use rank::Rank;
 pub use slabs::Slabs;

@@ -1,15 +1,4 @@
-//! One rank's share of a run: its own particles between steps, the migration and ghosts at the
-//! start of a step, the step itself through [`Model::step_with`], the remeshing of its slab's
-//! nodes, and the collectives that make every rank agree (the time step, a failure, the
-//! gathered state).
-//!
-//! Why the sums are the serial ones, to the bit: at the start of a step the serial model sorts
-//! its particles by cell, stably, from the order the last step left. A rank receives its own
-//! particles and its ghosts (the cell rows either side), puts them in that same previous order
-//! (each carries its position in the global order as its key), and sorts them by the same
-//! cells, stably: every cell it holds has the serial cell's particles in the serial order, so
-//! every own particle's neighbour list, and the order its sums add them in, is the serial one.
-//! The model's own rebuild then finds them sorted and leaves them in place.
+//! One rank's share of a run ([`Rank`]).
 
 use crate::exchange::{MpiHalo, all_to_all, lowest_failed, offsets};
 use crate::{Failure, Stats};
@@ -19,7 +8,8 @@ use mpi::traits::*;
 use nalgebra::SVector;
 use sphi::model::halo::Column;
 use sphi::model::{
-    AtWalls, Lattice, ModelParticles, NodeDensity, RemeshKernel, Stepper, Tag, remesh_nodes,
+    AtWalls, Diagnostics, Lattice, ModelParticles, NodeDensity, RemeshKernel, Stepper, Tag,
+    remesh_nodes,
 };
 use sphi::particles::Domain;
 use sphi::{CellList, Error};
@@ -30,7 +20,20 @@ const fn record<const D: usize>() -> usize {
     3 * D + 7
 }
 
-/// One rank of a run decomposed into slabs (see the [module docs](self)).
+/// One rank's share of a run: its own particles between steps, the migration and ghosts at the
+/// start of a step, the step itself through [`Stepper::step_with`], the remeshing of its slab's
+/// nodes, and the collectives that make every rank agree (the time step, a failure, the
+/// gathered state).
+///
+/// Why the sums are the serial ones, to the bit: at the start of a step the serial model sorts
+/// its particles by cell, stably, from the order the last step left. A rank receives its own
+/// particles and its ghosts (the cell rows either side), puts them in that same previous order
+/// (each carries its position in the global order as its key), and sorts them by the same
+/// cells, stably: every cell it holds has the serial cell's particles in the serial order, so
+/// every own particle's neighbour list, and the order its sums add them in, is the serial one.
+/// The model's own rebuild then finds them sorted and leaves them in place. The remeshing's
+/// nodes gather the same way: a slab's nodes are a contiguous range of the lattice, and each
+/// gathers the particles within its kernel's reach, all held here, in the same order.
 pub struct Rank<'w, const D: usize> {
     world: &'w SimpleCommunicator,
     me: usize,
@@ -347,6 +350,39 @@ impl<'w, const D: usize> Rank<'w, D> {
                 (r[0] as usize, stats)
             })
             .collect()
+    }
+
+    /// [`Stepper::diagnostics`] of the whole set, on every rank: computed by rank 0 on the
+    /// gathered set (so its sums are the serial ones, in the serial order) and broadcast.
+    pub fn diagnostics(&self, model: &dyn Stepper<f64, D>) -> Result<Diagnostics<f64, D>, Failure> {
+        let here = self.gather().map(|all| model.diagnostics(&all));
+        // [ok, mass, kinetic, internal, max speed, momentum…]
+        let mut words = vec![0.0; 5 + D];
+        if let Some(Ok(d)) = &here {
+            words[..5].copy_from_slice(&[
+                1.0,
+                d.mass,
+                d.kinetic_energy,
+                d.internal_energy,
+                d.max_speed,
+            ]);
+            words[5..].copy_from_slice(d.momentum.as_slice());
+        }
+        self.world.process_at_rank(0).broadcast_into(&mut words[..]);
+        if words[0] == 1.0 {
+            return Ok(Diagnostics {
+                mass: words[1],
+                momentum: SVector::from_column_slice(&words[5..]),
+                kinetic_energy: words[2],
+                internal_energy: words[3],
+                max_speed: words[4],
+            });
+        }
+        let mine = match here {
+            Some(Err(e)) => Some(self.failure(e)),
+            _ => None,
+        };
+        Err(crate::agree::agree(self.world, mine))
     }
 
     /// The whole set on rank 0, in the serial order (`None` elsewhere).

@@ -86,13 +86,41 @@ fn two_and_three_ranks_step_the_2d_vortex_to_the_serial_bits() {
 }
 
 #[test]
-fn two_ranks_step_the_3d_vortex_to_the_serial_bits() {
+fn sph3d_mpi_on_two_ranks_writes_the_serial_drivers_diagnostics() {
     // 24³ at h/Δx 3: three cell rows, the fewest that two ranks with ghosts either side need.
-    let args = ["--dim", "3", "--n", "24", "--steps", "2"];
-    let serial = serial_check(&args);
-    let o = mpirun(2, &check(), &args);
+    let dir = std::env::temp_dir().join(format!("sphi-mpi-3d-{}", std::process::id()));
+    let args = |out: &Path| {
+        [
+            "taylor-green",
+            "--resolution",
+            "24",
+            "--t-end",
+            "0.03",
+            "--outputs",
+            "2",
+            "--quiet",
+            "--out",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .chain([out.display().to_string()])
+        .collect::<Vec<_>>()
+    };
+    let serial_out = dir.join("serial");
+    let cfg = sphi_drivers::sph3d::parse(args(&serial_out)).expect("a valid configuration");
+    let serial = sphi_drivers::sph3d::run(&cfg).expect("the serial run");
+    let out = dir.join("ranks2");
+    let a = args(&out);
+    let a: Vec<&str> = a.iter().map(String::as_str).collect();
+    let o = mpirun(2, &PathBuf::from(env!("CARGO_BIN_EXE_sph3d-mpi")), &a);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    assert_eq!(stdout(&o), serial);
+    assert_eq!(untimed(stdout(&o).trim_end()), untimed(&serial.line));
+    for f in ["diagnostics.csv", "dissipation.csv"] {
+        let a = std::fs::read(out.join(f)).expect("the ranks' table");
+        let b = std::fs::read(serial_out.join(f)).expect("the serial table");
+        assert_eq!(a, b, "{f}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -112,6 +140,24 @@ fn a_failing_rank_stops_every_rank_with_the_serial_error() {
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         assert_eq!(stdout(&o), serial);
     }
+    // Inside the step: the ranks that hold particle 700's neighbours leave the step in its
+    // second evaluation, the others in the next exchange.
+    let args = [
+        "--dim",
+        "2",
+        "--n",
+        "32",
+        "--steps",
+        "3",
+        "--poison-pressure",
+        "700",
+    ];
+    let serial = serial_check(&args);
+    assert!(serial.starts_with("error particle "), "{serial}");
+    assert!(serial.contains("moved farther than"), "{serial}");
+    let o = mpirun(3, &check(), &args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(stdout(&o), serial);
 }
 
 /// The driver's summary line without its timings (the last field).

@@ -4,11 +4,12 @@
 //! owners' values. The core moves no data between processes itself (it stays `no_std`); the
 //! `sphi-mpi` crate implements the trait over MPI, and [`NoHalo`] is the serial step.
 //!
-//! Ghosts are stepped like the rest (their rows near the edge of the local set see a cut
-//! support and come out wrong) and then overwritten: a rank's own particles see exactly the
-//! neighbours, values and summation order of the serial step, provided the ghosts cover one
-//! cell of the model's cell list beyond its own cells and the local set is in the serial
-//! order restricted to it (`sphi-mpi`'s docs say how it arranges both).
+//! A ghost's row of the step's Verlet list holds only the ghost itself, so the passes skip it
+//! (what they write there is overwritten by the next exchange): a rank computes its own
+//! particles, and they see exactly the neighbours, values and summation order of the serial
+//! step, provided the ghosts cover one cell of the model's cell list beyond the rank's own
+//! cells and the local set is in the serial order restricted to it (`sphi-mpi`'s docs say how
+//! it arranges both).
 //!
 //! [`Model::step_with`]: crate::model::Model::step_with
 

@@ -7,7 +7,7 @@ use super::{Eos, Integrator, ModelParticles, Params};
 use crate::error::{Error, Quantity, Storage};
 use crate::kernel::Filter;
 use crate::math::real::Real;
-use crate::neighbours::{CellList, Neighbours, VerletList};
+use crate::neighbours::{CellList, Neighbours, OwnRows, VerletList};
 #[cfg(feature = "alloc")]
 use crate::ops::corrected::{Corrections, MAX_SIDE, Targets};
 use crate::ops::defiltered::{divergence_term, gradient_term, laplacian_pair, stress_term};
@@ -204,6 +204,11 @@ struct Work<T: Real, const D: usize, M: ModelStore> {
     /// w_ij V_j on the Verlet list's slots at this evaluation's positions and volumes, for
     /// every sum with w of the evaluation (the FITs, ⟨Q⟩, the relaxation).
     weights: Weights<T, M::Slots>,
+    /// Under a distributed halo: which particles are ghosts (their Verlet rows hold only
+    /// themselves), and a hash of the mask the Verlet list was last built with (`None`:
+    /// unmasked).
+    ghost: Col<M, bool>,
+    ghost_built: Option<u64>,
 }
 
 impl<T: Real, const D: usize, M: ModelStore> Default for Work<T, D, M> {
@@ -240,6 +245,8 @@ impl<T: Real, const D: usize, M: ModelStore> Default for Work<T, D, M> {
             surface_div: Default::default(),
             surface_force: Default::default(),
             weights: Default::default(),
+            ghost: Default::default(),
+            ghost_built: None,
         }
     }
 }
@@ -289,6 +296,15 @@ fn norm<T: Real, const D: usize>(v: &SVector<T, D>) -> T {
 }
 
 /// A scratch column sized to `n`, or the capacity it lacks.
+/// FNV-1a of a ghost mask (`None` for none): whether a kept Verlet list was built with it.
+fn mask_hash(ghost: &[bool]) -> Option<u64> {
+    (!ghost.is_empty()).then(|| {
+        ghost.iter().fold(0xcbf2_9ce4_8422_2325, |h: u64, &g| {
+            (h ^ u64::from(g)).wrapping_mul(0x0100_0000_01b3)
+        })
+    })
+}
+
 fn fit<E: Copy + Send + Sync>(col: &mut impl Column<E>, n: usize, e: E) -> Result<(), Error> {
     col.try_resize(n, e)
         .map_err(|capacity| Error::CapacityExceeded {
@@ -606,6 +622,7 @@ where
         &mut self,
         particles: &mut ModelParticles<T, D, M::Particles>,
     ) -> Result<Rates<'_, T, D>, Error> {
+        self.work.ghost.clear();
         self.rebuild_neighbours(particles)?;
         self.resize(particles.len())?;
         self.evaluate(particles, Want::All, &mut NoHalo)?;
@@ -656,7 +673,9 @@ where
     /// neighbour sum reads (σ, the diffusion's FITs, the relaxation's sweeps, the shifting) and
     /// after every update of the state: 11 exchanges for the default symplectic adjoint step.
     /// The particles must already be in the order the step's cell list sorts them into (the
-    /// rebuild is then the identity and the ghosts stay where the halo put them). Refused with
+    /// rebuild is then the identity and the ghosts stay where the halo put them). The ghosts'
+    /// rows of the Verlet list hold only themselves: the passes compute the rank's own
+    /// particles, and the exchanges fill in the ghosts. Refused with
     /// [`Error::InvalidParameter`] (`"halo"`) for what an exchange cannot carry: the corrected
     /// free-surface schemes and [`Params::reuse_neighbours`].
     pub fn step_with(
@@ -681,6 +700,15 @@ where
                 dt,
                 "at most MAX_CFL = 2 acoustic time units h/c0",
             ));
+        }
+        // The ghosts' rows are cut from the Verlet list: the particles are already in the
+        // order the cell list keeps (see above), so the halo's indices are those of the list.
+        self.work.ghost.clear();
+        if halo.distributed() {
+            fit(&mut self.work.ghost, particles.len(), false)?;
+            for (i, g) in self.work.ghost.iter_mut().enumerate() {
+                *g = halo.is_ghost(i);
+            }
         }
         let reused = self.keep_or_rebuild_neighbours(particles)?;
         self.resize(particles.len())?;
@@ -777,11 +805,31 @@ where
         self.builds += 1;
         let radius = self.neighbour_radius();
         self.cells.rebuild(particles, &self.domain, radius)?;
-        if self.pairs.built_at(particles.x()) {
+        let mask = mask_hash(&self.work.ghost);
+        let same_mask = mask == self.work.ghost_built;
+        if same_mask && self.pairs.built_at(particles.x()) {
             return Ok(());
         }
-        self.pairs
-            .rebuild(self.par, &self.cells, particles.x(), &self.domain)
+        self.build_pairs(particles.x(), None)?;
+        self.work.ghost_built = mask;
+        Ok(())
+    }
+
+    /// The Verlet list from the cell list, at the cell list's radius or at `within`, with the
+    /// ghosts' rows cut to the particle itself under a distributed halo.
+    fn build_pairs(&mut self, x: &[SVector<T, D>], within: Option<T>) -> Result<(), Error> {
+        let (par, domain) = (self.par, &self.domain);
+        let radius = within.unwrap_or_else(|| self.cells.radius());
+        if self.work.ghost.is_empty() {
+            self.pairs
+                .rebuild_within(par, &self.cells, x, domain, radius)
+        } else {
+            let own = OwnRows {
+                inner: &self.cells,
+                ghost: &self.work.ghost,
+            };
+            self.pairs.rebuild_within(par, &own, x, domain, radius)
+        }
     }
 
     /// With [`Params::reuse_neighbours`], keeps the cell list and the Verlet list of an earlier
@@ -827,11 +875,8 @@ where
         if self.pairs.check_positions(x, support).is_ok() {
             return Ok(());
         }
-        match self.pairs.rebuild(self.par, &self.cells, x, &self.domain) {
-            Err(Error::MovedSinceRebuild { .. }) => {
-                self.pairs
-                    .rebuild_within(self.par, &self.cells, x, &self.domain, support)
-            }
+        match self.build_pairs(x, None) {
+            Err(Error::MovedSinceRebuild { .. }) => self.build_pairs(x, Some(support)),
             other => other,
         }
     }

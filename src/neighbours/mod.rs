@@ -73,6 +73,44 @@ pub trait PointNeighbours<T: Real, const D: usize>: Neighbours<T, D> {
     ) -> Result<(), Error>;
 }
 
+/// `inner` with the rows of the particles flagged in `ghost` cut down to the particle itself:
+/// the source a domain decomposition's rank builds its Verlet list from, so that every pass of
+/// a step skips the ghosts' rows (their values are overwritten by the halo exchange anyway)
+/// while the other rows are `inner`'s, candidate for candidate.
+pub(crate) struct OwnRows<'a, N> {
+    pub(crate) inner: &'a N,
+    pub(crate) ghost: &'a [bool],
+}
+
+impl<T: Real, const D: usize, N: Neighbours<T, D>> Neighbours<T, D> for OwnRows<'_, N> {
+    fn radius(&self) -> T {
+        self.inner.radius()
+    }
+
+    fn built_for(&self) -> usize {
+        self.inner.built_for()
+    }
+
+    #[inline]
+    fn for_each<F: FnMut(usize, SVector<T, D>, T)>(
+        &self,
+        x: &[SVector<T, D>],
+        i: usize,
+        mut f: F,
+    ) -> Result<(), Error> {
+        if self.ghost.get(i).copied().unwrap_or(false) {
+            check_call(self.inner.built_for(), x.len(), i)?;
+            f(i, SVector::zeros(), T::zero());
+            return Ok(());
+        }
+        self.inner.for_each(x, i, f)
+    }
+
+    fn check_positions(&self, x: &[SVector<T, D>], support: T) -> Result<(), Error> {
+        self.inner.check_positions(x, support)
+    }
+}
+
 /// The checks every [`Neighbours::for_each`] makes before it visits anything.
 #[inline(always)]
 pub(crate) fn check_call(built_for: usize, given: usize, i: usize) -> Result<(), Error> {

@@ -9,9 +9,9 @@
 //! and `--features all-terms` every physics bundle. A configuration that is not compiled in is
 //! refused before the run with the feature that enables it.
 
-use super::backend::{Backend, Serial};
 use super::cli::{Config, SchemeName, TensileName, ViscousForm};
 use super::report::{self, Summary};
+use crate::backend::{Backend, Serial};
 use sphi::Filter;
 use sphi::model::{
     Adjoint, BodyForce, Diffusion, FickianShifting, LaplacianViscosity, NoDiffusion, NoShifting,
@@ -47,7 +47,7 @@ sphi::filters! {offered: "gaussian", "wendland-c2", "wendland-c4", "wendland-c6"
 macro_rules! compiled {
     ($($name:literal => $f:ty: [$($n:literal)*];)*) => {
         /// Runs the configuration with its monomorphised filter and order on `backend`.
-        pub fn dispatch_on(cfg: &Config, backend: &mut dyn Backend) -> Result<Summary, String> {
+        pub fn dispatch_on(cfg: &Config, backend: &mut dyn Backend<2>) -> Result<Summary, String> {
             match (cfg.filter.as_str(), cfg.order) {
                 $($(($name, $n) => physics::<$f, $n>(cfg, backend),)*)*
                 (f, _) => Err(format!(
@@ -77,7 +77,7 @@ pub fn dispatch(cfg: &Config) -> Result<Summary, String> {
 
 fn physics<F: Filter, const N: usize>(
     cfg: &Config,
-    backend: &mut dyn Backend,
+    backend: &mut dyn Backend<2>,
 ) -> Result<Summary, String> {
     // Textbook SPH has the same operators in both schemes: one monomorphisation serves.
     match (cfg.scheme, cfg.baseline) {
@@ -96,7 +96,7 @@ fn not_compiled(what: &str) -> String {
 
 fn terms<F: Filter, const N: usize, S: Scheme<f64> + Default>(
     cfg: &Config,
-    backend: &mut dyn Backend,
+    backend: &mut dyn Backend<2>,
 ) -> Result<Summary, String> {
     type L = LaplacianViscosity<f64>;
     type H = ThermalDiffusion<f64>;
@@ -149,7 +149,7 @@ fn terms<F: Filter, const N: usize, S: Scheme<f64> + Default>(
 /// removes the term entirely (see `benches/steps.rs`).
 fn run<F, const N: usize, Sc, V, H, S, W>(
     cfg: &Config,
-    backend: &mut dyn Backend,
+    backend: &mut dyn Backend<2>,
 ) -> Result<Summary, String>
 where
     F: Filter,

@@ -16,13 +16,12 @@
 //! monomorphised model, [`budget`] estimates what the run will cost and refuses what it
 //! cannot afford, [`report`] runs it and writes every output.
 
-pub mod backend;
 pub mod budget;
 pub mod cli;
 pub mod dispatch;
 pub mod report;
 
-pub use backend::{Backend, Serial};
+pub use crate::backend::{Backend, Remeshing, Serial};
 pub use budget::Estimate;
 pub use cli::{Config, parse};
 pub use dispatch::{dispatch as run, dispatch_on as run_on};

@@ -1,11 +1,11 @@
 //! One run of a scene and everything it writes: the diagnostics CSV and VTK series while it
 //! runs, then the scene's tables, a snapshot and a diagnostics plot, and the summary line.
 
-use super::backend::Backend;
 use super::budget::{self, Estimate};
 use super::cli::{
     Config, FitName, IntegratorName, RemeshDensityName, RemeshKernelName, RemeshWallsName,
 };
+use crate::backend::{Backend, Remeshing};
 use indicatif::{ProgressBar, ProgressStyle};
 use sphi::model::{
     AtWalls, Eos, Integrator, Lambda42, Lattice, M4, M4Prime, Model, ModelParticles, NodeDensity,
@@ -149,6 +149,15 @@ fn sorted_by_cells<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64>
     Ok(cells)
 }
 
+/// The remeshing the command line names.
+fn remeshing(cfg: &Config) -> Remeshing {
+    Remeshing {
+        kernel: cfg.remesh_kernel,
+        density: cfg.remesh_density,
+        walls: cfg.remesh_walls,
+    }
+}
+
 /// The run's parameters for [`Model`].
 fn params(cfg: &Config) -> Params<f64> {
     Params {
@@ -186,7 +195,7 @@ pub fn run<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64> + Defau
     setup: Setup,
     layers: usize,
     physics: P,
-    backend: &mut dyn Backend,
+    backend: &mut dyn Backend<2>,
 ) -> Result<Summary, String> {
     let h = cfg.hdx * setup.dx;
     let mut model =
@@ -215,7 +224,7 @@ fn report(
     layers: usize,
     h: f64,
     (filter, order): (&str, usize),
-    backend: &mut dyn Backend,
+    backend: &mut dyn Backend<2>,
 ) -> Result<Summary, String> {
     let estimate = budget::estimate(cfg, setup.particles.len(), model.worst_time_step_limits())?;
     if !cfg.quiet {
@@ -311,7 +320,7 @@ fn simulate(
     model: &mut dyn Outputs,
     p: ModelParticles<f64, 2>,
     lattice: &Lattice<f64, 2>,
-    backend: &mut dyn Backend,
+    backend: &mut dyn Backend<2>,
 ) -> Result<Outcome, String> {
     backend.start(model, p)?;
     let writes = backend.writes();
@@ -415,7 +424,7 @@ fn simulate(
     };
     // Recorded where the whole set is; every process learns whether the writer went on (an
     // output that failed there ends the run everywhere).
-    let mut checkpoint = |model: &dyn Outputs, backend: &mut dyn Backend, rows: &mut Vec<_>| {
+    let mut checkpoint = |model: &dyn Outputs, backend: &mut dyn Backend<2>, rows: &mut Vec<_>| {
         let outcome = match backend.whole() {
             Some(p) => record(model, &p, rows).map(|()| {
                 let own: Vec<Vec<f64>> = rows
@@ -448,7 +457,7 @@ fn simulate(
         }
         if cfg.remesh > 0
             && model.steps().is_multiple_of(cfg.remesh)
-            && let Err(e) = backend.remesh(cfg, model, lattice)
+            && let Err(e) = backend.remesh(remeshing(cfg), model, lattice)
         {
             stopped = Some(format!("remeshing failed: {e}"));
             break;

@@ -37,7 +37,7 @@ fn main() -> ExitCode {
     let result = cli::config(parsed).and_then(|mut cfg| {
         // One progress bar and one estimate: rank 0's.
         cfg.quiet |= !root;
-        let mut ranks = sphi_mpi::Ranks2d::new(&world);
+        let mut ranks = sphi_mpi::Ranks::<2>::new(&world);
         let summary = sphi_drivers::sph2d::run_on(&cfg, &mut ranks)?;
         if let Some(rank) = ranks.rank() {
             let table = rank.gather_stats();

@@ -1,0 +1,112 @@
+//! Where a run's steps happen: in this process ([`Serial`], what `sph2d` and `sph3d` do), or on
+//! the ranks of a domain decomposition (`sphi-mpi`'s `sph2d-mpi` and `sph3d-mpi`), behind one
+//! object-safe trait, so that each driver's run loop and outputs are the same code for both.
+
+use crate::sph2d::cli::{RemeshDensityName, RemeshKernelName, RemeshWallsName};
+use crate::sph2d::report::remesh_named;
+use sphi::model::{Diagnostics, Lattice, ModelParticles, Stepper};
+
+/// The remeshing a driver's command line names.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Remeshing {
+    /// The kernel.
+    pub kernel: RemeshKernelName,
+    /// The nodes' density.
+    pub density: RemeshDensityName,
+    /// The treatment next to walls.
+    pub walls: RemeshWallsName,
+}
+
+/// The steps of a run and the state they advance. Every process of a run calls every method at
+/// the same points, in the same order: a distributed backend's methods are collectives.
+pub trait Backend<const D: usize> {
+    /// Takes the run's initial particles (the whole set, on every process).
+    fn start(
+        &mut self,
+        model: &dyn Stepper<f64, D>,
+        particles: ModelParticles<f64, D>,
+    ) -> Result<(), String>;
+    /// The stable time step of the whole set ([`Stepper::dt`]).
+    fn dt(&mut self, model: &dyn Stepper<f64, D>) -> Result<f64, String>;
+    /// One step of the whole set ([`Stepper::step`]); the message is the model's error's.
+    fn step(&mut self, model: &mut dyn Stepper<f64, D>, dt: f64) -> Result<(), String>;
+    /// The remeshing `how`.
+    fn remesh(
+        &mut self,
+        how: Remeshing,
+        model: &dyn Stepper<f64, D>,
+        lattice: &Lattice<f64, D>,
+    ) -> Result<(), String>;
+    /// [`Stepper::diagnostics`] of the whole set, on every process.
+    fn diagnostics(&mut self, model: &dyn Stepper<f64, D>) -> Result<Diagnostics<f64, D>, String>;
+    /// The whole set, in the serial order, on the process that writes the outputs (`None` on
+    /// the others).
+    fn whole(&mut self) -> Option<ModelParticles<f64, D>>;
+    /// The writing process's `decision`, on every process (whether to go on).
+    fn agree(&mut self, decision: bool) -> bool;
+    /// Whether this process writes the outputs and the summary.
+    fn writes(&self) -> bool;
+}
+
+/// The run in this process: the particles and [`Stepper::step`].
+pub struct Serial<const D: usize> {
+    particles: ModelParticles<f64, D>,
+}
+
+impl<const D: usize> Default for Serial<D> {
+    fn default() -> Self {
+        Serial {
+            particles: ModelParticles::default(),
+        }
+    }
+}
+
+impl<const D: usize> Backend<D> for Serial<D> {
+    fn start(
+        &mut self,
+        _: &dyn Stepper<f64, D>,
+        particles: ModelParticles<f64, D>,
+    ) -> Result<(), String> {
+        self.particles = particles;
+        Ok(())
+    }
+    fn dt(&mut self, model: &dyn Stepper<f64, D>) -> Result<f64, String> {
+        model.dt(&self.particles).map_err(|e| e.to_string())
+    }
+    fn step(&mut self, model: &mut dyn Stepper<f64, D>, dt: f64) -> Result<(), String> {
+        model
+            .step(&mut self.particles, dt)
+            .map_err(|e| e.to_string())
+    }
+    fn remesh(
+        &mut self,
+        how: Remeshing,
+        model: &dyn Stepper<f64, D>,
+        lattice: &Lattice<f64, D>,
+    ) -> Result<(), String> {
+        let eos = model.eos();
+        remesh_named(
+            how.kernel,
+            how.density,
+            how.walls,
+            eos,
+            &mut self.particles,
+            lattice,
+        )
+        .map_err(|e| e.to_string())
+    }
+    fn diagnostics(&mut self, model: &dyn Stepper<f64, D>) -> Result<Diagnostics<f64, D>, String> {
+        model
+            .diagnostics(&self.particles)
+            .map_err(|e| e.to_string())
+    }
+    fn whole(&mut self) -> Option<ModelParticles<f64, D>> {
+        Some(self.particles.clone())
+    }
+    fn agree(&mut self, decision: bool) -> bool {
+        decision
+    }
+    fn writes(&self) -> bool {
+        true
+    }
+}

@@ -43,11 +43,11 @@ for v in "${variants[@]}"; do
         --t-end "$t_end" --outputs 1 --out "$work/$name" >"$work/$name.txt" 2>/dev/null
     callgrind_annotate --inclusive=yes "$work/$name.cg" >"$work/$name.ann" 2>/dev/null
     steps=$(grep -oE '[0-9]+ steps' "$work/$name.txt" | head -1 | awk '{print $1}')
-    step=$(inclusive "$work/$name.ann" 'Stepper>::step \[')
+    step=$(inclusive "$work/$name.ann" '::step_with \[')
     eval_=$(inclusive "$work/$name.ann" '::evaluate \[')
     weigh=$(inclusive "$work/$name.ann" 'src/ops/weights.rs:.*>::weigh$' || true)
     fit=$(inclusive "$work/$name.ann" 'src/ops/filtering.rs:.*>::fit_weighted$' || true)
-    remesh=$(inclusive "$work/$name.ann" 'remesh::remesh(_with)? \[')
+    remesh=$(inclusive "$work/$name.ann" 'remesh::remesh_at_walls \[')
     awk -v label="$label" -v steps="$steps" -v step="$step" -v ev="$eval_" -v fit="${fit:-0}" -v weigh="${weigh:-0}" \
         -v rm="$remesh" -v evals="$evals" -v base="$base" 'BEGIN {
         s = (step + rm) / steps / 1e6

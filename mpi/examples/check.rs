@@ -14,7 +14,7 @@
 //! ```
 
 use sphi::model::{
-    Adjoint, BodyForce, Integrator, Lambda42, LaplacianViscosity, Model, ModelParticles,
+    Adjoint, AtWalls, BodyForce, Integrator, Lambda42, LaplacianViscosity, Model, ModelParticles,
     NoBodyForce, NoDiffusion, NoShifting, NodeDensity, Params, Stepper, Terms, UniformBody,
     Viscosity, remesh_with,
 };
@@ -125,7 +125,7 @@ fn run<const D: usize>(
             }
             return Ok(());
         }
-        rank.remesh::<Lambda42>(&setup.lattice, NodeDensity::Mass)?;
+        rank.remesh::<Lambda42>(&setup.lattice, NodeDensity::Mass, AtWalls::Renormalise)?;
         if let Some(p) = rank.gather() {
             println!("{}", line(model, &p)?);
         }

@@ -6,10 +6,10 @@ use crate::{Failure, Rank};
 use mpi::topology::SimpleCommunicator;
 use mpi::traits::*;
 use sphi::model::{
-    Diagnostics, Eos, Lambda42, Lattice, M4, M4Prime, ModelParticles, NodeDensity, Stepper,
+    AtWalls, Diagnostics, Eos, Lambda42, Lattice, M4, M4Prime, ModelParticles, NodeDensity, Stepper,
 };
 use sphi_drivers::backend::{Backend, Remeshing};
-use sphi_drivers::sph2d::cli::{RemeshDensityName, RemeshKernelName};
+use sphi_drivers::sph2d::cli::{RemeshDensityName, RemeshKernelName, RemeshWallsName};
 
 /// A driver's steps on the ranks of `world`.
 pub struct Ranks<'w, const D: usize> {
@@ -32,6 +32,21 @@ impl<'w, const D: usize> Ranks<'w, D> {
         self.rank
             .as_mut()
             .ok_or_else(|| "the run has not started".to_string())
+    }
+}
+
+/// Why the decomposition cannot carry the remeshing `how` (`None`: it can): the Shepard density
+/// and the bounded kernel take a sum over the whole lattice. The drivers refuse these before
+/// the run.
+pub fn unsupported(how: Remeshing) -> Option<&'static str> {
+    match (how.density, how.kernel) {
+        (RemeshDensityName::Shepard, _) => {
+            Some("--remesh-density shepard (its mass offset is a sum over the whole lattice)")
+        }
+        (_, RemeshKernelName::Lambda42Bounded) => Some(
+            "--remesh-kernel lambda42-bounded (its energy bound is a sum over the whole lattice)",
+        ),
+        _ => None,
     }
 }
 
@@ -64,24 +79,23 @@ impl<const D: usize> Backend<D> for Ranks<'_, D> {
         model: &dyn Stepper<f64, D>,
         lattice: &Lattice<f64, D>,
     ) -> Result<(), String> {
+        if let Some(why) = unsupported(how) {
+            return Err(text(Failure::Unsupported { what: why }));
+        }
         let eos: Eos<f64> = model.eos();
         let density = match how.density {
-            RemeshDensityName::Mass => NodeDensity::Mass,
             RemeshDensityName::Pressure => NodeDensity::Pressure(eos),
-            RemeshDensityName::Shepard => {
-                return Err(text(Failure::Unsupported {
-                    what: "--remesh-density shepard (its mass offset is a sum over the whole lattice)",
-                }));
-            }
+            _ => NodeDensity::Mass,
+        };
+        let walls = match how.walls {
+            RemeshWallsName::Mirror => AtWalls::Mirror,
+            RemeshWallsName::Renormalise => AtWalls::Renormalise,
         };
         let rank = self.rank_mut()?;
         match how.kernel {
-            RemeshKernelName::Lambda42 => rank.remesh::<Lambda42>(lattice, density),
-            RemeshKernelName::M4prime => rank.remesh::<M4Prime>(lattice, density),
-            RemeshKernelName::M4 => rank.remesh::<M4>(lattice, density),
-            RemeshKernelName::Lambda42Bounded => Err(Failure::Unsupported {
-                what: "--remesh-kernel lambda42-bounded (its energy bound is over the whole lattice)",
-            }),
+            RemeshKernelName::M4prime => rank.remesh::<M4Prime>(lattice, density, walls),
+            RemeshKernelName::M4 => rank.remesh::<M4>(lattice, density, walls),
+            _ => rank.remesh::<Lambda42>(lattice, density, walls),
         }
         .map_err(text)
     }

@@ -10,7 +10,7 @@
 //!
 //! ```no_run
 //! use sphi::model::{
-//!     Adjoint, BodyForce, Integrator, Lambda42, LaplacianViscosity, Model, NoDiffusion,
+//!     Adjoint, AtWalls, BodyForce, Integrator, Lambda42, LaplacianViscosity, Model, NoDiffusion,
 //!     NoShifting, NodeDensity, Params, Terms, UniformBody, Viscosity,
 //! };
 //! use sphi::scene::{Scene, TaylorGreen};
@@ -33,7 +33,7 @@
 //! for _ in 0..10 {
 //!     let dt = rank.dt(&model)?;
 //!     rank.step(&mut model, dt)?;
-//!     rank.remesh::<Lambda42>(&setup.lattice, NodeDensity::Mass)?;
+//!     rank.remesh::<Lambda42>(&setup.lattice, NodeDensity::Mass, AtWalls::Renormalise)?;
 //! }
 //! if let Some(all) = rank.gather() {
 //!     // Rank 0: the whole set in the serial order.
@@ -42,9 +42,10 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 //!
-//! What is not covered yet: wall particles (the decomposition is of periodic scenes), the
-//! corrected free-surface schemes and reused neighbour lists (refused by the model under a
-//! halo), the Shepard remeshing density (its mass offset is a global sum).
+//! Walls and free surfaces are decomposed like the fluid (a wall particle is a ghost like any
+//! other, with its tag). Not covered yet: the corrected free-surface schemes and reused
+//! neighbour lists (refused by the model under a halo), the Shepard remeshing density and the
+//! bounded remeshing kernel (sums over the whole lattice; [`unsupported`]).
 
 mod agree;
 mod driver;
@@ -52,7 +53,7 @@ mod exchange;
 mod rank;
 mod slabs;
 
-pub use driver::Ranks;
+pub use driver::{Ranks, unsupported};
 pub use exchange::MpiHalo;
 pub use rank::Rank;
 pub use slabs::Slabs;

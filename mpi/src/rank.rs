@@ -15,9 +15,10 @@ use sphi::particles::Domain;
 use sphi::{CellList, Error};
 use std::time::Instant;
 
-/// Numbers per particle on the wire: x, u, ũ (D each), m, V, ρ, p, ρ̃, p̃, and the key.
+/// Numbers per particle on the wire: x, u, ũ and the wall's velocity (D each), m, V, ρ, p, ρ̃,
+/// p̃, the wall and slip flags, and the key.
 const fn record<const D: usize>() -> usize {
-    3 * D + 7
+    4 * D + 9
 }
 
 /// One rank's share of a run: its own particles between steps, the migration and ghosts at the
@@ -47,25 +48,21 @@ pub struct Rank<'w, const D: usize> {
     own: ModelParticles<f64, D>,
     /// Their positions in the global order.
     keys: Vec<u64>,
-    /// Own particles and ghosts as the last step left them (what the remeshing reads).
-    last: Option<ModelParticles<f64, D>>,
+    /// Own particles and ghosts as the last step left them (what the remeshing reads), which
+    /// of them are ghosts, and their places in the step's global order.
+    last: Option<(ModelParticles<f64, D>, Vec<bool>, Vec<f64>)>,
     stats: Stats,
 }
 
 impl<'w, const D: usize> Rank<'w, D> {
     /// This rank's share of `global` (the whole initial set, the same on every rank) for
     /// `model`'s cell grid. Refused when the ranks outnumber the grid's cell rows along the
-    /// last axis, and for wall particles (the decomposition is of periodic scenes for now).
+    /// last axis.
     pub fn new(
         world: &'w SimpleCommunicator,
         model: &dyn Stepper<f64, D>,
         global: &ModelParticles<f64, D>,
     ) -> Result<Self, Failure> {
-        if global.extra().iter().any(|t| t.wall) {
-            return Err(Failure::Unsupported {
-                what: "wall particles (the decomposition covers periodic scenes)",
-            });
-        }
         let domain = *model.domain();
         let mut grid = CellList::new();
         let mut scratch = global.clone();
@@ -237,7 +234,7 @@ impl<'w, const D: usize> Rank<'w, D> {
         }
         self.own = own;
         self.keys = own_keys;
-        self.last = Some(local);
+        self.last = Some((local, ghost, position));
         self.stats.steps += 1;
         self.stats.step_seconds += start.elapsed().as_secs_f64();
         Ok(())
@@ -273,15 +270,19 @@ impl<'w, const D: usize> Rank<'w, D> {
 
     /// Remeshes this rank's slab: its nodes (a contiguous range of the lattice) from the own
     /// particles and ghosts of the last step, as [`remesh_nodes`] does in the serial run's
-    /// whole-lattice call. The ghosts cover the kernel's reach when a cell row is at least its
-    /// support plus one spacing thick (refused otherwise).
+    /// whole-lattice call, with the wall treatment `walls` (a rank sees the walls beside its
+    /// slab, the only ones its nodes' stencils reach). The ghosts cover the kernel's reach
+    /// when a cell row is at least its support plus one spacing thick (refused otherwise). The
+    /// rank keeps its own wall particles; the serial run's order (every node, then every wall
+    /// particle) lives on in the keys.
     pub fn remesh<K: RemeshKernel>(
         &mut self,
         lattice: &Lattice<f64, D>,
         density: NodeDensity<f64>,
+        walls: AtWalls,
     ) -> Result<(), Failure> {
         let width = self.domain.length(D - 1) / self.slabs.rows() as f64;
-        let spacing = self.domain.length(D - 1) / lattice_rows(lattice) as f64;
+        let spacing = lattice_spacing(lattice);
         if width < (K::SUPPORT as f64 + 1.0) * spacing {
             return Err(Failure::Unsupported {
                 what: "remeshing with cell rows thinner than the kernel's support plus a spacing",
@@ -294,27 +295,40 @@ impl<'w, const D: usize> Rank<'w, D> {
             let first = first.unwrap_or(lattice.len());
             first..end.unwrap_or(lattice.len())
         };
-        let mut local = match self.last.take() {
-            Some(l) => l,
-            None => {
-                return Err(Failure::Unsupported {
-                    what: "remeshing before the first step",
-                });
-            }
+        let Some((mut local, ghost, position)) = self.last.take() else {
+            return Err(Failure::Unsupported {
+                what: "remeshing before the first step",
+            });
         };
-        let result = remesh_nodes::<K, f64, D>(
-            &mut local,
-            lattice,
-            nodes.clone(),
-            density,
-            AtWalls::Renormalise,
-        );
-        let here = result.err().map(|e| self.failure(e));
+        // The wall particles as the remeshing keeps them (after the nodes, in order).
+        let walls_kept: Vec<(bool, f64)> = (0..local.len())
+            .filter(|&i| local.extra()[i].wall)
+            .map(|i| (ghost[i], position[i]))
+            .collect();
+        let result = remesh_nodes::<K, f64, D>(&mut local, lattice, nodes.clone(), density, walls);
+        let mut own = ModelParticles::default();
+        let mut keys = Vec::new();
+        let kept = result.and_then(|()| {
+            let n = nodes.len();
+            for i in 0..local.len() {
+                let key = match i.checked_sub(n) {
+                    None => (nodes.start + i) as u64,
+                    Some(w) if !walls_kept[w].0 => lattice.len() as u64 + walls_kept[w].1 as u64,
+                    Some(_) => continue,
+                };
+                copy(&local, i, &mut own)?;
+                keys.push(key);
+            }
+            Ok(())
+        });
+        let here = kept
+            .err()
+            .map(|e| self.failure(reindex(e, |i| position.get(i).map_or(i, |&p| p as usize))));
         if lowest_failed(self.world, here.is_some()).is_some() {
             return Err(crate::agree::agree(self.world, here));
         }
-        self.own = local;
-        self.keys = nodes.map(|k| k as u64).collect();
+        self.own = own;
+        self.keys = keys;
         Ok(())
     }
 
@@ -403,8 +417,12 @@ impl<'w, const D: usize> Rank<'w, D> {
                     mpi::datatype::PartitionMut::new(&mut all[..], &counts[..], &displs[..]);
                 root.gather_varcount_into_root(&buf[..], &mut part);
             }
+            // In the order of the keys: after a remeshing the serial set has every node before
+            // every wall particle, which the ranks' concatenation does not.
+            let mut records: Vec<&[f64]> = all.chunks_exact(record::<D>()).collect();
+            records.sort_by_key(|r| r[record::<D>() - 1] as u64);
             let mut p = ModelParticles::default();
-            for r in all.chunks_exact(record::<D>()) {
+            for r in records {
                 // Records of valid particles: they push again.
                 decode(r, &mut p).ok()?;
             }
@@ -417,13 +435,12 @@ impl<'w, const D: usize> Rank<'w, D> {
     }
 }
 
-/// Node rows of the lattice along the last axis.
-fn lattice_rows<const D: usize>(lattice: &Lattice<f64, D>) -> usize {
-    let mut per_row = 1;
-    while per_row < lattice.len() && lattice.node(per_row)[D - 1] == lattice.node(0)[D - 1] {
-        per_row += 1;
+/// The lattice's spacing (between its first two nodes along axis 0).
+fn lattice_spacing<const D: usize>(lattice: &Lattice<f64, D>) -> f64 {
+    if lattice.len() < 2 {
+        return f64::INFINITY;
     }
-    lattice.len() / per_row
+    lattice.node(1)[0] - lattice.node(0)[0]
 }
 
 /// Appends particle `i` of `from` to `to` with every column as it is.
@@ -438,9 +455,11 @@ fn copy<const D: usize>(
 }
 
 fn encode<const D: usize>(p: &ModelParticles<f64, D>, i: usize, key: u64, buf: &mut Vec<f64>) {
+    let tag = p.extra()[i];
     buf.extend(p.x()[i].iter());
     buf.extend(p.u()[i].iter());
     buf.extend(p.u_f()[i].iter());
+    buf.extend(tag.wall_velocity.iter());
     buf.extend([
         p.m()[i],
         p.vol()[i],
@@ -448,6 +467,8 @@ fn encode<const D: usize>(p: &ModelParticles<f64, D>, i: usize, key: u64, buf: &
         p.p()[i],
         p.rho_f()[i],
         p.p_f()[i],
+        f64::from(u8::from(tag.wall)),
+        f64::from(u8::from(tag.slip)),
         key as f64,
     ]);
 }
@@ -456,8 +477,13 @@ fn encode<const D: usize>(p: &ModelParticles<f64, D>, i: usize, key: u64, buf: &
 /// too: they are scratch for the step, but a copy of the state keeps them).
 fn decode<const D: usize>(r: &[f64], to: &mut ModelParticles<f64, D>) -> Result<(), Error> {
     let v = |o: usize| SVector::<f64, D>::from_fn(|a, _| r[o + a]);
-    let s = 3 * D;
-    let i = to.push_with(v(0), v(D), r[s], r[s + 2], r[s + 3], Tag::default())?;
+    let s = 4 * D;
+    let tag = Tag {
+        wall: r[s + 6] != 0.0,
+        wall_velocity: v(3 * D),
+        slip: r[s + 7] != 0.0,
+    };
+    let i = to.push_with(v(0), v(D), r[s], r[s + 2], r[s + 3], tag)?;
     let c = to.columns_mut();
     c.u_f[i] = v(2 * D);
     c.vol[i] = r[s + 1];
@@ -498,6 +524,11 @@ fn reindex(e: Error, map: impl Fn(usize) -> usize) -> Error {
         Error::MovedSinceRebuild { index, allowed } => Error::MovedSinceRebuild {
             index: map(index),
             allowed,
+        },
+        Error::MixedWall { axis, side, index } => Error::MixedWall {
+            axis,
+            side,
+            index: map(index),
         },
         e => e,
     }

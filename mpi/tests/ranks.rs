@@ -1,7 +1,8 @@
 //! A decomposed run is the serial run: the check program (`examples/check.rs`) and the driver
 //! `sph2d-mpi` under `mpirun` on 1–3 ranks against the serial model and the serial driver,
-//! compared to the last bit; a failing rank ends every rank (within a bound) with the serial
-//! run's error; the rank count a run's cells cannot carry is refused with its limit.
+//! compared to the last bit, with walls and a free surface too; a failing rank ends every rank
+//! (within a bound) with the serial run's error; the rank count a run's cells cannot carry, and
+//! a remeshing that sums over the whole lattice, are refused before the run.
 //!
 //! Needs OpenMPI's `mpirun` on the PATH (`.ci/run` installs `openmpi-bin`). As root it is
 //! started with OpenMPI's explicit permission (`--allow-run-as-root`), here only.
@@ -216,7 +217,7 @@ fn sph2d_mpi_writes_the_serial_drivers_diagnostics_and_summary() {
 }
 
 #[test]
-fn rank_counts_the_cells_cannot_carry_and_walls_are_refused_on_every_rank() {
+fn rank_counts_the_cells_cannot_carry_and_global_remeshings_are_refused_on_every_rank() {
     let dir = std::env::temp_dir().join(format!("sphi-mpi-refused-{}", std::process::id()));
     let out = dir.display().to_string();
     // 32² at h/Δx 3: cells of 0.206 > 1/5, so four rows along y.
@@ -229,9 +230,54 @@ fn rank_counts_the_cells_cannot_carry_and_walls_are_refused_on_every_rank() {
         ),
         "{err}"
     );
+    // The cavity's default remeshing takes the Shepard density: refused before the run.
     let o = mpirun(2, &driver(), &["cavity", "--quiet", "--out", &out]);
     assert!(!o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("wall particles"), "{err}");
+    assert!(
+        err.contains("not supported by the decomposition: --remesh-density shepard"),
+        "{err}"
+    );
+    assert!(!dir.join("diagnostics.csv").exists(), "nothing ran");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn walls_and_a_free_surface_decompose_to_the_serial_bits() {
+    // The dam break (free surface, walls, diffusion; textbook SPH at its defaults) and the
+    // Poiseuille channel (SPH-i between walls), on 3 ranks against the serial driver.
+    let dir = std::env::temp_dir().join(format!("sphi-mpi-walls-{}", std::process::id()));
+    for (scene, extra) in [
+        ("dam-break", ["--resolution", "10", "--t-end", "0.1"]),
+        ("poiseuille", ["--resolution", "20", "--t-end", "0.02"]),
+    ] {
+        let args = |out: &Path| {
+            let mut a = vec![scene.to_string()];
+            a.extend(extra.iter().map(|s| s.to_string()));
+            a.extend(["--outputs", "2", "--quiet", "--out"].map(String::from));
+            a.push(out.display().to_string());
+            a
+        };
+        let serial_out = dir.join(format!("{scene}-serial"));
+        let cli = sphi_drivers::sph2d::cli::Cli::try_parse_from(
+            std::iter::once("sph2d".to_string()).chain(args(&serial_out)),
+        )
+        .expect("the command line parses");
+        let cfg = sphi_drivers::sph2d::cli::config(cli).expect("a valid configuration");
+        let serial = sphi_drivers::sph2d::run(&cfg).expect("the serial run");
+        let out = dir.join(format!("{scene}-ranks"));
+        let a = args(&out);
+        let a: Vec<&str> = a.iter().map(String::as_str).collect();
+        let o = mpirun(3, &driver(), &a);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        assert_eq!(
+            untimed(stdout(&o).trim_end()),
+            untimed(&serial.line),
+            "{scene}"
+        );
+        let csv = std::fs::read(out.join("diagnostics.csv")).expect("the ranks' CSV");
+        let reference = std::fs::read(serial_out.join("diagnostics.csv")).expect("serial CSV");
+        assert_eq!(csv, reference, "{scene}");
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }

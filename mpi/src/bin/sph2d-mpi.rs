@@ -6,8 +6,9 @@
 //! ```
 //!
 //! Rank 0 writes `diagnostics.csv`, the VTK series and the figures from the gathered set, and
-//! prints the summary line: the serial driver's, bit for bit but for the timings. Periodic
-//! scenes (taylor-green, double-shear-layer).
+//! prints the summary line: the serial driver's, bit for bit but for the timings. Every scene
+//! but the cavity at its defaults, whose remeshing's Shepard density takes a sum over the whole
+//! lattice (refused before the run; `--remesh-density mass` or `--remesh 0` run).
 
 use clap::Parser;
 use mpi::traits::*;
@@ -37,6 +38,14 @@ fn main() -> ExitCode {
     let result = cli::config(parsed).and_then(|mut cfg| {
         // One progress bar and one estimate: rank 0's.
         cfg.quiet |= !root;
+        let how = sphi_drivers::sph2d::Remeshing {
+            kernel: cfg.remesh_kernel,
+            density: cfg.remesh_density,
+            walls: cfg.remesh_walls,
+        };
+        if let (true, Some(why)) = (cfg.remesh > 0, sphi_mpi::unsupported(how)) {
+            return Err(format!("not supported by the decomposition: {why}"));
+        }
         let mut ranks = sphi_mpi::Ranks::<2>::new(&world);
         let summary = sphi_drivers::sph2d::run_on(&cfg, &mut ranks)?;
         if let Some(rank) = ranks.rank() {

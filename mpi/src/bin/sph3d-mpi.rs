@@ -37,6 +37,14 @@ fn main() -> ExitCode {
     let result = sph3d::config(parsed).and_then(|mut cfg| {
         // One progress bar: rank 0's.
         cfg.cli.quiet |= !root;
+        let how = sphi_drivers::backend::Remeshing {
+            kernel: cfg.cli.remesh_kernel,
+            density: cfg.cli.remesh_density,
+            walls: sphi_drivers::sph2d::cli::RemeshWallsName::Renormalise,
+        };
+        if let (true, Some(why)) = (cfg.remesh > 0, sphi_mpi::unsupported(how)) {
+            return Err(format!("not supported by the decomposition: {why}"));
+        }
         let mut ranks = sphi_mpi::Ranks::<3>::new(&world);
         let summary = sph3d::run_on(&cfg, &mut ranks)?;
         if let Some(rank) = ranks.rank() {

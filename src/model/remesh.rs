@@ -651,12 +651,7 @@ type Node<T, const D: usize> = (SVector<T, D>, SVector<T, D>, T, T, T);
 
 /// Appends to a scratch column of the particle store, or names the capacity it lacks.
 fn put<E: Copy + Send + Sync>(col: &mut impl Column<E>, e: E) -> Result<(), Error> {
-    let required = col.len() + 1;
-    col.try_push(e).map_err(|_| Error::CapacityExceeded {
-        storage: Storage::Particles,
-        capacity: col.max_len(),
-        required,
-    })
+    col.push_in(Storage::Particles, e)
 }
 
 fn finish<T: Real, const D: usize, S: Store>(

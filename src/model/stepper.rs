@@ -306,12 +306,7 @@ fn mask_hash(ghost: &[bool]) -> Option<u64> {
 }
 
 fn fit<E: Copy + Send + Sync>(col: &mut impl Column<E>, n: usize, e: E) -> Result<(), Error> {
-    col.try_resize(n, e)
-        .map_err(|capacity| Error::CapacityExceeded {
-            storage: Storage::Particles,
-            capacity,
-            required: n,
-        })
+    col.resize_in(Storage::Particles, n, e)
 }
 
 fn bad<T: Real>(name: &'static str, value: T, requirement: &'static str) -> Error {

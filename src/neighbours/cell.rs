@@ -139,15 +139,9 @@ impl<T: Real, const D: usize, S: Store, C: Store> CellList<T, D, S, C> {
                 return Err(cap(max, storage));
             }
         }
-        self.cell_of
-            .try_resize(n, 0)
-            .map_err(|c| cap(c, Storage::Particles))?;
-        self.order
-            .try_resize(n, 0)
-            .map_err(|c| cap(c, Storage::Particles))?;
-        self.start
-            .try_resize(total + 1, 0)
-            .map_err(|c| cap(c, Storage::Cells))?;
+        self.cell_of.resize_in(Storage::Particles, n, 0)?;
+        self.order.resize_in(Storage::Particles, n, 0)?;
+        self.start.resize_in(Storage::Cells, total + 1, 0)?;
         // Commit the geometry.
         let mut stride = 1;
         for a in 0..D {

@@ -231,12 +231,7 @@ pub(super) fn store_positions<T: Real, const D: usize>(
     x0: &mut impl Column<SVector<T, D>>,
     x: &[SVector<T, D>],
 ) -> Result<(), Error> {
-    x0.try_resize(x.len(), SVector::zeros())
-        .map_err(|c| Error::CapacityExceeded {
-            storage: Storage::Particles,
-            capacity: c,
-            required: x.len(),
-        })?;
+    x0.resize_in(Storage::Particles, x.len(), SVector::zeros())?;
     x0.copy_from_slice(x);
     Ok(())
 }
@@ -308,13 +303,7 @@ where
     C: Column<u32>,
 {
     let n = x.len();
-    offsets
-        .try_resize(n + 1, 0)
-        .map_err(|c| Error::CapacityExceeded {
-            storage: Storage::Particles,
-            capacity: c,
-            required: n + 1,
-        })?;
+    offsets.resize_in(Storage::Particles, n + 1, 0)?;
     for_blocks(par, &mut offsets[1..], |start, block: &mut [u32]| {
         for (k, o) in block.iter_mut().enumerate() {
             let mut c = 0u32;

@@ -58,13 +58,7 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         self.check_neighbours(nb, x)?;
         // The list's own slot store holds as many, so a fixed one fits them; refused (weights
         // unchanged) only where a growable one cannot allocate.
-        out.w
-            .try_resize(nb.pairs(), T::zero())
-            .map_err(|capacity| Error::CapacityExceeded {
-                storage: Storage::Pairs,
-                capacity,
-                required: nb.pairs(),
-            })?;
+        out.w.resize_in(Storage::Pairs, nb.pairs(), T::zero())?;
         out.built_for = x.len();
         out.generation = nb.generation();
         let (cand, radius2) = (nb.candidates(), nb.radius2());

@@ -5,6 +5,7 @@
 //! allocation-free embedded build. Running out of a fixed capacity is an
 //! [`Error::CapacityExceeded`](crate::Error::CapacityExceeded), never a panic or a silent drop.
 
+use crate::error::{Error, Storage};
 use core::ops::{Deref, DerefMut};
 
 /// A resizable column of `E`.
@@ -19,6 +20,26 @@ pub trait Column<E: Copy + Send + Sync>:
     fn try_resize(&mut self, n: usize, e: E) -> Result<(), usize>;
     /// Removes every element (keeps the allocation).
     fn clear(&mut self);
+
+    /// [`Column::try_resize`], refused as [`Error::CapacityExceeded`] in `storage`.
+    fn resize_in(&mut self, storage: Storage, n: usize, e: E) -> Result<(), Error> {
+        self.try_resize(n, e)
+            .map_err(|capacity| Error::CapacityExceeded {
+                storage,
+                capacity,
+                required: n,
+            })
+    }
+
+    /// [`Column::try_push`], refused as [`Error::CapacityExceeded`] in `storage`.
+    fn push_in(&mut self, storage: Storage, e: E) -> Result<(), Error> {
+        let required = self.len() + 1;
+        self.try_push(e).map_err(|_| Error::CapacityExceeded {
+            storage,
+            capacity: self.max_len(),
+            required,
+        })
+    }
 }
 
 #[cfg(feature = "alloc")]

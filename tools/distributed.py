@@ -23,10 +23,12 @@ WORK = os.path.join(ROOT, "target", "distributed")
 NODE_BANDWIDTH = 12.5e9
 RANKS_PER_NODE = 64
 LATENCY = 1.5e-6
-# Collectives per step (mpi/src/rank.rs): the migration (2 all-to-alls), one status and one
-# count round, 12 exchanges (an allreduce and 2 all-to-alls each), the final status, the time
-# step (2 allreduces) and the remeshing's status.
-ALLTOALLS = 2 + 12 * 2
+# Messages per step (mpi/src/rank.rs, mpi/src/exchange.rs): the migration (2 all-to-alls over
+# every rank), 12 exchanges with the neighbouring ranks only (their messages overlap: 2
+# latencies each), and all-reduces: one status and one count round, one status per exchange,
+# the final status, the time step (2) and the remeshing's status.
+ALLTOALLS = 2
+EXCHANGES = 12
 ALLREDUCES = 1 + 1 + 12 + 1 + 2 + 1
 # The neighbour radius over the spacing at h/dx 3 (G9's support 2h, a skin of 10 %).
 RADIUS = 6.6
@@ -132,7 +134,8 @@ def step_time(n, k, tp, bg, cubes):
     beta = NODE_BANDWIDTH / min(k, RANKS_PER_NODE)
     # Each ghost's numbers, and its record once in the migration (3D + 7 numbers).
     volume = ghosts * (bg + 16 * 8)
-    latency = ALLTOALLS * (k - 1) * LATENCY + ALLREDUCES * 2 * math.log2(max(k, 2)) * LATENCY
+    latency = (ALLTOALLS * (k - 1) + EXCHANGES * 2) * LATENCY \
+        + ALLREDUCES * 2 * math.log2(max(k, 2)) * LATENCY
     comm = volume / beta + (latency if k > 1 else 0.0)
     return compute, comm, ghosts
 
@@ -191,6 +194,7 @@ def main():
         per_node=RANKS_PER_NODE,
         latency=f"{LATENCY * 1e6:.1f}",
         alltoalls=ALLTOALLS,
+        exchanges=EXCHANGES,
         allreduces=ALLREDUCES,
     )
     with open(a.out, "w") as f:

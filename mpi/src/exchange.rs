@@ -1,5 +1,6 @@
-//! Moving numbers between ranks: the halo exchange of a step's columns, the all-to-all that
-//! migrates particles, and the status round that ends a failed step on every rank.
+//! Moving numbers between ranks: the halo exchange of a step's columns (with the neighbouring
+//! ranks only), the all-to-all that migrates particles, and the status round that ends a failed
+//! step on every rank.
 
 use mpi::collective::SystemOperation;
 use mpi::datatype::{Partition, PartitionMut};
@@ -41,6 +42,32 @@ pub(crate) fn all_to_all(world: &SimpleCommunicator, send: &[Vec<f64>]) -> Vec<V
         .zip(&rcounts)
         .map(|(&d, &c)| rflat[d as usize..(d + c) as usize].to_vec())
         .collect()
+}
+
+/// Sends `send[q]` to every rank q it is not empty for and receives `lengths[q]` numbers from
+/// every rank q that is not zero for: the ranks whose slabs touch this one's, nothing with the
+/// others (an all-to-all would cost every rank K − 1 messages per round).
+pub(crate) fn with_neighbours(
+    world: &SimpleCommunicator,
+    send: &[Vec<f64>],
+    lengths: &[usize],
+) -> Vec<Vec<f64>> {
+    let mut got: Vec<Vec<f64>> = lengths.iter().map(|&n| vec![0.0; n]).collect();
+    let messages = got.iter().filter(|g| !g.is_empty()).count()
+        + send.iter().filter(|s| !s.is_empty()).count();
+    mpi::request::multiple_scope(messages, |scope, requests| {
+        for (q, buf) in got.iter_mut().enumerate().filter(|(_, b)| !b.is_empty()) {
+            let from = world.process_at_rank(q as i32);
+            requests.add(from.immediate_receive_into(scope, &mut buf[..]));
+        }
+        for (q, buf) in send.iter().enumerate().filter(|(_, b)| !b.is_empty()) {
+            let to = world.process_at_rank(q as i32);
+            requests.add(to.immediate_send(scope, &buf[..]));
+        }
+        let mut statuses = Vec::with_capacity(messages);
+        requests.wait_all(&mut statuses);
+    });
+    got
 }
 
 /// Exclusive prefix sums.
@@ -112,7 +139,8 @@ impl<const D: usize> Halo<f64, D> for MpiHalo<'_> {
 }
 
 /// One round: every rank learns whether a peer failed (then all leave the step), else each
-/// owner's values overwrite its copies, column by column in the order given.
+/// owner's values overwrite its copies, column by column in the order given, in messages
+/// between neighbouring ranks.
 fn exchange<const D: usize>(
     halo: &mut MpiHalo<'_>,
     columns: &mut [Column<'_, f64, D>],
@@ -147,7 +175,8 @@ fn round<const D: usize>(
         .collect();
     halo.rounds += 1;
     halo.sent += send.iter().map(Vec::len).sum::<usize>();
-    let got = all_to_all(halo.world, &send);
+    let lengths: Vec<usize> = halo.recv.iter().map(|l| l.len() * width).collect();
+    let got = with_neighbours(halo.world, &send, &lengths);
     for (list, buf) in halo.recv.iter().zip(&got) {
         if buf.len() != list.len() * width {
             // The owner's list of this rank's copies disagrees with this rank's own.

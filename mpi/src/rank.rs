@@ -46,7 +46,9 @@ pub struct Rank<'w, const D: usize> {
     domain: Domain<f64, D>,
     /// Own particles between steps, in the global order restricted to them.
     own: ModelParticles<f64, D>,
-    /// Their positions in the global order.
+    /// Their keys, which order them as the serial set is ordered: their places in it (after a
+    /// step), the lattice's node index and the lattice's size plus a wall particle's place
+    /// (after a remeshing), the scene's index (at the start).
     keys: Vec<u64>,
     /// Own particles and ghosts as the last step left them (what the remeshing reads), which
     /// of them are ghosts, and their places in the step's global order.
@@ -66,14 +68,15 @@ impl<'w, const D: usize> Rank<'w, D> {
         let domain = *model.domain();
         let mut grid = CellList::new();
         let mut scratch = global.clone();
+        let me = world.rank() as usize;
+        // Refusals here are the same on every rank (the same set, model and rank count).
         grid.rebuild(&mut scratch, &domain, model.neighbour_radius())
-            .map_err(|error| Failure::Model { rank: 0, error })?;
+            .map_err(|error| Failure::Model { rank: me, error })?;
         let cells = grid.cells();
         let rows = cells[D - 1];
         let stride = cells[..D - 1].iter().product();
         let width = domain.length(D - 1) / rows as f64;
         let slabs = crate::Slabs::new(rows, world.size() as usize, width)?;
-        let me = world.rank() as usize;
         let mut rank = Rank {
             world,
             me,
@@ -87,13 +90,20 @@ impl<'w, const D: usize> Rank<'w, D> {
             stats: Stats::default(),
         };
         let mut own = ModelParticles::default();
-        for i in 0..global.len() {
-            if rank.slabs.owner(rank.row(&global.x()[i])) == me {
-                copy(global, i, &mut own).map_err(|error| Failure::Model { rank: me, error })?;
-                rank.keys.push(i as u64);
-            }
+        let mut keys = Vec::new();
+        let kept = (0..global.len())
+            .filter(|&i| rank.slabs.owner(rank.row(&global.x()[i])) == me)
+            .try_for_each(|i| {
+                keys.push(i as u64);
+                copy(global, i, &mut own)
+            });
+        // This part is the rank's own: every rank learns whether it failed anywhere.
+        if lowest_failed(world, kept.is_err()).is_some() {
+            let mine = kept.err().map(|error| Failure::Model { rank: me, error });
+            return Err(crate::agree::agree(world, mine));
         }
         rank.own = own;
+        rank.keys = keys;
         Ok(rank)
     }
 

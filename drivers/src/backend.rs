@@ -3,8 +3,10 @@
 //! object-safe trait, so that each driver's run loop and outputs are the same code for both.
 
 use crate::sph2d::cli::{RemeshDensityName, RemeshKernelName, RemeshWallsName};
-use crate::sph2d::report::remesh_named;
-use sphi::model::{Diagnostics, Lattice, ModelParticles, Stepper};
+use sphi::model::{
+    AtWalls, Diagnostics, Eos, Lambda42, Lattice, M4, M4Prime, ModelParticles, NodeDensity,
+    Stepper, remesh_at_walls, remesh_bounded,
+};
 
 /// The remeshing a driver's command line names.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -15,6 +17,39 @@ pub struct Remeshing {
     pub density: RemeshDensityName,
     /// The treatment next to walls.
     pub walls: RemeshWallsName,
+}
+
+impl Remeshing {
+    /// Remeshes `p` onto `lattice` as named; `eos` is the model's, for the density from the
+    /// pressure.
+    pub fn apply<const D: usize>(
+        self,
+        eos: Eos<f64>,
+        p: &mut ModelParticles<f64, D>,
+        lattice: &Lattice<f64, D>,
+    ) -> Result<(), sphi::Error> {
+        let density = match self.density {
+            RemeshDensityName::Mass => NodeDensity::Mass,
+            RemeshDensityName::Pressure => NodeDensity::Pressure(eos),
+            RemeshDensityName::Shepard => NodeDensity::Shepard(eos),
+        };
+        let walls = match self.walls {
+            RemeshWallsName::Mirror => AtWalls::Mirror,
+            RemeshWallsName::Renormalise => AtWalls::Renormalise,
+        };
+        match self.kernel {
+            RemeshKernelName::Lambda42 => {
+                remesh_at_walls::<Lambda42, f64, D>(p, lattice, density, walls)
+            }
+            RemeshKernelName::M4prime => {
+                remesh_at_walls::<M4Prime, f64, D>(p, lattice, density, walls)
+            }
+            RemeshKernelName::M4 => remesh_at_walls::<M4, f64, D>(p, lattice, density, walls),
+            RemeshKernelName::Lambda42Bounded => {
+                remesh_bounded::<Lambda42, M4, f64, D>(p, lattice, density, walls).map(|_| ())
+            }
+        }
+    }
 }
 
 /// The steps of a run and the state they advance. Every process of a run calls every method at
@@ -84,16 +119,8 @@ impl<const D: usize> Backend<D> for Serial<D> {
         model: &dyn Stepper<f64, D>,
         lattice: &Lattice<f64, D>,
     ) -> Result<(), String> {
-        let eos = model.eos();
-        remesh_named(
-            how.kernel,
-            how.density,
-            how.walls,
-            eos,
-            &mut self.particles,
-            lattice,
-        )
-        .map_err(|e| e.to_string())
+        how.apply(model.eos(), &mut self.particles, lattice)
+            .map_err(|e| e.to_string())
     }
     fn diagnostics(&mut self, model: &dyn Stepper<f64, D>) -> Result<Diagnostics<f64, D>, String> {
         model

@@ -3,7 +3,7 @@
 //! Particle sets and neighbour structures are generic over a [`Store`], a zero-sized marker
 //! that names the column type, so that one implementation serves the desktop and the
 //! allocation-free embedded build. Running out of a fixed capacity is an
-//! [`Error::CapacityExceeded`](crate::Error::CapacityExceeded), never a panic or a silent drop.
+//! [`Error::CapacityExceeded`], never a panic or a silent drop.
 
 use crate::error::{Error, Storage};
 use core::ops::{Deref, DerefMut};
@@ -143,7 +143,7 @@ impl ModelStore for Heap {
 /// candidate pairs in the Verlet list (about π (1.1 R/Δx)² per particle in 2D,
 /// (4π/3)(1.1 R/Δx)³ in 3D, R the support radius; [`Model::neighbour_slots`] tells a run's).
 /// A run that needs more is refused with
-/// [`Error::CapacityExceeded`](crate::Error::CapacityExceeded) naming the storage and what it
+/// [`Error::CapacityExceeded`] naming the storage and what it
 /// lacked, the particles left as the step found them. Fixed columns hold their capacity inline,
 /// so a model's scratch columns for terms that are off still take their space (about 180 bytes
 /// per particle in 2D `f32`, all columns together), and the Verlet list and the weights take

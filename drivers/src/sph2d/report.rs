@@ -2,15 +2,10 @@
 //! runs, then the scene's tables, a snapshot and a diagnostics plot, and the summary line.
 
 use super::budget::{self, Estimate};
-use super::cli::{
-    Config, FitName, IntegratorName, RemeshDensityName, RemeshKernelName, RemeshWallsName,
-};
+use super::cli::{Config, FitName, IntegratorName};
 use crate::backend::{Backend, Remeshing};
 use indicatif::{ProgressBar, ProgressStyle};
-use sphi::model::{
-    AtWalls, Eos, Integrator, Lambda42, Lattice, M4, M4Prime, Model, ModelParticles, NodeDensity,
-    Params, Physics, Scheme, Stepper, remesh_at_walls, remesh_bounded,
-};
+use sphi::model::{Integrator, Lattice, Model, ModelParticles, Params, Physics, Scheme, Stepper};
 use sphi::scene::{Sample, Scene, Setup};
 use sphi::{CellList, Filter, FitForm, Real};
 use sphi_support::files::{Csv, Frame, VtkSeries};
@@ -31,37 +26,6 @@ struct Outcome {
 
 fn io(e: impl std::fmt::Display) -> String {
     e.to_string()
-}
-
-/// The remeshing with the kernel, node density and wall treatment named on the command line
-/// (both drivers); `eos` is the model's, for the density from the pressure.
-pub(crate) fn remesh_named<const D: usize>(
-    kernel: RemeshKernelName,
-    density: RemeshDensityName,
-    walls: RemeshWallsName,
-    eos: Eos<f64>,
-    p: &mut ModelParticles<f64, D>,
-    lattice: &Lattice<f64, D>,
-) -> Result<(), sphi::Error> {
-    let density = match density {
-        RemeshDensityName::Mass => NodeDensity::Mass,
-        RemeshDensityName::Pressure => NodeDensity::Pressure(eos),
-        RemeshDensityName::Shepard => NodeDensity::Shepard(eos),
-    };
-    let walls = match walls {
-        RemeshWallsName::Mirror => AtWalls::Mirror,
-        RemeshWallsName::Renormalise => AtWalls::Renormalise,
-    };
-    match kernel {
-        RemeshKernelName::Lambda42 => {
-            remesh_at_walls::<Lambda42, f64, D>(p, lattice, density, walls)
-        }
-        RemeshKernelName::M4prime => remesh_at_walls::<M4Prime, f64, D>(p, lattice, density, walls),
-        RemeshKernelName::M4 => remesh_at_walls::<M4, f64, D>(p, lattice, density, walls),
-        RemeshKernelName::Lambda42Bounded => {
-            remesh_bounded::<Lambda42, M4, f64, D>(p, lattice, density, walls).map(|_| ())
-        }
-    }
 }
 
 /// What the outputs need from a model beyond the library's [`Stepper`]. Object safe: the run

@@ -20,23 +20,31 @@ pub struct Remeshing {
 }
 
 impl Remeshing {
-    /// Remeshes `p` onto `lattice` as named; `eos` is the model's, for the density from the
-    /// pressure.
+    /// The nodes' density as named; `eos` is the model's, for the density from the pressure.
+    pub fn density(self, eos: Eos<f64>) -> NodeDensity<f64> {
+        match self.density {
+            RemeshDensityName::Mass => NodeDensity::Mass,
+            RemeshDensityName::Pressure => NodeDensity::Pressure(eos),
+            RemeshDensityName::Shepard => NodeDensity::Shepard(eos),
+        }
+    }
+
+    /// The wall treatment as named.
+    pub fn walls(self) -> AtWalls {
+        match self.walls {
+            RemeshWallsName::Mirror => AtWalls::Mirror,
+            RemeshWallsName::Renormalise => AtWalls::Renormalise,
+        }
+    }
+
+    /// Remeshes `p` onto `lattice` as named; `eos` is the model's.
     pub fn apply<const D: usize>(
         self,
         eos: Eos<f64>,
         p: &mut ModelParticles<f64, D>,
         lattice: &Lattice<f64, D>,
     ) -> Result<(), sphi::Error> {
-        let density = match self.density {
-            RemeshDensityName::Mass => NodeDensity::Mass,
-            RemeshDensityName::Pressure => NodeDensity::Pressure(eos),
-            RemeshDensityName::Shepard => NodeDensity::Shepard(eos),
-        };
-        let walls = match self.walls {
-            RemeshWallsName::Mirror => AtWalls::Mirror,
-            RemeshWallsName::Renormalise => AtWalls::Renormalise,
-        };
+        let (density, walls) = (self.density(eos), self.walls());
         match self.kernel {
             RemeshKernelName::Lambda42 => {
                 remesh_at_walls::<Lambda42, f64, D>(p, lattice, density, walls)

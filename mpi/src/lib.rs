@@ -53,7 +53,7 @@ mod exchange;
 mod rank;
 mod slabs;
 
-pub use driver::{Ranks, unsupported};
+pub use driver::{Driver, Ranks, main, unsupported};
 pub use exchange::MpiHalo;
 pub use rank::Rank;
 pub use slabs::Slabs;

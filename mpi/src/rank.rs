@@ -124,9 +124,7 @@ impl<'w, const D: usize> Rank<'w, D> {
 
     /// The cell row of a point (wrapped into the box first, as the cell list does).
     fn row(&self, x: &SVector<f64, D>) -> usize {
-        let mut y = *x;
-        self.domain.wrap(&mut y);
-        self.grid.cell_of(&y) / self.stride
+        self.cell(x) / self.stride
     }
 
     /// The cell of a point, wrapped.

@@ -1,7 +1,9 @@
 //! SPH-i on an emulated Cortex-M4F: runs [`sphi_firmware::compute::run`] (kernels, operators,
 //! model steps) in f32 without an allocator, prints every result over semihosting as `value <label> <index> <bits>`, then the
 //! stack high-water mark (by painting) and the SysTick ticks of the operator passes, and exits
-//! with status 0 (1 on an error, which it prints first).
+//! with status 0 (1 on an error, which it prints first). Started with the semihosting argument
+//! `provoke-panic`, it first panics on purpose (an out-of-bounds index), to show that the panic
+//! handler of this very binary is reachable and reports.
 #![no_std]
 #![no_main]
 
@@ -77,6 +79,23 @@ fn high_water() -> usize {
     top - a
 }
 
+/// Whether the semihosting command line (QEMU's `-semihosting-config arg=…`) has `word` as one
+/// of its space-separated words. One binary serves both runs, so the test needs one build.
+fn command_line_says(word: &[u8]) -> bool {
+    let mut buf = [0u8; 128];
+    // SYS_GET_CMDLINE reads a block {buffer, length} and writes the length it used back.
+    let mut block = [buf.as_mut_ptr() as usize, buf.len()];
+    // SAFETY: the block names a live buffer of the length given, as the call requires.
+    let failed = unsafe {
+        cortex_m_semihosting::syscall1(
+            cortex_m_semihosting::nr::GET_CMDLINE,
+            block.as_mut_ptr() as usize,
+        )
+    } != 0;
+    let len = block[1].min(buf.len());
+    !failed && buf[..len].split(|&b| b == b' ').any(|w| w == word)
+}
+
 #[entry]
 fn main() -> ! {
     paint();
@@ -90,8 +109,7 @@ fn main() -> ! {
         last: 0x00ff_ffff,
         total: 0,
     };
-    #[cfg(feature = "provoke-panic")]
-    {
+    if command_line_says(b"provoke-panic") {
         let v: [u32; 2] = [1, 2];
         let i = clock.now() as usize + 7; // not known at compile time
         hprintln!("note provoking {}", v[i]);

@@ -7,8 +7,9 @@
 //! with subnormals (the M4F's FPSCR resets to FZ = 0). A difference means one of these no longer
 //! holds, so the test fails on the first differing bit.
 //!
-//! `SPHI_FIRMWARE` (default: the release build of `src/main.rs`) and `SPHI_FIRMWARE_PANIC` (the
-//! `provoke-panic` build) name the ELF files; `.ci/run` builds both first.
+//! `SPHI_FIRMWARE` (default: the release build of `src/main.rs`) names the ELF file; `.ci/run`
+//! builds it first. The panic test runs the same file with the semihosting argument
+//! `provoke-panic`.
 
 use sphi_firmware::compute::{self, Clock, Sink};
 use std::collections::BTreeMap;
@@ -38,22 +39,18 @@ impl Clock for NoClock {
     }
 }
 
-fn elf(var: &str, features: &str) -> PathBuf {
-    std::env::var_os(var).map(PathBuf::from).unwrap_or_else(|| {
-        let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-        let dir = if features == "provoke-panic" {
-            "panic"
-        } else {
-            "release"
-        };
-        root.join("target/thumbv7em-none-eabihf")
-            .join(dir)
-            .join("firmware")
-    })
+fn elf() -> PathBuf {
+    std::env::var_os("SPHI_FIRMWARE")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| {
+            PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+                .join("target/thumbv7em-none-eabihf/release/firmware")
+        })
 }
 
-/// QEMU's stdout and exit status, or a panic after 120 s.
-fn qemu(elf: &PathBuf) -> (String, Option<i32>) {
+/// QEMU's stdout and exit status for the firmware started with the semihosting arguments
+/// `args`, or a panic after 120 s.
+fn qemu(elf: &PathBuf, args: &[&str]) -> (String, Option<i32>) {
     assert!(
         elf.exists(),
         "{} does not exist: build the firmware first (see Cargo.toml)",
@@ -63,7 +60,10 @@ fn qemu(elf: &PathBuf) -> (String, Option<i32>) {
         .args(["-machine", "mps2-an386", "-cpu", "cortex-m4", "-nographic"])
         .args([
             "-semihosting-config",
-            "enable=on,target=native",
+            &std::iter::once("enable=on,target=native,arg=firmware".to_string())
+                .chain(args.iter().map(|a| format!("arg={a}")))
+                .collect::<Vec<_>>()
+                .join(","),
             "-icount",
             "shift=0",
             "-kernel",
@@ -95,7 +95,7 @@ fn qemu(elf: &PathBuf) -> (String, Option<i32>) {
 
 #[test]
 fn the_device_computes_what_the_host_computes_to_the_last_bit() {
-    let (out, status) = qemu(&elf("SPHI_FIRMWARE", "device"));
+    let (out, status) = qemu(&elf(), &[]);
     assert_eq!(status, Some(0), "firmware failed:\n{out}");
     assert!(!out.contains("panicked"), "{out}");
     // The models' fixed stores live on the stack, as on the device: a thread with room.
@@ -204,7 +204,7 @@ fn the_device_computes_what_the_host_computes_to_the_last_bit() {
 
 #[test]
 fn the_panic_handler_reports_and_fails() {
-    let (out, status) = qemu(&elf("SPHI_FIRMWARE_PANIC", "provoke-panic"));
+    let (out, status) = qemu(&elf(), &["provoke-panic"]);
     assert_eq!(status, Some(1), "{out}");
     assert!(
         out.contains("panicked:") && out.contains("index out of bounds"),

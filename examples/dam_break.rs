@@ -1,22 +1,26 @@
 //! Writes `docs/dam_break.md` and `docs/dam_break.png`: the operators at the free surface's
 //! truncated support (the hydrostatic balance of the resting column, per depth), and the dam
 //! break's surge front against Martin & Moyce (1952) and Koshizuka & Oka (1996) at three
-//! resolutions, for textbook SPH and the SPH-i variants, with the cost.
+//! resolutions, for textbook SPH and the SPH-i variants, with the cost; why the front runs ahead
+//! of the experiments; and where SPH-i's energy comes from (the walls), with the adjoint walls.
 //!
 //! ```text
 //! cargo run --release --features rayon --example dam_break -- --out docs/dam_break.md
 //! ```
 //!
-//! `--quick` runs N = 10 to T = 1 only (a check that the study still runs).
+//! `--quick` runs N = 10 to T = 1 only (a check that the study still runs). `--balance`,
+//! `--front` and `--energy` print section 1, 5 or 6 alone.
 
 #[path = "shared/dam.rs"]
 mod dam;
+#[path = "shared/energy.rs"]
+mod energy;
 
 use dam::{Run, Variant};
 use sphi::model::{
     Adjoint, AdjointSurfaceCorrected, AdjointSurfaceOnW, ConsistentSurface, CorrectedSurface,
     NoRelaxation, NoShifting, NoTensileTreatment, Operators, Paper, PressureFloor, Scheme,
-    Shifting, SurfaceShifting, Tensile,
+    Shifting, SurfaceShifting, Tensile, Walls,
 };
 use sphi::scene::{DamBreak, FrontRule, KOSHIZUKA_OKA, MARTIN_MOYCE_225, MARTIN_MOYCE_1125};
 use sphi::{FitForm, Par, WendlandC6};
@@ -147,15 +151,20 @@ fn cells(r: &Run) -> String {
 fn main() -> ExitCode {
     // `--balance`: section 1 alone, to standard output (seconds).
     // `--front`: section 5 alone, to standard output (minutes).
+    // `--energy`: section 6 alone, to standard output (a minute).
     Study::main(
         "dam_break",
         "docs/dam_break.md",
-        &["--balance", "--front"],
+        &["--balance", "--front", "--energy"],
         |a| {
-            if a.has("--front") {
-                let md = why_ahead(a.quick).map_err(|e| e.to_string())?;
-                print!("{md}");
-                return Ok(());
+            for (flag, section) in [
+                ("--front", why_ahead as Section),
+                ("--energy", energy_sources),
+            ] {
+                if a.has(flag) {
+                    print!("{}", section(a.quick).map_err(|e| e.to_string())?);
+                    return Ok(());
+                }
             }
             study(&a.out, a.quick, a.has("--balance"))
         },
@@ -413,6 +422,7 @@ fn study(out: &std::path::Path, quick: bool, balance_only: bool) -> Result<(), S
     if !quick {
         md.push_str(&why_ahead(false).map_err(|e| e.to_string())?);
     }
+    md.push_str(&energy_sources(quick).map_err(|e| e.to_string())?);
     let notes = include_str!("dam_break_notes.md");
     let _ = write!(md, "\n{notes}");
     if let Some(dir) = out.parent() {
@@ -457,6 +467,214 @@ const EXPERIMENTS: [Experiment; 3] = [
     ("Martin & Moyce, a = 1.125 in", &MARTIN_MOYCE_1125, 0.028575),
     ("Koshizuka & Oka", &KOSHIZUKA_OKA, 0.146),
 ];
+
+/// A section of the page that can also run alone.
+type Section = fn(bool) -> Result<String, sphi::Error>;
+
+/// Section 6: where SPH-i's energy comes from. The dam break before the surge meets the far wall,
+/// its energy measured with e(ρ) and with e(ρ(p)); then the two boundaries apart, in the vessels
+/// of `shared/energy.rs`.
+fn energy_sources(quick: bool) -> Result<String, sphi::Error> {
+    use energy::Vessel;
+    let mut md = String::new();
+    let (n, t_end) = if quick { (10, 0.2) } else { (10, 1.2) };
+    let _ = writeln!(
+        md,
+        "\n## 6. Where SPH-i's energy comes from\n\nThe dam break at N = {n} to T = {t_end} \
+         (before the surge meets the far wall): the total-energy change in M g L with the internal \
+         energy of each particle's density, e(ρ), as section 2 measures it, and with that of \
+         its pressure, e(ρ(p)); the thermal diffusion acts on p alone, so the two part where ρ and \
+         p do (their largest difference in the last column).\n\n| variant | δ | CFL | ΔE by \
+         e(ρ) | ΔE by e(ρ(p)) | max \\|ρ − ρ(p)\\|/ρ₀ |\n|---|---|---|---|---|---|"
+    );
+    let tb = Variant::textbook(1.5);
+    let i1 = Variant::sph_i(3.0, FitForm::Difference);
+    let adjoint = Variant {
+        walls: Walls::Adjoint,
+        ..i1
+    };
+    let (sph_i, adjoint_walls) = (
+        "SPH-i n = 1, adjoint, difference FIT",
+        "SPH-i n = 1, adjoint walls",
+    );
+    let rows = [
+        ("textbook, h/Δx 1.5", Kind::Textbook, tb),
+        (
+            "textbook, h/Δx 1.5",
+            Kind::Textbook,
+            Variant { delta: 0.0, ..tb },
+        ),
+        (sph_i, Kind::Adjoint1, i1),
+        (sph_i, Kind::Adjoint1, Variant { cfl: 0.1, ..i1 }),
+        (sph_i, Kind::Adjoint1, Variant { delta: 0.0, ..i1 }),
+        (adjoint_walls, Kind::Adjoint1, adjoint),
+        (
+            adjoint_walls,
+            Kind::Adjoint1,
+            Variant {
+                delta: 0.0,
+                ..adjoint
+            },
+        ),
+    ];
+    let scene = DamBreak::default();
+    let eos = scene.eos();
+    for (label, kind, variant) in rows {
+        let r = run_case(
+            &Case {
+                label,
+                kind,
+                variant,
+            },
+            n,
+            t_end,
+        )?;
+        let p = &r.particles;
+        let (mut shift, mut mass, mut apart) = (0.0, 0.0, 0.0_f64);
+        for i in (0..p.len()).filter(|&i| !p.extra()[i].wall) {
+            let (m, rho_p) = (p.m()[i], eos.density(p.p()[i]));
+            shift += m * (eos.internal_energy(rho_p) - eos.internal_energy(p.rho()[i]));
+            mass += m;
+            apart = apart.max((p.rho()[i] - rho_p).abs() / scene.rho0);
+        }
+        let de = r.rows.last().map_or(f64::NAN, |r| r.energy_change);
+        let by_p = de + shift / (mass * scene.g * scene.column);
+        let line = format!(
+            "| {label} | {} | {} | {de:+.2e} | {by_p:+.2e} | {apart:.1e} |",
+            variant.delta, variant.cfl
+        );
+        eprintln!("{line}");
+        let _ = writeln!(md, "{line}");
+    }
+    // The whole run with the adjoint walls, as section 2 (the same columns).
+    let (sizes, t_full): (&[usize], f64) = if quick {
+        (&[10], 0.5)
+    } else {
+        (&[10, 20, 40], 3.2)
+    };
+    let _ = writeln!(
+        md,
+        "\nThe dam break to T = {t_full} with the adjoint walls (`sphi::model::Walls::Adjoint`, \
+         the driver's default for SPH-i on this scene), the columns of section 2, and textbook \
+         SPH's rows of section 2 again for the cost in the same run.\n\n| variant | N | \
+         particles | T reached | z/L at 1 | 1.5 | 2 | 2.5 | max ΔE | s | particle-steps/s \
+         |\n|---|---|---|---|---|---|---|---|---|---|---|"
+    );
+    let _ = writeln!(md, "| experiments | | | | {} | | | |", experiment_cells());
+    let full = [
+        ("textbook, h/Δx 1.5", Kind::Textbook, tb),
+        (adjoint_walls, Kind::Adjoint1, adjoint),
+    ];
+    for (label, kind, variant) in full {
+        for &n in sizes {
+            let r = run_case(
+                &Case {
+                    label,
+                    kind,
+                    variant,
+                },
+                n,
+                t_full,
+            )?;
+            let line = format!(
+                "| {label} | {n} | {} | {} | {:.1} | {:.2e} |",
+                r.count,
+                cells(&r),
+                r.seconds,
+                r.rate()
+            );
+            eprintln!("{line}");
+            let _ = writeln!(md, "{line}");
+        }
+    }
+    // The resting tank of section 4 with the adjoint walls.
+    let t_tank = if quick { 0.5 } else { 3.0 };
+    let _ = writeln!(
+        md,
+        "\nThe resting tank of section 4 (N = 10, to T = {t_tank}) with the adjoint walls, and \
+         section 4's rows for textbook SPH and SPH-i n = 1 again.\n\n| variant | T reached | \
+         mean | max | kinetic | s |\n|---|---|---|---|---|---|"
+    );
+    let tank = DamBreak::hydrostatic();
+    for (label, kind, variant) in [full[0], (sph_i, Kind::Adjoint1, i1), full[1]] {
+        let r = run_scene(
+            &Case {
+                label,
+                kind,
+                variant,
+            },
+            &tank,
+            10,
+            t_tank,
+        )?;
+        let (mean, max) = dam::hydrostatic_error(&tank, &r.particles, 0.1);
+        let kinetic = r.rows.last().map_or(f64::NAN, |r| r.kinetic);
+        let line = format!(
+            "| {label} | {} | {mean:.2e} | {max:.2e} | {kinetic:.2e} | {:.1} |",
+            reached(&r),
+            r.seconds
+        );
+        eprintln!("{line}");
+        let _ = writeln!(md, "{line}");
+    }
+    let (nx, t_drop, t_box) = if quick {
+        (16, 0.05, 0.05)
+    } else {
+        (40, 0.5, 0.25)
+    };
+    let _ = writeln!(
+        md,
+        "\nThe two boundaries apart (`examples/shared/energy.rs`): no gravity, viscosity or \
+         diffusion, so K + Σ m e(ρ) is what the equations conserve. The *drop*, a disc with \
+         u = (x, −y) stretching into an ellipse: a free surface and no walls, to t = {t_drop}. The \
+         *box*, the square filled, a vortex whose flow does not cross its free-slip Adami walls: \
+         walls and no free surface, to t = {t_box}. {nx} particles across, c₀ = 10 U, CFL 0.25; \
+         the change and the internal energy at the end over the initial kinetic energy K(0).\n\n\
+         | vessel | variant | h/Δx | t reached | ΔE / K(0) | Σ m e / K(0) |\n|---|---|---|---|---|---|"
+    );
+    type V = fn(Vessel, Walls, usize, f64) -> Result<energy::Budget, sphi::Error>;
+    let variants: [(&str, f64, V); 5] = [
+        ("textbook", 1.5, |v, w, nx, t| {
+            energy::run::<W6, 0, Paper>(v, w, true, 1.5, nx, t, 0.25, par())
+        }),
+        ("textbook", 3.0, |v, w, nx, t| {
+            energy::run::<W6, 0, Paper>(v, w, true, 3.0, nx, t, 0.25, par())
+        }),
+        ("SPH-i n = 0", 1.5, |v, w, nx, t| {
+            energy::run::<W6, 0, Adjoint>(v, w, false, 1.5, nx, t, 0.25, par())
+        }),
+        ("SPH-i n = 1", 1.5, |v, w, nx, t| {
+            energy::run::<W6, 1, Adjoint>(v, w, false, 1.5, nx, t, 0.25, par())
+        }),
+        ("SPH-i n = 1", 3.0, |v, w, nx, t| {
+            energy::run::<W6, 1, Adjoint>(v, w, false, 3.0, nx, t, 0.25, par())
+        }),
+    ];
+    let vessels = [
+        ("drop", Vessel::Drop, Walls::Mirrored, t_drop),
+        ("box", Vessel::Box, Walls::Mirrored, t_box),
+        ("box, adjoint walls", Vessel::Box, Walls::Adjoint, t_box),
+    ];
+    for (name, vessel, walls, t) in vessels {
+        for (label, hdx, f) in variants {
+            if walls == Walls::Adjoint && label.starts_with("textbook") {
+                continue; // the textbook (paper) scheme is not adjoint
+            }
+            let b = f(vessel, walls, nx, t)?;
+            let reached = match &b.stopped {
+                Some(e) => format!("{:.3} (stopped: {e})", b.t),
+                None => format!("{:.3}", b.t),
+            };
+            let line = format!(
+                "| {name} | {label} | {hdx} | {reached} | {:+.2e} | {:.2e} |",
+                b.change, b.internal
+            );
+            eprintln!("{line}");
+            let _ = writeln!(md, "{line}");
+        }
+    }
+    Ok(md)
+}
 
 /// Section 5: what moves textbook SPH's front, and by how much (the front rule, the artificial
 /// viscosity, no-slip walls), and the time shift that would put each experiment on the run.

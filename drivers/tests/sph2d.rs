@@ -2,7 +2,7 @@
 //! the `sph2d` executable runs.
 
 use sphi_drivers::sph2d::cli::{
-    FitName, IntegratorName, RemeshDensityName, RemeshWallsName, SchemeName, TensileName,
+    FitName, IntegratorName, RemeshDensityName, RemeshWallsName, SchemeName, TensileName, WallsName,
 };
 use sphi_drivers::sph2d::{self, Config};
 
@@ -88,8 +88,19 @@ fn defaults_are_the_documented_ones() {
     let c = parse("dam-break --order 1").unwrap();
     assert!(!c.baseline);
     assert_eq!(
-        (c.scheme, c.fit),
-        (SchemeName::Adjoint, FitName::Difference)
+        (c.scheme, c.fit, c.walls),
+        (SchemeName::Adjoint, FitName::Difference, WallsName::Adjoint)
+    );
+    // The adjoint walls are the dam break's SPH-i default at n ≥ 1 only (measured there).
+    assert_eq!(parse("dam-break").unwrap().walls, WallsName::Mirrored);
+    assert_eq!(
+        parse("dam-break --order 0").unwrap().walls,
+        WallsName::Mirrored
+    );
+    assert_eq!(parse("poiseuille").unwrap().walls, WallsName::Mirrored);
+    assert_eq!(
+        parse("dam-break --order 1 --walls mirrored").unwrap().walls,
+        WallsName::Mirrored
     );
     let c = parse("dam-break --tensile floor --diffusion 0").unwrap();
     assert_eq!((c.tensile, c.diffusion), (TensileName::Floor, 0.0));
@@ -125,6 +136,11 @@ fn configurations_that_cannot_run_are_refused_before_the_run() {
     refused("dam-break --viscosity stress", "dam break");
     refused("dam-break --tensile nope", "floor");
     refused("dam-break --fit nope", "difference");
+    refused("dam-break --walls adjoint", "adjoint scheme");
+    refused(
+        "poiseuille --scheme paper --walls adjoint",
+        "adjoint scheme",
+    );
 }
 
 #[test]

@@ -5,7 +5,7 @@
 
 use sphi::model::{
     Diffusion, Integrator, LaplacianViscosity, Model, ModelParticles, NoShifting, Params, Scheme,
-    Shifting, Tensile, Terms, ThermalDiffusion, UniformBody,
+    Shifting, Tensile, Terms, ThermalDiffusion, UniformBody, Walls,
 };
 use sphi::scene::{DamBreak, FrontRule, Scene, wall_layers};
 use sphi::{Error, Filter, FitForm, Par};
@@ -31,6 +31,8 @@ pub struct Variant {
     pub shifting: f64,
     /// CFL number.
     pub cfl: f64,
+    /// How the walls enter the pressure terms.
+    pub walls: Walls,
 }
 
 impl Variant {
@@ -44,6 +46,7 @@ impl Variant {
             delta: 0.1,
             shifting: 0.0,
             cfl: 0.25,
+            walls: Walls::Mirrored,
         }
     }
 
@@ -57,6 +60,7 @@ impl Variant {
             delta: 0.1,
             shifting: 0.0,
             cfl: 0.25,
+            walls: Walls::Mirrored,
         }
     }
 }
@@ -161,6 +165,7 @@ where
         textbook: v.textbook,
         fit_form: v.fit,
         integrator: v.integrator,
+        walls: v.walls,
         ..Params::default()
     };
     let mut model =

@@ -230,6 +230,31 @@ pub enum Integrator {
     Symplectic,
 }
 
+/// How wall particles enter the pressure terms of [`Model`]: the continuity equation, the FIT
+/// and the momentum equation. Both take the walls' pressure and density by Adami, Hu & Adams
+/// (2012)'s extrapolation from the fluid, and the viscous term sees the mirrored velocity
+/// 2u_wall − ū either way.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Walls {
+    /// The continuity equation sees the mirrored velocity (the FIT too, with only its normal
+    /// part mirrored at a free-slip wall), and each wall particle's p/ρ pushes the fluid through
+    /// the second term of the adjoint momentum. The mirror depends on the fluid's velocities and
+    /// the walls have no energy, so these pair terms are not the adjoint of each other: the
+    /// walls do work on the fluid that nothing accounts for, and at n ≥ 1 enough of it to feed
+    /// an instability (`docs/dam_break.md`, section 6).
+    #[default]
+    Mirrored,
+    /// The walls' own velocity in the continuity equation and the FIT, and no term of theirs in
+    /// the adjoint momentum: the fluid is pushed off a wall by its own pressure (the first
+    /// term, which still sums over the wall particles), the compression it makes against the
+    /// wall is what raises that pressure, and the pair terms with walls are the exact negative
+    /// adjoint of the continuity equation's. The adjoint scheme then conserves K + Σ m e(ρ) with
+    /// walls as it does without (to the integrator's order, where nothing dissipates). The
+    /// walls' velocity in the FIT makes it drag the filtered velocity beside a free-slip wall
+    /// towards the wall's, as the full mirror would. Requires the adjoint scheme.
+    Adjoint,
+}
+
 /// Run-time parameters of the stepper.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params<T> {
@@ -256,6 +281,8 @@ pub struct Params<T> {
     /// amplifies that round-off (the textbook vortex's L2 error moved by 3–5 % by t = 2).
     /// Remeshed runs, which rebuild on their lattice anyway, are unchanged to the bit.
     pub reuse_neighbours: bool,
+    /// How the walls enter the pressure terms.
+    pub walls: Walls,
 }
 
 impl<T: Real> Params<T> {
@@ -278,6 +305,7 @@ impl<T: Real> Default for Params<T> {
             max_mach: T::of(0.5),
             integrator: Integrator::Midpoint,
             reuse_neighbours: false,
+            walls: Walls::Mirrored,
         }
     }
 }

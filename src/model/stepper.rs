@@ -3,7 +3,7 @@
 use super::halo::{Column as HaloColumn, Halo, NoHalo};
 use super::scheme::{Paper, Relaxation, Scheme};
 use super::terms::{BodyForce, Diffusion, Physics, ShiftedViscous, Shifting, Tensile, Viscosity};
-use super::{Eos, Integrator, ModelParticles, Params};
+use super::{Eos, Integrator, ModelParticles, Params, Walls};
 use crate::error::{Error, Quantity, Storage};
 use crate::kernel::Filter;
 use crate::math::real::Real;
@@ -395,6 +395,13 @@ where
         }
         if params.textbook && N != 0 {
             return Err(bad("order", T::of(N as f64), "0 for textbook SPH"));
+        }
+        if params.walls == Walls::Adjoint && !S::ADJOINT {
+            return Err(bad(
+                "walls",
+                T::one(),
+                "Walls::Mirrored unless the scheme is adjoint",
+            ));
         }
         let (lo, hi) = params.density_band;
         if !(lo > T::zero() && lo < T::one() && hi > T::one() && hi.is_finite()) {
@@ -936,7 +943,9 @@ where
     /// mirrored (the normal along −Σ_f ρ_f r_wf w_wf, towards the fluid): the full mirror would
     /// drag the filtered velocity ũ of the fluid beside the wall towards zero. (The full mirror
     /// stays in the continuity equation: textbook SPH, which has no FIT, goes unstable in the dam
-    /// break at N = 40 with the normal mirror there.)
+    /// break at N = 40 with the normal mirror there.) With [`Walls::Adjoint`] the FIT and the
+    /// continuity equation see the wall's own velocity instead, and only the viscous term the
+    /// mirror.
     fn walls(
         &mut self,
         particles: &mut ModelParticles<T, D, M::Particles>,
@@ -955,6 +964,7 @@ where
         );
         let zero = SVector::<T, D>::zeros();
         let two = T::of(2.0);
+        let adjoint_walls = self.params.walls == Walls::Adjoint;
         let op = sph.sum_skipping(
             |i| (!tag[i].wall).then_some((T::zero(), zero, zero)),
             |_| (T::zero(), T::zero(), zero, zero),
@@ -973,7 +983,9 @@ where
                     let fluid = su / sw;
                     let full = own * two - fluid;
                     let len = norm(&sr);
-                    let slip = if tag[i].slip && len > T::zero() {
+                    let slip = if adjoint_walls {
+                        own
+                    } else if tag[i].slip && len > T::zero() {
                         let n = sr / len;
                         fluid - n * (two * (fluid - own).dot(&n))
                     } else {
@@ -1019,6 +1031,7 @@ where
         halo: &mut dyn Halo<T, D>,
     ) -> Result<(), Error> {
         let momentum = want == Want::All;
+        let adjoint_walls = self.params.walls == Walls::Adjoint;
         self.refresh_pairs(particles.x())?;
         self.walls(particles, halo)?;
         {
@@ -1043,12 +1056,20 @@ where
         // FIT (or its textbook replacement).
         {
             let c = particles.columns_mut();
+            // The walls' velocity in the FIT and the continuity equation (`walls`).
             if self.params.textbook {
                 c.rho_f.copy_from_slice(c.rho);
                 c.p_f.copy_from_slice(c.p);
                 c.u_f.copy_from_slice(c.u);
+                if adjoint_walls {
+                    for i in 0..c.x.len() {
+                        if c.extra[i].wall {
+                            c.u_f[i] = self.work.wall_slip[i];
+                        }
+                    }
+                }
             } else {
-                let slip = c.extra.iter().any(|t| t.wall && t.slip);
+                let slip = adjoint_walls || c.extra.iter().any(|t| t.wall && t.slip);
                 if slip {
                     for i in 0..c.x.len() {
                         if c.extra[i].wall {
@@ -1065,10 +1086,15 @@ where
                 let form = self.params.fit_form;
                 sph.fit_weighted(par, nb, &self.work.weights, form, &f, out)?;
                 if slip {
+                    let seen = if adjoint_walls {
+                        &self.work.wall_slip
+                    } else {
+                        &self.work.wall_u
+                    };
                     for i in 0..c.x.len() {
                         if c.extra[i].wall {
                             c.u[i] = self.work.wall_u[i];
-                            c.u_f[i] = self.work.wall_u[i];
+                            c.u_f[i] = seen[i];
                         }
                     }
                 }
@@ -1218,6 +1244,8 @@ where
         let zero = SVector::<T, D>::zeros();
         let adjoint = S::ADJOINT;
         let on_w = S::DISSIPATION_ON_W;
+        // Walls::Adjoint: the walls have no energy, so no Q of theirs (`Walls`).
+        let wall_q = move |j: usize| !(adjoint_walls && tag[j].wall);
         // The pressure the momentum equation sees: max(p, 0) under the pressure floor (read by
         // the consistent rows only).
         #[cfg(feature = "alloc")]
@@ -1267,7 +1295,9 @@ where
                         && !(any_slip && tag[j].slip)
                     {
                         // constant μ: ⟨μ⟩ = μ, so the pair term is 2μ[(u_i−u_j) + (ũ_i−ũ_j)]/2
-                        s.lap_u += ((s.ui - u[j]) + (s.ufi - u_f[j])) * gd;
+                        // Walls::Adjoint keeps the mirror here: a wall's u_f is its own.
+                        let ufj = if wall_q(j) { u_f[j] } else { u[j] };
+                        s.lap_u += ((s.ui - u[j]) + (s.ufi - ufj)) * gd;
                     }
                     if P::Diffusion::ON {
                         s.lap_p += laplacian_pair(&l_p, i, j) * gd;
@@ -1300,7 +1330,8 @@ where
                         };
                         s.div += (s.ui - u_f[j]).dot(&gi) * rho_f[j];
                         s.grad += gi * rho_f[j];
-                        if P::Viscosity::ON && !P::Viscosity::LAPLACIAN {
+                        if !wall_q(j) {
+                        } else if P::Viscosity::ON && !P::Viscosity::LAPLACIAN {
                             s.q -= t_of(j) * gj;
                         } else {
                             s.q += gj * a_col[j];
@@ -1334,7 +1365,8 @@ where
                         // dρ/dt and dp/dt only.
                     } else if adjoint {
                         s.grad += rij * (gv * rho_f[j]);
-                        if P::Viscosity::ON && !P::Viscosity::LAPLACIAN {
+                        if !wall_q(j) {
+                        } else if P::Viscosity::ON && !P::Viscosity::LAPLACIAN {
                             s.q -= t_of(j) * (rij * gv);
                         } else {
                             s.q += rij * (gv * a_col[j]);
@@ -1358,7 +1390,12 @@ where
             },
             move |i, s| {
                 if tag[i].wall {
-                    return (T::zero(), T::zero(), zero, s.q);
+                    return (
+                        T::zero(),
+                        T::zero(),
+                        zero,
+                        if wall_q(i) { s.q } else { zero },
+                    );
                 }
                 let div = if consistent_row(i) {
                     T::zero()

@@ -11,6 +11,7 @@ use nalgebra::Vector2;
 use sphi::model::{
     Adjoint, AdjointSurfaceCorrected, ConsistentSurface, Eos, Euler, Integrator, Model,
     ModelParticles, NoRelaxation, NoShifting, NoTensileTreatment, Operators, Paper, Params, Tag,
+    Walls,
 };
 use sphi::scene::{DamBreak, FrontRule, Scene};
 use sphi::{Domain, Error, FitForm, Par, Quantity, WendlandC6};
@@ -506,4 +507,161 @@ fn consistent_surface_rows_balance_the_resting_column_where_the_support_is_cut()
         truncated(corrected) < truncated(plain),
         "corrected {corrected:?}, plain {plain:?}"
     );
+}
+
+#[path = "../../examples/shared/energy.rs"]
+mod energy;
+
+/// The power of the pressure terms at one instant in the closed box of `energy::Vessel::Box`
+/// (20 across, inviscid, no diffusion or gravity), its lattice jittered by up to ±0.2Δx and its
+/// density by up to ±1 % (p = p(ρ)): Σ_f m u·du/dt + Σ_f m p/ρ² dρ/dt over the fluid particles,
+/// the rate of change of K + Σ m e(ρ), which the exact adjoint makes zero. Returned relative to
+/// Σ_f m |u·du/dt|.
+fn wall_power<const N: usize, S: sphi::model::Scheme<f64> + Default>(
+    walls: Walls,
+    hdx: f64,
+) -> Result<f64, Error> {
+    let eos = Eos::new(1000.0, 10.0, 0.0)?;
+    let nx = 20;
+    let layers = sphi::scene::wall_layers(hdx * <W6 as sphi::Filter>::SUPPORT)?;
+    let mut p = energy::particles(energy::Vessel::Box, nx, layers)?;
+    let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+    let mut uniform = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    let dx = 2.0 / nx as f64;
+    let c = p.columns_mut();
+    for i in 0..c.x.len() {
+        if !c.extra[i].wall {
+            c.x[i] += Vector2::new(uniform(), uniform()) * (0.2 * dx);
+            c.rho[i] *= 1.0 + 0.01 * uniform();
+            c.p[i] = eos.pressure(c.rho[i]);
+        }
+    }
+    let params = Params {
+        fit_form: FitForm::Difference,
+        integrator: Integrator::Symplectic,
+        walls,
+        ..Params::default()
+    };
+    let domain = Domain::new([-4.0, -4.0], [4.0, 4.0], [false, false])?;
+    let mut m = Model::<W6, 2, N, f64, Euler, S>::new(
+        hdx * dx,
+        eos,
+        Euler::default(),
+        params,
+        domain,
+        Par::Seq,
+    )?;
+    let r = m.rates(&mut p)?;
+    let (mut power, mut scale) = (0.0, 0.0);
+    for i in (0..p.len()).filter(|&i| !p.extra()[i].wall) {
+        let (mass, rho) = (p.m()[i], p.rho()[i]);
+        let kinetic = mass * p.u()[i].dot(&r.velocity[i]);
+        power += kinetic + mass * p.p()[i] / (rho * rho) * r.density[i];
+        scale += kinetic.abs();
+    }
+    Ok(power / scale)
+}
+
+#[test]
+fn adjoint_walls_are_the_exact_adjoint_of_the_continuity_equation() {
+    // Σ m u·a + Σ m (p/ρ²) dρ/dt = 0 is the adjoint pairing with the walls in it: a closed form,
+    // zero to round-off whatever the state. The mirrored walls do work no energy accounts for.
+    for (n, hdx, adjoint, mirrored) in [
+        (
+            0,
+            1.5,
+            wall_power::<0, Adjoint>(Walls::Adjoint, 1.5).unwrap(),
+            wall_power::<0, Adjoint>(Walls::Mirrored, 1.5).unwrap(),
+        ),
+        (
+            1,
+            3.0,
+            wall_power::<1, Adjoint>(Walls::Adjoint, 3.0).unwrap(),
+            wall_power::<1, Adjoint>(Walls::Mirrored, 3.0).unwrap(),
+        ),
+    ] {
+        eprintln!(
+            "n = {n}, h/Δx {hdx}: power / scale, adjoint walls {adjoint:.2e}, mirrored {mirrored:.2e}"
+        );
+        assert!(
+            adjoint.abs() < 1e-12,
+            "n = {n}: adjoint walls {adjoint:.2e}"
+        );
+        assert!(
+            mirrored.abs() > 1e-4,
+            "n = {n}: mirrored walls {mirrored:.2e}"
+        );
+    }
+    // Only the adjoint scheme has an adjoint to keep.
+    let refused = wall_power::<0, Paper>(Walls::Adjoint, 1.5);
+    assert!(
+        matches!(refused, Err(Error::InvalidParameter { name: "walls", .. })),
+        "{refused:?}"
+    );
+}
+
+#[test]
+fn the_closed_box_keeps_its_energy_with_adjoint_walls_and_gains_with_mirrored_ones() {
+    // Inviscid, no gravity: with adjoint walls what is left is the integrator's O(Δt²), so
+    // halving the step divides the drift by about 4 (at least 2.5 here); the mirrored walls'
+    // drift is semi-discrete and does not fall with Δt.
+    let box_run = |walls: Walls, cfl: f64| {
+        let b = energy::run::<W6, 1, Adjoint>(
+            energy::Vessel::Box,
+            walls,
+            false,
+            3.0,
+            20,
+            0.1,
+            cfl,
+            Par::Seq,
+        )
+        .unwrap();
+        assert!(b.stopped.is_none(), "{walls:?}: {:?}", b.stopped);
+        b.change
+    };
+    let (coarse, fine) = (box_run(Walls::Adjoint, 0.2), box_run(Walls::Adjoint, 0.1));
+    let (m_coarse, m_fine) = (box_run(Walls::Mirrored, 0.2), box_run(Walls::Mirrored, 0.1));
+    eprintln!(
+        "ΔE/K(0) at CFL 0.2, 0.1: adjoint walls {coarse:+.2e}, {fine:+.2e}; mirrored {m_coarse:+.2e}, {m_fine:+.2e}"
+    );
+    assert!(
+        coarse.abs() > 2.5 * fine.abs(),
+        "adjoint: {coarse:.2e} → {fine:.2e}"
+    );
+    assert!(
+        m_fine.abs() > 10.0 * fine.abs() && m_fine.abs() > 0.5 * m_coarse.abs(),
+        "mirrored: {m_coarse:.2e} → {m_fine:.2e} against adjoint {fine:.2e}"
+    );
+}
+
+#[test]
+fn the_dam_break_at_order_1_stops_gaining_energy_with_adjoint_walls() {
+    // N = 10 to T = 1.2, before the surge meets the far wall (docs/dam_break.md, section 6: the
+    // mirrored walls gain +1.1e-2 M g L by then, δ-SPH diffusion included).
+    let v = Variant::sph_i(3.0, FitForm::Difference);
+    let largest = |walls: Walls| {
+        let r = run::<W6, 1, Adjoint, NoShifting, NoTensileTreatment>(
+            &DamBreak::default(),
+            10,
+            Variant { walls, ..v },
+            1.2,
+            12,
+            Par::Seq,
+        )
+        .unwrap();
+        assert!(r.stopped.is_none(), "{walls:?}: {:?}", r.stopped);
+        r.energy_changes().0
+    };
+    let (adjoint, mirrored) = (largest(Walls::Adjoint), largest(Walls::Mirrored));
+    eprintln!(
+        "largest ΔE after the start (M g L): adjoint walls {adjoint:+.2e}, mirrored {mirrored:+.2e}"
+    );
+    assert!(adjoint < 1e-4, "adjoint walls: {adjoint:+.2e}");
+    assert!(mirrored > 1e-3, "mirrored walls: {mirrored:+.2e}");
 }

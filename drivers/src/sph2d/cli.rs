@@ -35,6 +35,17 @@ pub enum FitName {
     Difference,
 }
 
+/// How the walls enter the pressure terms (see `sphi::model::Walls`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum WallsName {
+    /// Adami's mirrored velocity and the walls' own pressure term: the walls do work that no
+    /// energy accounts for.
+    Mirrored,
+    /// The walls' own velocity and no pressure term of theirs: the exact adjoint of the
+    /// continuity equation, energy-conserving with walls (adjoint scheme only).
+    Adjoint,
+}
+
 /// The time integrator.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum IntegratorName {
@@ -208,6 +219,10 @@ pub struct Cli {
     /// Time integrator (default symplectic for SPH-i, midpoint for --baseline).
     #[arg(long, value_enum)]
     integrator: Option<IntegratorName>,
+    /// How the walls enter the pressure terms (default adjoint for SPH-i at n ≥ 1 on the dam
+    /// break, mirrored elsewhere; adjoint needs the adjoint scheme)
+    #[arg(long, value_enum)]
+    walls: Option<WallsName>,
     /// Remesh the fluid onto its lattice every k steps (0: never; default 1 for SPH-i on the
     /// periodic scenes and for every scheme in the cavity, 0 for --baseline elsewhere and for the
     /// other scenes with walls).
@@ -282,6 +297,8 @@ pub struct Config {
     pub fit: FitName,
     /// Time integrator.
     pub integrator: IntegratorName,
+    /// How the walls enter the pressure terms.
+    pub walls: WallsName,
     /// Keep the neighbour lists across steps (`Params::reuse_neighbours`).
     pub reuse_neighbours: bool,
     /// Remesh every this many steps (0: never).
@@ -434,6 +451,21 @@ pub fn config(cli: Cli) -> Result<Config, String> {
     } else {
         FitName::Direct
     });
+    // Measured on the dam break (docs/dam_break.md, section 6): the adjoint walls make SPH-i at
+    // n = 1 stable there; at n = 0 (stable either way) and elsewhere they are not measured yet.
+    let walls = match cli.walls {
+        Some(WallsName::Adjoint) if cli.baseline || scheme != SchemeName::Adjoint => {
+            return Err(
+                "--walls adjoint needs the adjoint scheme (SPH-i with --scheme adjoint, not --baseline)"
+                    .into(),
+            );
+        }
+        Some(w) => w,
+        None if free_surface && !cli.baseline && scheme == SchemeName::Adjoint && order >= 1 => {
+            WallsName::Adjoint
+        }
+        None => WallsName::Mirrored,
+    };
     let outputs = cli.outputs.unwrap_or(scene.info().outputs);
     if outputs == 0 || outputs > 10_000 {
         return Err(format!("--outputs {outputs} must be in 1..=10000"));
@@ -474,6 +506,7 @@ pub fn config(cli: Cli) -> Result<Config, String> {
         } else {
             IntegratorName::Symplectic
         }),
+        walls,
         reuse_neighbours: cli.reuse_neighbours,
         remesh,
         remesh_kernel: cli.remesh_kernel,

@@ -2,10 +2,12 @@
 //! runs, then the scene's tables, a snapshot and a diagnostics plot, and the summary line.
 
 use super::budget::{self, Estimate};
-use super::cli::{Config, FitName, IntegratorName};
+use super::cli::{Config, FitName, IntegratorName, WallsName};
 use crate::backend::{Backend, Remeshing};
 use indicatif::{ProgressBar, ProgressStyle};
-use sphi::model::{Integrator, Lattice, Model, ModelParticles, Params, Physics, Scheme, Stepper};
+use sphi::model::{
+    Integrator, Lattice, Model, ModelParticles, Params, Physics, Scheme, Stepper, Walls,
+};
 use sphi::scene::{Sample, Scene, Setup};
 use sphi::{CellList, Filter, FitForm, Real};
 use sphi_support::files::{Csv, Frame, VtkSeries};
@@ -136,6 +138,10 @@ fn params(cfg: &Config) -> Params<f64> {
             IntegratorName::Symplectic => Integrator::Symplectic,
         },
         reuse_neighbours: cfg.reuse_neighbours,
+        walls: match cfg.walls {
+            WallsName::Mirrored => Walls::Mirrored,
+            WallsName::Adjoint => Walls::Adjoint,
+        },
         ..Params::default()
     }
 }
@@ -232,7 +238,11 @@ fn report(
     let variant = if cfg.baseline {
         " (textbook SPH)".to_string()
     } else {
-        format!(" {:?} fit={:?}", cfg.scheme, cfg.fit).to_lowercase()
+        let walls = match cfg.walls {
+            WallsName::Mirrored => "",
+            WallsName::Adjoint => " walls=adjoint",
+        };
+        format!(" {:?} fit={:?}{walls}", cfg.scheme, cfg.fit).to_lowercase()
     };
     let remeshing = if cfg.remesh > 0 {
         format!(" remesh={}/{:?}", cfg.remesh, cfg.remesh_kernel).to_lowercase()

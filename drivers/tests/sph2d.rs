@@ -91,13 +91,18 @@ fn defaults_are_the_documented_ones() {
         (c.scheme, c.fit, c.walls),
         (SchemeName::Adjoint, FitName::Difference, WallsName::Adjoint)
     );
-    // The adjoint walls are the dam break's SPH-i default at n ≥ 1 only (measured there).
+    // The adjoint walls are SPH-i's default at n ≥ 1 on the dam break and Poiseuille only
+    // (measured there).
     assert_eq!(parse("dam-break").unwrap().walls, WallsName::Mirrored);
     assert_eq!(
         parse("dam-break --order 0").unwrap().walls,
         WallsName::Mirrored
     );
-    assert_eq!(parse("poiseuille").unwrap().walls, WallsName::Mirrored);
+    assert_eq!(parse("poiseuille").unwrap().walls, WallsName::Adjoint);
+    assert_eq!(
+        parse("cavity --order 1").unwrap().walls,
+        WallsName::Mirrored
+    );
     assert_eq!(
         parse("dam-break --order 1 --walls mirrored").unwrap().walls,
         WallsName::Mirrored

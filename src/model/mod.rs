@@ -232,8 +232,9 @@ pub enum Integrator {
 
 /// How wall particles enter the pressure terms of [`Model`]: the continuity equation, the FIT
 /// and the momentum equation. Both take the walls' pressure and density by Adami, Hu & Adams
-/// (2012)'s extrapolation from the fluid, and the viscous term sees the mirrored velocity
-/// 2u_wall − ū either way.
+/// (2012)'s extrapolation from the fluid, and the viscous term's u_i − u_j sees the mirrored
+/// velocity 2u_wall − ū either way (its ũ_i − ũ_j the wall's filtered velocity, which is the
+/// wall's own with [`Walls::Adjoint`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Walls {
     /// The continuity equation sees the mirrored velocity (the FIT too, with only its normal

@@ -1295,9 +1295,7 @@ where
                         && !(any_slip && tag[j].slip)
                     {
                         // constant μ: ⟨μ⟩ = μ, so the pair term is 2μ[(u_i−u_j) + (ũ_i−ũ_j)]/2
-                        // Walls::Adjoint keeps the mirror here: a wall's u_f is its own.
-                        let ufj = if wall_q(j) { u_f[j] } else { u[j] };
-                        s.lap_u += ((s.ui - u[j]) + (s.ufi - ufj)) * gd;
+                        s.lap_u += ((s.ui - u[j]) + (s.ufi - u_f[j])) * gd;
                     }
                     if P::Diffusion::ON {
                         s.lap_p += laplacian_pair(&l_p, i, j) * gd;

@@ -220,7 +220,7 @@ pub struct Cli {
     #[arg(long, value_enum)]
     integrator: Option<IntegratorName>,
     /// How the walls enter the pressure terms (default adjoint for SPH-i at n ≥ 1 on the dam
-    /// break, mirrored elsewhere; adjoint needs the adjoint scheme)
+    /// break and Poiseuille, mirrored elsewhere; adjoint needs the adjoint scheme)
     #[arg(long, value_enum)]
     walls: Option<WallsName>,
     /// Remesh the fluid onto its lattice every k steps (0: never; default 1 for SPH-i on the
@@ -340,6 +340,7 @@ pub fn config(cli: Cli) -> Result<Config, String> {
     // textbook SPH is more accurate at less cost (docs/boundaries.md): there the default is
     // textbook SPH, and an explicit --order asks for SPH-i.
     let cavity = matches!(cli.scene, SceneName::Cavity);
+    let poiseuille = matches!(cli.scene, SceneName::Poiseuille);
     let baseline = cli.baseline || ((free_surface || cavity) && cli.order.is_none());
     let cli = Cli { baseline, ..cli };
     // G₉ at n = 1 goes unstable in the Poiseuille channel within ten steps (the fluid rows
@@ -451,8 +452,9 @@ pub fn config(cli: Cli) -> Result<Config, String> {
     } else {
         FitName::Direct
     });
-    // Measured on the dam break (docs/dam_break.md, section 6): the adjoint walls make SPH-i at
-    // n = 1 stable there; at n = 0 (stable either way) and elsewhere they are not measured yet.
+    // Measured (docs/dam_break.md, section 6; docs/boundaries.md, Poiseuille): the adjoint walls
+    // make SPH-i at n = 1 stable on the dam break and cut its Poiseuille error threefold; at
+    // n = 0 (stable either way) and in the cavity they are not measured yet.
     let walls = match cli.walls {
         Some(WallsName::Adjoint) if cli.baseline || scheme != SchemeName::Adjoint => {
             return Err(
@@ -461,7 +463,11 @@ pub fn config(cli: Cli) -> Result<Config, String> {
             );
         }
         Some(w) => w,
-        None if free_surface && !cli.baseline && scheme == SchemeName::Adjoint && order >= 1 => {
+        None if (free_surface || poiseuille)
+            && !cli.baseline
+            && scheme == SchemeName::Adjoint
+            && order >= 1 =>
+        {
             WallsName::Adjoint
         }
         None => WallsName::Mirrored,

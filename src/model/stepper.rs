@@ -944,8 +944,8 @@ where
     /// drag the filtered velocity ũ of the fluid beside the wall towards zero. (The full mirror
     /// stays in the continuity equation: textbook SPH, which has no FIT, goes unstable in the dam
     /// break at N = 40 with the normal mirror there.) With [`Walls::Adjoint`] the FIT and the
-    /// continuity equation see the wall's own velocity instead, and only the viscous term the
-    /// mirror.
+    /// continuity equation see the wall's own velocity instead, and only the viscous term's
+    /// u_i − u_j the mirror.
     fn walls(
         &mut self,
         particles: &mut ModelParticles<T, D, M::Particles>,
@@ -1329,6 +1329,7 @@ where
                         s.div += (s.ui - u_f[j]).dot(&gi) * rho_f[j];
                         s.grad += gi * rho_f[j];
                         if !wall_q(j) {
+                            // A wall's Q is not summed (`Walls::Adjoint`).
                         } else if P::Viscosity::ON && !P::Viscosity::LAPLACIAN {
                             s.q -= t_of(j) * gj;
                         } else {
@@ -1364,6 +1365,7 @@ where
                     } else if adjoint {
                         s.grad += rij * (gv * rho_f[j]);
                         if !wall_q(j) {
+                            // A wall's Q is not summed (`Walls::Adjoint`).
                         } else if P::Viscosity::ON && !P::Viscosity::LAPLACIAN {
                             s.q -= t_of(j) * (rij * gv);
                         } else {

@@ -148,6 +148,28 @@ fn cells(r: &Run) -> String {
     format!("{why} | {} | {de:+.2e}", front_cells(|t| r.front_at(t)))
 }
 
+/// A row of the surge-front tables (sections 2 and 6): the run `r` of `label` at N = `n`.
+fn front_row(label: &str, n: usize, r: &Run) -> String {
+    format!(
+        "| {label} | {n} | {} | {} | {:.1} | {:.2e} |",
+        r.count,
+        cells(r),
+        r.seconds,
+        r.rate()
+    )
+}
+
+/// A row of the resting-tank tables (sections 4 and 6): the run `r` of `label` in `tank`.
+fn tank_row(label: &str, tank: &DamBreak, r: &Run) -> String {
+    let (mean, max) = dam::hydrostatic_error(tank, &r.particles, 0.1);
+    let kinetic = r.rows.last().map_or(f64::NAN, |r| r.kinetic);
+    format!(
+        "| {label} | {} | {mean:.2e} | {max:.2e} | {kinetic:.2e} | {:.1} |",
+        reached(r),
+        r.seconds
+    )
+}
+
 fn main() -> ExitCode {
     // `--balance`: section 1 alone, to standard output (seconds).
     // `--front`: section 5 alone, to standard output (minutes).
@@ -328,14 +350,7 @@ fn study(out: &std::path::Path, quick: bool, balance_only: bool) -> Result<(), S
     for c in &cases {
         for &n in sizes {
             let r = run_case(c, n, t_end).map_err(|e| e.to_string())?;
-            let line = format!(
-                "| {} | {n} | {} | {} | {:.1} | {:.2e} |",
-                c.label,
-                r.count,
-                cells(&r),
-                r.seconds,
-                r.rate()
-            );
+            let line = front_row(c.label, n, &r);
             eprintln!("{line}");
             let _ = writeln!(md, "{line}");
             if n == *sizes.last().unwrap_or(&n) || c.label.starts_with("textbook, h/Δx 1.5") {
@@ -406,13 +421,7 @@ fn study(out: &std::path::Path, quick: bool, balance_only: bool) -> Result<(), S
             variant,
         };
         let r = run_scene(&c, &tank, 10, 3.0).map_err(|e| e.to_string())?;
-        let (mean, max) = dam::hydrostatic_error(&tank, &r.particles, 0.1);
-        let why = reached(&r);
-        let kinetic = r.rows.last().map_or(f64::NAN, |r| r.kinetic);
-        let line = format!(
-            "| {label} | {why} | {mean:.2e} | {max:.2e} | {kinetic:.2e} | {:.1} |",
-            r.seconds
-        );
+        let line = tank_row(label, &tank, &r);
         eprintln!("{line}");
         let _ = writeln!(md, "{line}");
         if quick {
@@ -576,13 +585,7 @@ fn energy_sources(quick: bool) -> Result<String, sphi::Error> {
                 n,
                 t_full,
             )?;
-            let line = format!(
-                "| {label} | {n} | {} | {} | {:.1} | {:.2e} |",
-                r.count,
-                cells(&r),
-                r.seconds,
-                r.rate()
-            );
+            let line = front_row(label, n, &r);
             eprintln!("{line}");
             let _ = writeln!(md, "{line}");
         }
@@ -607,13 +610,7 @@ fn energy_sources(quick: bool) -> Result<String, sphi::Error> {
             10,
             t_tank,
         )?;
-        let (mean, max) = dam::hydrostatic_error(&tank, &r.particles, 0.1);
-        let kinetic = r.rows.last().map_or(f64::NAN, |r| r.kinetic);
-        let line = format!(
-            "| {label} | {} | {mean:.2e} | {max:.2e} | {kinetic:.2e} | {:.1} |",
-            reached(&r),
-            r.seconds
-        );
+        let line = tank_row(label, &tank, &r);
         eprintln!("{line}");
         let _ = writeln!(md, "{line}");
     }

@@ -2,14 +2,15 @@
 //! truncated support (the hydrostatic balance of the resting column, per depth), and the dam
 //! break's surge front against Martin & Moyce (1952) and Koshizuka & Oka (1996) at three
 //! resolutions, for textbook SPH and the SPH-i variants, with the cost; why the front runs ahead
-//! of the experiments; and where SPH-i's energy comes from (the walls), with the adjoint walls.
+//! of the experiments; where SPH-i's energy comes from (the walls), with the adjoint walls; and
+//! the dynamic walls.
 //!
 //! ```text
 //! cargo run --release --features rayon --example dam_break -- --out docs/dam_break.md
 //! ```
 //!
 //! `--quick` runs N = 10 to T = 1 only (a check that the study still runs). `--balance`,
-//! `--front` and `--energy` print section 1, 5 or 6 alone.
+//! `--front`, `--energy` and `--dynamic` print section 1, 5, 6 or 7 alone.
 
 #[path = "shared/dam.rs"]
 mod dam;
@@ -174,14 +175,16 @@ fn main() -> ExitCode {
     // `--balance`: section 1 alone, to standard output (seconds).
     // `--front`: section 5 alone, to standard output (minutes).
     // `--energy`: section 6 alone, to standard output (a minute).
+    // `--dynamic`: section 7 alone, to standard output (minutes).
     Study::main(
         "dam_break",
         "docs/dam_break.md",
-        &["--balance", "--front", "--energy"],
+        &["--balance", "--front", "--energy", "--dynamic"],
         |a| {
             for (flag, section) in [
                 ("--front", why_ahead as Section),
                 ("--energy", energy_sources),
+                ("--dynamic", dynamic_walls),
             ] {
                 if a.has(flag) {
                     print!("{}", section(a.quick).map_err(|e| e.to_string())?);
@@ -432,6 +435,7 @@ fn study(out: &std::path::Path, quick: bool, balance_only: bool) -> Result<(), S
         md.push_str(&why_ahead(false).map_err(|e| e.to_string())?);
     }
     md.push_str(&energy_sources(quick).map_err(|e| e.to_string())?);
+    md.push_str(&dynamic_walls(quick).map_err(|e| e.to_string())?);
     let notes = include_str!("dam_break_notes.md");
     let _ = write!(md, "\n{notes}");
     if let Some(dir) = out.parent() {
@@ -479,6 +483,90 @@ const EXPERIMENTS: [Experiment; 3] = [
 
 /// A section of the page that can also run alone.
 type Section = fn(bool) -> Result<String, sphi::Error>;
+
+/// Section 7: dynamic walls (`Walls::Dynamic`), the walls' own density by their own continuity
+/// equation: the resting tank and the whole dam break, beside section 6's adjoint walls and
+/// textbook SPH in the same run.
+fn dynamic_walls(quick: bool) -> Result<String, sphi::Error> {
+    let mut md = String::new();
+    let tb = Variant::textbook(1.5);
+    let i1 = Variant::sph_i(3.0, FitForm::Difference);
+    let rows = [
+        ("textbook, h/Δx 1.5", Kind::Textbook, tb),
+        (
+            "SPH-i n = 1, adjoint walls",
+            Kind::Adjoint1,
+            Variant {
+                walls: Walls::Adjoint,
+                ..i1
+            },
+        ),
+        (
+            "SPH-i n = 1, dynamic walls",
+            Kind::Adjoint1,
+            Variant {
+                walls: Walls::Dynamic,
+                ..i1
+            },
+        ),
+    ];
+    let t_tank = if quick { 0.5 } else { 3.0 };
+    let _ = writeln!(
+        md,
+        "\n## 7. Dynamic walls\n\n`sphi::model::Walls::Dynamic` (Crespo et al. 2007's dynamic \
+         boundary particles in the adjoint pairing): the walls' velocity of the adjoint walls, but \
+         each wall particle has a density and pressure of its own, extrapolated from the fluid at \
+         the start and then evolved by its own continuity equation, and it pushes the fluid like \
+         a fluid particle; the walls' e(ρ) is part of the energy balance. The resting tank of \
+         section 4 (N = 10, to T = {t_tank}):\n\n| variant | T reached | mean | max | kinetic | \
+         s |\n|---|---|---|---|---|---|"
+    );
+    let tank = DamBreak::hydrostatic();
+    for (label, kind, variant) in rows {
+        let r = run_scene(
+            &Case {
+                label,
+                kind,
+                variant,
+            },
+            &tank,
+            10,
+            t_tank,
+        )?;
+        let line = tank_row(label, &tank, &r);
+        eprintln!("{line}");
+        let _ = writeln!(md, "{line}");
+    }
+    let (sizes, t_full): (&[usize], f64) = if quick {
+        (&[10], 0.5)
+    } else {
+        (&[10, 20, 40], 3.2)
+    };
+    let _ = writeln!(
+        md,
+        "\nThe dam break to T = {t_full}, the columns of section 2 (max ΔE with the walls' e(ρ) \
+         for the dynamic walls).\n\n| variant | N | particles | T reached | z/L at 1 | 1.5 | 2 | \
+         2.5 | max ΔE | s | particle-steps/s |\n|---|---|---|---|---|---|---|---|---|---|---|"
+    );
+    let _ = writeln!(md, "| experiments | | | | {} | | | |", experiment_cells());
+    for (label, kind, variant) in rows {
+        for &n in sizes {
+            let r = run_case(
+                &Case {
+                    label,
+                    kind,
+                    variant,
+                },
+                n,
+                t_full,
+            )?;
+            let line = front_row(label, n, &r);
+            eprintln!("{line}");
+            let _ = writeln!(md, "{line}");
+        }
+    }
+    Ok(md)
+}
 
 /// Section 6: where SPH-i's energy comes from. The dam break before the surge meets the far wall,
 /// its energy measured with e(ρ) and with e(ρ(p)); then the two boundaries apart, in the vessels

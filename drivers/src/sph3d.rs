@@ -562,6 +562,7 @@ fn simulate(
             time,
             kinetic_energy,
             enstrophy: Some(omega),
+            wall_energy: 0.0,
         })
         .collect();
     let rates = energy_budget(&budget, nu);

@@ -107,6 +107,10 @@ fn defaults_are_the_documented_ones() {
         parse("dam-break --order 1 --walls mirrored").unwrap().walls,
         WallsName::Mirrored
     );
+    assert_eq!(
+        parse("dam-break --order 1 --walls dynamic").unwrap().walls,
+        WallsName::Dynamic
+    );
     let c = parse("dam-break --tensile floor --diffusion 0").unwrap();
     assert_eq!((c.tensile, c.diffusion), (TensileName::Floor, 0.0));
 }
@@ -142,6 +146,10 @@ fn configurations_that_cannot_run_are_refused_before_the_run() {
     refused("dam-break --tensile nope", "floor");
     refused("dam-break --fit nope", "difference");
     refused("dam-break --walls adjoint", "adjoint scheme");
+    refused(
+        "dam-break --walls dynamic",
+        "--walls dynamic needs the adjoint scheme",
+    );
     refused(
         "poiseuille --scheme paper --walls adjoint",
         "adjoint scheme",

@@ -177,14 +177,23 @@ where
         .map(|i| p.m()[i])
         .sum();
     let unit = mass * scene.g * scene.column;
-    let sample = |model: &Model<F, 2, N, f64, _, S>, p: &ModelParticles<f64, 2>| {
-        let ke = model.diagnostics(p)?.kinetic_energy;
-        let now = sphi::scene::Sample {
+    if v.walls == Walls::Dynamic {
+        model.extrapolate_walls(&mut p)?;
+    }
+    let now = |model: &Model<F, 2, N, f64, _, S>, p: &ModelParticles<f64, 2>| {
+        let d = model.diagnostics(p)?;
+        Ok::<_, Error>(sphi::scene::Sample {
             time: model.time(),
-            kinetic_energy: ke,
+            kinetic_energy: d.kinetic_energy,
             enstrophy: None,
-        };
-        let d = scene.diagnostics(n, now, p, now, None)?;
+            wall_energy: d.wall_energy,
+        })
+    };
+    let first = now(&model, &p)?;
+    let sample = |model: &Model<F, 2, N, f64, _, S>, p: &ModelParticles<f64, 2>| {
+        let now = now(model, p)?;
+        let ke = now.kinetic_energy;
+        let d = scene.diagnostics(n, now, p, first, None)?;
         Ok::<_, Error>(Row {
             t: d[0],
             front: d[1],

@@ -120,15 +120,16 @@ pub fn run<F: Filter, const N: usize, S: Scheme<f64> + Default>(
     };
     let domain = Domain::new([-4.0; 2], [4.0; 2], [false; 2])?;
     let mut model = Model::<F, 2, N, f64, _, S>::new(h, eos, physics, params, domain, par)?;
-    let energies = |p: &ModelParticles<f64, 2>| {
-        let (mut k, mut e) = (0.0, 0.0);
-        for i in (0..p.len()).filter(|&i| !p.extra()[i].wall) {
-            k += 0.5 * p.m()[i] * p.u()[i].norm_squared();
-            e += p.m()[i] * eos.internal_energy(p.rho()[i]);
-        }
-        (k, e)
+    if walls == Walls::Dynamic {
+        model.extrapolate_walls(&mut p)?;
+    }
+    // K and Σ m e(ρ), the dynamic walls' e(ρ) included.
+    let energies = |model: &Model<F, 2, N, f64, _, S>, p: &ModelParticles<f64, 2>| {
+        model
+            .diagnostics(p)
+            .map(|d| (d.kinetic_energy, d.internal_energy))
     };
-    let (k0, e0) = energies(&p);
+    let (k0, e0) = energies(&model, &p)?;
     let mut stopped = None;
     while model.time() < t_end * (1.0 - 1e-12) {
         let stepped = model
@@ -139,7 +140,7 @@ pub fn run<F: Filter, const N: usize, S: Scheme<f64> + Default>(
             break;
         }
     }
-    let (k, e) = energies(&p);
+    let (k, e) = energies(&model, &p)?;
     Ok(Budget {
         t: model.time(),
         change: (k + e - k0 - e0) / k0,

@@ -378,26 +378,28 @@ impl<'w, const D: usize> Rank<'w, D> {
     /// gathered set (so its sums are the serial ones, in the serial order) and broadcast.
     pub fn diagnostics(&self, model: &dyn Stepper<f64, D>) -> Result<Diagnostics<f64, D>, Failure> {
         let here = self.gather().map(|all| model.diagnostics(&all));
-        // [ok, mass, kinetic, internal, max speed, momentum…]
-        let mut words = vec![0.0; 5 + D];
+        // [ok, mass, kinetic, internal, walls', max speed, momentum…]
+        let mut words = vec![0.0; 6 + D];
         if let Some(Ok(d)) = &here {
-            words[..5].copy_from_slice(&[
+            words[..6].copy_from_slice(&[
                 1.0,
                 d.mass,
                 d.kinetic_energy,
                 d.internal_energy,
+                d.wall_energy,
                 d.max_speed,
             ]);
-            words[5..].copy_from_slice(d.momentum.as_slice());
+            words[6..].copy_from_slice(d.momentum.as_slice());
         }
         self.world.process_at_rank(0).broadcast_into(&mut words[..]);
         if words[0] == 1.0 {
             return Ok(Diagnostics {
                 mass: words[1],
-                momentum: SVector::from_column_slice(&words[5..]),
+                momentum: SVector::from_column_slice(&words[6..]),
                 kinetic_energy: words[2],
                 internal_energy: words[3],
-                max_speed: words[4],
+                wall_energy: words[4],
+                max_speed: words[5],
             });
         }
         let mine = match here {

@@ -38,8 +38,10 @@ pub struct Diagnostics<T: Real, const D: usize> {
     pub kinetic_energy: T,
     /// Σ m e(ρ), the weakly compressible internal energy of [`Eos::internal_energy`]: with the
     /// kinetic energy, the total energy (3.20) that an inviscid, unforced run conserves when its
-    /// operators are adjoint.
+    /// operators are adjoint. With [`Walls::Dynamic`] the walls' too, which are part of it.
     pub internal_energy: T,
+    /// The walls' part of `internal_energy` (zero unless [`Walls::Dynamic`]).
+    pub wall_energy: T,
     /// max |u|.
     pub max_speed: T,
 }
@@ -107,7 +109,8 @@ enum Want {
     Fields,
 }
 
-/// The right-hand side of the model at one state, per particle (zero for wall particles).
+/// The right-hand side of the model at one state, per particle (zero for wall particles, except
+/// the dρ/dt and dp/dt of [`Walls::Dynamic`]'s).
 #[derive(Clone, Copy, Debug)]
 pub struct Rates<'a, T, const D: usize> {
     /// dρ/dt.
@@ -396,7 +399,7 @@ where
         if params.textbook && N != 0 {
             return Err(bad("order", T::of(N as f64), "0 for textbook SPH"));
         }
-        if params.walls == Walls::Adjoint && !S::ADJOINT {
+        if params.walls != Walls::Mirrored && !S::ADJOINT {
             return Err(bad(
                 "walls",
                 T::one(),
@@ -574,7 +577,9 @@ where
         limits
     }
 
-    /// Mass, momentum, kinetic and internal energy and peak speed of the fluid particles.
+    /// Mass, momentum, kinetic and internal energy and peak speed of the fluid particles (with
+    /// [`Walls::Dynamic`], the internal energy of the walls too: it is part of what the scheme
+    /// conserves).
     /// Refused with [`Error::NonFinite`] naming the sum ([`Quantity::Mass`],
     /// [`Quantity::Momentum`], [`Quantity::KineticEnergy`], [`Quantity::InternalEnergy`]) and
     /// the first particle after which it overflowed, for a state of finite but huge values
@@ -588,10 +593,23 @@ where
             momentum: SVector::zeros(),
             kinetic_energy: T::zero(),
             internal_energy: T::zero(),
+            wall_energy: T::zero(),
             max_speed: T::zero(),
         };
+        let dynamic = self.params.walls == Walls::Dynamic;
         for i in 0..particles.len() {
             if particles.extra()[i].wall {
+                if dynamic {
+                    let e = particles.m()[i] * self.eos.internal_energy(particles.rho()[i]);
+                    d.internal_energy += e;
+                    d.wall_energy += e;
+                    if !d.internal_energy.is_finite() {
+                        return Err(Error::NonFinite {
+                            quantity: Quantity::InternalEnergy,
+                            index: i,
+                        });
+                    }
+                }
                 continue;
             }
             let (m, u) = (particles.m()[i], particles.u()[i]);
@@ -633,6 +651,21 @@ where
             pressure: &self.work.dp,
             velocity: &self.work.du,
         })
+    }
+
+    /// Sets the wall particles' pressure and density to Adami's extrapolation from the fluid
+    /// (what [`Walls::Mirrored`] and [`Walls::Adjoint`] do at every evaluation): the start of
+    /// [`Walls::Dynamic`]'s walls, which then evolve their own. Like [`Model::rates`] it first
+    /// rebuilds the neighbour structure, which reorders the particles by cell.
+    pub fn extrapolate_walls(
+        &mut self,
+        particles: &mut ModelParticles<T, D, M::Particles>,
+    ) -> Result<(), Error> {
+        self.work.ghost.clear();
+        self.rebuild_neighbours(particles)?;
+        self.resize(particles.len())?;
+        self.refresh_pairs(particles.x())?;
+        self.walls(particles, &mut NoHalo, true)
     }
 
     /// Sets the de-filtered pressure from the density with the equation of state.
@@ -945,11 +978,12 @@ where
     /// stays in the continuity equation: textbook SPH, which has no FIT, goes unstable in the dam
     /// break at N = 40 with the normal mirror there.) With [`Walls::Adjoint`] the FIT and the
     /// continuity equation see the wall's own velocity instead, and only the viscous term's
-    /// u_i − u_j the mirror.
+    /// u_i − u_j the mirror. [`Walls::Dynamic`] keeps the walls' own p and ρ unless `extrapolate`.
     fn walls(
         &mut self,
         particles: &mut ModelParticles<T, D, M::Particles>,
         halo: &mut dyn Halo<T, D>,
+        extrapolate: bool,
     ) -> Result<(), Error> {
         let b = self.physics.body().acceleration();
         let sph = &self.sph;
@@ -964,7 +998,8 @@ where
         );
         let zero = SVector::<T, D>::zeros();
         let two = T::of(2.0);
-        let adjoint_walls = self.params.walls == Walls::Adjoint;
+        let adjoint_walls = self.params.walls != Walls::Mirrored;
+        let extrapolate = extrapolate || self.params.walls != Walls::Dynamic;
         let op = sph.sum_skipping(
             |i| (!tag[i].wall).then_some((T::zero(), zero, zero)),
             |_| (T::zero(), T::zero(), zero, zero),
@@ -1003,8 +1038,10 @@ where
         let c = particles.columns_mut();
         for i in 0..c.x.len() {
             if c.extra[i].wall {
-                c.p[i] = w.wall_p[i];
-                c.rho[i] = eos.density(w.wall_p[i]).max(eos.rho0 * T::of(0.1));
+                if extrapolate {
+                    c.p[i] = w.wall_p[i];
+                    c.rho[i] = eos.density(w.wall_p[i]).max(eos.rho0 * T::of(0.1));
+                }
                 c.u[i] = w.wall_u[i];
             }
         }
@@ -1031,9 +1068,12 @@ where
         halo: &mut dyn Halo<T, D>,
     ) -> Result<(), Error> {
         let momentum = want == Want::All;
-        let adjoint_walls = self.params.walls == Walls::Adjoint;
+        // The walls' own velocity in the FIT and the continuity (`Walls`).
+        let adjoint_walls = self.params.walls != Walls::Mirrored;
+        // Walls with a continuity equation (and energy) of their own.
+        let dynamic = self.params.walls == Walls::Dynamic;
         self.refresh_pairs(particles.x())?;
-        self.walls(particles, halo)?;
+        self.walls(particles, halo, false)?;
         {
             let c = particles.columns_mut();
             for ((v, &m), &rho) in c.vol.iter_mut().zip(c.m.iter()).zip(c.rho.iter()) {
@@ -1245,7 +1285,7 @@ where
         let adjoint = S::ADJOINT;
         let on_w = S::DISSIPATION_ON_W;
         // Walls::Adjoint: the walls have no energy, so no Q of theirs (`Walls`).
-        let wall_q = move |j: usize| !(adjoint_walls && tag[j].wall);
+        let wall_q = move |j: usize| !(adjoint_walls && !dynamic && tag[j].wall);
         // The pressure the momentum equation sees: max(p, 0) under the pressure floor (read by
         // the consistent rows only).
         #[cfg(feature = "alloc")]
@@ -1274,14 +1314,16 @@ where
             }
         };
         let op = sph.sum_skipping(
-            // The adjoint's momentum needs Q of the walls too.
+            // The adjoint's momentum needs Q of mirrored walls too, and dynamic walls their rates.
             move |i| {
-                (tag[i].wall && !(adjoint && momentum)).then(|| (T::zero(), T::zero(), zero, zero))
+                (tag[i].wall && !dynamic && !(adjoint && momentum))
+                    .then(|| (T::zero(), T::zero(), zero, zero))
             },
-            |i| Pair {
+            // A dynamic wall's continuity sees its own velocity (ũ, `walls`), not the mirror.
+            move |i| Pair {
                 ai: a_col[i],
                 bi: rho_f[i],
-                ui: u[i],
+                ui: if dynamic && tag[i].wall { u_f[i] } else { u[i] },
                 ufi: u_f[i],
                 ..Pair::default()
             },
@@ -1389,7 +1431,7 @@ where
                 }
             },
             move |i, s| {
-                if tag[i].wall {
+                if tag[i].wall && !dynamic {
                     return (
                         T::zero(),
                         T::zero(),
@@ -1408,6 +1450,10 @@ where
                     pr += gamma * alpha * half * s.lap_p - alpha * half * s.lap_rho;
                 }
                 let dp = rho[i] * c2 * pr;
+                if tag[i].wall {
+                    // Its ũ is its own, not a FIT of the fluid's, so its Q has no place in ⟨Q⟩.
+                    return (drho, dp, zero, zero);
+                }
                 let mut a = if !momentum {
                     zero
                 } else if adjoint {
@@ -1557,8 +1603,13 @@ where
         let w = &self.work;
         let c = particles.columns_mut();
         let half = T::of(0.5);
+        let dynamic = self.params.walls == Walls::Dynamic;
         for i in 0..c.x.len() {
             if c.extra[i].wall {
+                if dynamic && stage != Stage::Kick {
+                    c.rho[i] = w.rho0[i] + w.drho[i] * h;
+                    c.p[i] = w.p0[i] + w.dp[i] * h;
+                }
                 continue;
             }
             let u_new = w.u0[i] + w.du[i] * h;
@@ -1591,8 +1642,9 @@ where
     ) -> Result<(), Error> {
         let w = &self.work;
         let c = particles.columns_mut();
+        let dynamic = self.params.walls == Walls::Dynamic;
         for i in 0..c.x.len() {
-            if c.extra[i].wall {
+            if c.extra[i].wall && !dynamic {
                 continue;
             }
             c.rho[i] += w.drho[i] * h;
@@ -1652,7 +1704,7 @@ where
         halo.exchange(&mut [HaloColumn::Vector(c.x)])
     }
 
-    /// The first fluid particle with a non-finite field, a density outside the band, a speed
+    /// The first fluid particle (or dynamic wall) with a non-finite field, a density outside the band, a speed
     /// above the Mach limit or a position outside a non-periodic domain.
     fn check(
         &self,
@@ -1674,8 +1726,20 @@ where
             quantity,
             value: value.as_f64(),
         };
+        let dynamic = self.params.walls == Walls::Dynamic;
         for i in 0..particles.len() {
-            if particles.extra()[i].wall || halo.is_ghost(i) {
+            if halo.is_ghost(i) {
+                continue;
+            }
+            if particles.extra()[i].wall {
+                // A dynamic wall's own ρ and p, the rest prescribed.
+                let (rho, p) = (particles.rho()[i], particles.p()[i]);
+                if dynamic && !(rho >= lo && rho <= hi) {
+                    return Err(unstable(i, Quantity::Density, rho));
+                }
+                if dynamic && !p.is_finite() {
+                    return Err(unstable(i, Quantity::Pressure, p));
+                }
                 continue;
             }
             let x = particles.x()[i];

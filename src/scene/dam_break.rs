@@ -407,13 +407,15 @@ impl Scene for DamBreak {
         n: usize,
         now: Sample,
         particles: &ModelParticles<f64, 2>,
-        _first: Sample,
+        first: Sample,
         _previous: Option<Sample>,
     ) -> Result<Vec<f64>, Error> {
         let (z, height) = self.front(n, particles);
         let (pot, int) = self.energies(particles);
         let (e0, scale) = self.initial_energy(n)?;
-        let change = (now.kinetic_energy + pot + int - e0) / scale;
+        // Dynamic walls' energy counts from the first sample (their state is the model's).
+        let walls = now.wall_energy - first.wall_energy;
+        let change = (now.kinetic_energy + pot + int + walls - e0) / scale;
         let row = vec![
             now.time * self.time_scale(),
             z / self.column,

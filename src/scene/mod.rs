@@ -78,6 +78,10 @@ pub struct Sample {
     pub kinetic_energy: f64,
     /// The volume mean of ω²/2 ([`enstrophy`]), where the caller computed it.
     pub enstrophy: Option<f64>,
+    /// The walls' own internal energy where they carry one
+    /// ([`Diagnostics::wall_energy`](crate::model::Diagnostics::wall_energy); zero otherwise),
+    /// for a scene's energy balance.
+    pub wall_energy: f64,
 }
 
 /// A scene's name and the defaults a driver runs it with.

@@ -533,10 +533,14 @@ fn wall_power<const N: usize, S: sphi::model::Scheme<f64> + Default>(
         (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
     };
     let dx = 2.0 / nx as f64;
+    let dynamic = walls == Walls::Dynamic;
     let c = p.columns_mut();
     for i in 0..c.x.len() {
         if !c.extra[i].wall {
             c.x[i] += Vector2::new(uniform(), uniform()) * (0.2 * dx);
+        }
+        // Dynamic walls carry a state of their own, so it is disturbed too.
+        if !c.extra[i].wall || dynamic {
             c.rho[i] *= 1.0 + 0.01 * uniform();
             c.p[i] = eos.pressure(c.rho[i]);
         }
@@ -558,10 +562,20 @@ fn wall_power<const N: usize, S: sphi::model::Scheme<f64> + Default>(
     )?;
     let r = m.rates(&mut p)?;
     let (mut power, mut scale) = (0.0, 0.0);
-    for i in (0..p.len()).filter(|&i| !p.extra()[i].wall) {
+    for i in 0..p.len() {
         let (mass, rho) = (p.m()[i], p.rho()[i]);
+        let internal = mass * p.p()[i] / (rho * rho) * r.density[i];
+        if p.extra()[i].wall {
+            // A resting wall has no kinetic energy; a dynamic one has internal energy.
+            if dynamic {
+                power += internal;
+            } else {
+                assert_eq!(r.density[i], 0.0, "wall {i}");
+            }
+            continue;
+        }
         let kinetic = mass * p.u()[i].dot(&r.velocity[i]);
-        power += kinetic + mass * p.p()[i] / (rho * rho) * r.density[i];
+        power += kinetic + internal;
         scale += kinetic.abs();
     }
     Ok(power / scale)
@@ -571,26 +585,34 @@ fn wall_power<const N: usize, S: sphi::model::Scheme<f64> + Default>(
 fn adjoint_walls_are_the_exact_adjoint_of_the_continuity_equation() {
     // Σ m u·a + Σ m (p/ρ²) dρ/dt = 0 is the adjoint pairing with the walls in it: a closed form,
     // zero to round-off whatever the state. The mirrored walls do work no energy accounts for.
-    for (n, hdx, adjoint, mirrored) in [
+    // Dynamic walls: the same with the walls' internal energy in the sum.
+    for (n, hdx, adjoint, dynamic, mirrored) in [
         (
             0,
             1.5,
             wall_power::<0, Adjoint>(Walls::Adjoint, 1.5).unwrap(),
+            wall_power::<0, Adjoint>(Walls::Dynamic, 1.5).unwrap(),
             wall_power::<0, Adjoint>(Walls::Mirrored, 1.5).unwrap(),
         ),
         (
             1,
             3.0,
             wall_power::<1, Adjoint>(Walls::Adjoint, 3.0).unwrap(),
+            wall_power::<1, Adjoint>(Walls::Dynamic, 3.0).unwrap(),
             wall_power::<1, Adjoint>(Walls::Mirrored, 3.0).unwrap(),
         ),
     ] {
         eprintln!(
-            "n = {n}, h/Δx {hdx}: power / scale, adjoint walls {adjoint:.2e}, mirrored {mirrored:.2e}"
+            "n = {n}, h/Δx {hdx}: power / scale, adjoint walls {adjoint:.2e}, dynamic {dynamic:.2e}, \
+             mirrored {mirrored:.2e}"
         );
         assert!(
             adjoint.abs() < 1e-12,
             "n = {n}: adjoint walls {adjoint:.2e}"
+        );
+        assert!(
+            dynamic.abs() < 1e-12,
+            "n = {n}: dynamic walls {dynamic:.2e}"
         );
         assert!(
             mirrored.abs() > 1e-4,
@@ -598,11 +620,13 @@ fn adjoint_walls_are_the_exact_adjoint_of_the_continuity_equation() {
         );
     }
     // Only the adjoint scheme has an adjoint to keep.
-    let refused = wall_power::<0, Paper>(Walls::Adjoint, 1.5);
-    assert!(
-        matches!(refused, Err(Error::InvalidParameter { name: "walls", .. })),
-        "{refused:?}"
-    );
+    for walls in [Walls::Adjoint, Walls::Dynamic] {
+        let refused = wall_power::<0, Paper>(walls, 1.5);
+        assert!(
+            matches!(refused, Err(Error::InvalidParameter { name: "walls", .. })),
+            "{walls:?}: {refused:?}"
+        );
+    }
 }
 
 #[test]
@@ -626,13 +650,20 @@ fn the_closed_box_keeps_its_energy_with_adjoint_walls_and_gains_with_mirrored_on
         b.change
     };
     let (coarse, fine) = (box_run(Walls::Adjoint, 0.2), box_run(Walls::Adjoint, 0.1));
+    // Dynamic walls: the same, with the walls' e(ρ) in the balance (`Model::diagnostics`).
+    let (d_coarse, d_fine) = (box_run(Walls::Dynamic, 0.2), box_run(Walls::Dynamic, 0.1));
     let (m_coarse, m_fine) = (box_run(Walls::Mirrored, 0.2), box_run(Walls::Mirrored, 0.1));
     eprintln!(
-        "ΔE/K(0) at CFL 0.2, 0.1: adjoint walls {coarse:+.2e}, {fine:+.2e}; mirrored {m_coarse:+.2e}, {m_fine:+.2e}"
+        "ΔE/K(0) at CFL 0.2, 0.1: adjoint walls {coarse:+.2e}, {fine:+.2e}; dynamic {d_coarse:+.2e}, \
+         {d_fine:+.2e}; mirrored {m_coarse:+.2e}, {m_fine:+.2e}"
     );
     assert!(
         coarse.abs() > 2.5 * fine.abs(),
         "adjoint: {coarse:.2e} → {fine:.2e}"
+    );
+    assert!(
+        d_coarse.abs() > 2.5 * d_fine.abs() && m_fine.abs() > 10.0 * d_fine.abs(),
+        "dynamic: {d_coarse:.2e} → {d_fine:.2e}"
     );
     assert!(
         m_fine.abs() > 10.0 * fine.abs() && m_fine.abs() > 0.5 * m_coarse.abs(),

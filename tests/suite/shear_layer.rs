@@ -184,6 +184,7 @@ fn the_dissipation_table_closes_the_energy_budget() {
                 time: t,
                 kinetic_energy: s.rho0 * (0.43 - a * t),
                 enstrophy,
+                wall_energy: 0.0,
             },
             Vec::new(),
         )

@@ -294,10 +294,12 @@ impl Pane {
         let layers = wall_layers(hdx(&cfg) * filter_support)?;
         let setup = scene.setup(cfg.resolution, layers)?;
         let model = model(&cfg, &setup)?;
+        let d = model.diagnostics(&setup.particles)?;
         let now = Sample {
             time: model.time(),
-            kinetic_energy: model.diagnostics(&setup.particles)?.kinetic_energy,
+            kinetic_energy: d.kinetic_energy,
             enstrophy: None,
+            wall_energy: d.wall_energy,
         };
         let diag = scene.diagnostics(cfg.resolution, now, &setup.particles, now, None)?;
         let (lo, hi) = (setup.domain.lo(), setup.domain.hi());
@@ -384,10 +386,12 @@ impl Pane {
     }
 
     fn sample(&self) -> Result<Sample, Error> {
+        let d = self.model.diagnostics(&self.particles)?;
         Ok(Sample {
             time: self.model.time(),
-            kinetic_energy: self.model.diagnostics(&self.particles)?.kinetic_energy,
+            kinetic_energy: d.kinetic_energy,
             enstrophy: None,
+            wall_energy: d.wall_energy,
         })
     }
 

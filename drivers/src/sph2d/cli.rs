@@ -44,6 +44,10 @@ pub enum WallsName {
     /// The walls' own velocity and no pressure term of theirs: the exact adjoint of the
     /// continuity equation, energy-conserving with walls (adjoint scheme only).
     Adjoint,
+    /// Dynamic boundary particles: the adjoint walls' velocity, with a density and pressure of
+    /// their own by their own continuity equation, extrapolated from the fluid at the start
+    /// (adjoint scheme only).
+    Dynamic,
 }
 
 /// The time integrator.
@@ -456,11 +460,17 @@ pub fn config(cli: Cli) -> Result<Config, String> {
     // make SPH-i at n = 1 stable on the dam break and cut its Poiseuille error threefold; at
     // n = 0 (stable either way) and in the cavity they are not measured yet.
     let walls = match cli.walls {
-        Some(WallsName::Adjoint) if cli.baseline || scheme != SchemeName::Adjoint => {
-            return Err(
-                "--walls adjoint needs the adjoint scheme (SPH-i with --scheme adjoint, not --baseline)"
-                    .into(),
-            );
+        Some(w @ (WallsName::Adjoint | WallsName::Dynamic))
+            if cli.baseline || scheme != SchemeName::Adjoint =>
+        {
+            let name = if w == WallsName::Adjoint {
+                "adjoint"
+            } else {
+                "dynamic"
+            };
+            return Err(format!(
+                "--walls {name} needs the adjoint scheme (SPH-i with --scheme adjoint, not --baseline)"
+            ));
         }
         Some(w) => w,
         None if (free_surface || poiseuille)

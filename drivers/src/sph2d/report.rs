@@ -141,6 +141,7 @@ fn params(cfg: &Config) -> Params<f64> {
         walls: match cfg.walls {
             WallsName::Mirrored => Walls::Mirrored,
             WallsName::Adjoint => Walls::Adjoint,
+            WallsName::Dynamic => Walls::Dynamic,
         },
         ..Params::default()
     }
@@ -162,7 +163,7 @@ pub struct Summary {
 pub fn run<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64> + Default>(
     cfg: &Config,
     scene: &dyn Scene,
-    setup: Setup,
+    mut setup: Setup,
     layers: usize,
     physics: P,
     backend: &mut dyn Backend<2>,
@@ -171,6 +172,10 @@ pub fn run<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64> + Defau
     let mut model =
         Model::<F, 2, N, f64, P, S>::new(h, setup.eos, physics, params(cfg), setup.domain, cfg.par)
             .map_err(io)?;
+    if cfg.walls == WallsName::Dynamic {
+        // The dynamic walls start from the fluid's state and then keep their own.
+        model.extrapolate_walls(&mut setup.particles).map_err(io)?;
+    }
     report(
         cfg,
         scene,
@@ -241,6 +246,7 @@ fn report(
         let walls = match cfg.walls {
             WallsName::Mirrored => "",
             WallsName::Adjoint => " walls=adjoint",
+            WallsName::Dynamic => " walls=dynamic",
         };
         format!(" {:?} fit={:?}{walls}", cfg.scheme, cfg.fit).to_lowercase()
     };
@@ -335,10 +341,12 @@ fn simulate(
         let grad = model.velocity_gradient(cfg.par, &mut qg).map_err(io)?;
         let enstrophy = sphi::scene::enstrophy(&qg, &grad).map_err(io)?;
         let vorticity: Vec<f64> = grad.iter().map(|g| g[(1, 0)] - g[(0, 1)]).collect();
+        let d = model.diagnostics(p).map_err(io)?;
         let now = Sample {
             time: model.time(),
-            kinetic_energy: model.diagnostics(p).map_err(io)?.kinetic_energy,
+            kinetic_energy: d.kinetic_energy,
             enstrophy: Some(enstrophy),
+            wall_energy: d.wall_energy,
         };
         let first = rows.first().map_or(now, |r| r.0);
         let previous = rows.last().map(|r| r.0);

@@ -514,10 +514,12 @@ fn dynamic_walls(quick: bool) -> Result<String, sphi::Error> {
     let _ = writeln!(
         md,
         "\n## 7. Dynamic walls\n\n`sphi::model::Walls::Dynamic` (Crespo et al. 2007's dynamic \
-         boundary particles in the adjoint pairing): the walls' velocity of the adjoint walls, but \
-         each wall particle has a density and pressure of its own, extrapolated from the fluid at \
-         the start and then evolved by its own continuity equation, and it pushes the fluid like \
-         a fluid particle; the walls' e(ρ) is part of the energy balance. The resting tank of \
+         boundary particles in the adjoint pairing): each wall particle is a fluid particle whose \
+         velocity is prescribed, its own velocity in the continuity equation and the FIT (its ũ \
+         the FIT over its neighbours), its density and pressure its own, extrapolated from the \
+         fluid at the start and then evolved by its own continuity equation, its p/ρ and Q \
+         pushing the fluid as a fluid particle's do; the walls' e(ρ) is part of the energy \
+         balance. The resting tank of \
          section 4 (N = 10, to T = {t_tank}):\n\n| variant | T reached | mean | max | kinetic | \
          s |\n|---|---|---|---|---|---|"
     );

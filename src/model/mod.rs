@@ -254,15 +254,16 @@ pub enum Walls {
     /// walls' velocity in the FIT makes it drag the filtered velocity beside a free-slip wall
     /// towards the wall's, as the full mirror would. Requires the adjoint scheme.
     Adjoint,
-    /// Dynamic boundary particles (Crespo, Gómez-Gesteira & Dalrymple 2007): the velocities of
-    /// [`Walls::Adjoint`], but each wall particle keeps a density and pressure of its own,
-    /// evolved by its own continuity equation (with its own velocity: a resting wall is
-    /// compressed by the fluid that moves towards it) and p = p(ρ) as for the fluid, and its Q
-    /// pushes the fluid like a fluid particle's. The pair terms with walls are again the negative
-    /// adjoint of the continuity equation's, now with the walls' internal energy in the balance:
-    /// K + Σ m e(ρ) over fluid *and* walls is conserved ([`Model::diagnostics`] counts the walls'
-    /// e(ρ) in its internal energy), and a wall under a resting column carries the hydrostatic
-    /// pressure that [`Walls::Adjoint`]'s walls cannot. Start the walls' ρ and p from the fluid
+    /// Dynamic boundary particles (Crespo, Gómez-Gesteira & Dalrymple 2007): each wall
+    /// particle is a fluid particle whose velocity is prescribed. Its own velocity is its u in
+    /// the continuity equation and the FIT (its ũ is the FIT over its neighbours, as a fluid
+    /// particle's), its density and pressure are its own, evolved by its own continuity
+    /// equation (a resting wall is compressed by the fluid that moves towards it), and its p/ρ
+    /// and Q push the fluid as a fluid particle's do. The pair terms with walls are then the
+    /// negative adjoint of the continuity equation's with the walls' internal energy in the
+    /// balance: K + Σ m e(ρ) over fluid *and* walls is conserved ([`Model::diagnostics`] counts
+    /// the walls' e(ρ) in its internal energy), and the second sum of the adjoint momentum is
+    /// whole at a wall, which [`Walls::Adjoint`] cuts. Start the walls' ρ and p from the fluid
     /// ([`Model::extrapolate_walls`]) or the scene's own values. Requires the adjoint scheme.
     Dynamic,
 }

@@ -1134,7 +1134,10 @@ where
                     for i in 0..c.x.len() {
                         if c.extra[i].wall {
                             c.u[i] = self.work.wall_u[i];
-                            c.u_f[i] = seen[i];
+                            // A dynamic wall keeps the FIT's ũ, as a fluid particle does.
+                            if !dynamic {
+                                c.u_f[i] = seen[i];
+                            }
                         }
                     }
                 }
@@ -1256,6 +1259,8 @@ where
             *a = pm / ri;
         }
         let a_col = &w.p_over_rho;
+        // A wall's own velocity (`walls`).
+        let own_u = &w.wall_slip;
         // Read per pair only where a wall is free-slip.
         let any_slip = tag.iter().any(|t| t.slip);
         let sigma = &w.sigma;
@@ -1319,11 +1324,15 @@ where
                 (tag[i].wall && !dynamic && !(adjoint && momentum))
                     .then(|| (T::zero(), T::zero(), zero, zero))
             },
-            // A dynamic wall's continuity sees its own velocity (ũ, `walls`), not the mirror.
+            // A dynamic wall's continuity sees its own velocity, not the mirror.
             move |i| Pair {
                 ai: a_col[i],
                 bi: rho_f[i],
-                ui: if dynamic && tag[i].wall { u_f[i] } else { u[i] },
+                ui: if dynamic && tag[i].wall {
+                    own_u[i]
+                } else {
+                    u[i]
+                },
                 ufi: u_f[i],
                 ..Pair::default()
             },
@@ -1337,7 +1346,13 @@ where
                         && !(any_slip && tag[j].slip)
                     {
                         // constant μ: ⟨μ⟩ = μ, so the pair term is 2μ[(u_i−u_j) + (ũ_i−ũ_j)]/2
-                        s.lap_u += ((s.ui - u[j]) + (s.ufi - u_f[j])) * gd;
+                        // A dynamic wall's ũ is a FIT; its no-slip is its own velocity.
+                        let ufj = if dynamic && tag[j].wall {
+                            own_u[j]
+                        } else {
+                            u_f[j]
+                        };
+                        s.lap_u += ((s.ui - u[j]) + (s.ufi - ufj)) * gd;
                     }
                     if P::Diffusion::ON {
                         s.lap_p += laplacian_pair(&l_p, i, j) * gd;
@@ -1451,8 +1466,8 @@ where
                 }
                 let dp = rho[i] * c2 * pr;
                 if tag[i].wall {
-                    // Its ũ is its own, not a FIT of the fluid's, so its Q has no place in ⟨Q⟩.
-                    return (drho, dp, zero, zero);
+                    // Its ũ is a FIT of its neighbours' u, so its Q is in ⟨Q⟩.
+                    return (drho, dp, zero, s.q);
                 }
                 let mut a = if !momentum {
                     zero

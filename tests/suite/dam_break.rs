@@ -57,6 +57,37 @@ fn the_hydrostatic_tank_stays_at_rest() {
 }
 
 #[test]
+fn the_tank_at_order_1_holds_its_pressure_with_dynamic_walls_and_not_with_adjoint_ones() {
+    // Measured (N = 10, T = 3, docs/dam_break.md section 7): |p − ρ₀gd| 9.6e-3 mean, 4.4e-2 max
+    // of ρ₀gH with dynamic walls; the adjoint walls (the driver's SPH-i default for the surge)
+    // cut the second sum of the momentum at the wall: 0.26 and 2.2. Textbook SPH: 1.7e-3, 1.1e-2.
+    let scene = DamBreak::hydrostatic();
+    let tank = |walls: Walls| {
+        let v = Variant {
+            walls,
+            ..Variant::sph_i(3.0, FitForm::Difference)
+        };
+        let r =
+            run::<W6, 1, Adjoint, NoShifting, NoTensileTreatment>(&scene, 10, v, 3.0, 3, Par::Seq)
+                .unwrap();
+        assert!(r.stopped.is_none(), "{walls:?}: {:?}", r.stopped);
+        hydrostatic_error(&scene, &r.particles, 0.1)
+    };
+    let (dynamic, adjoint) = (tank(Walls::Dynamic), tank(Walls::Adjoint));
+    eprintln!(
+        "p − ρ₀gd (mean, max) of ρ₀gH: dynamic walls {:.2e}, {:.2e}; adjoint {:.2e}, {:.2e}",
+        dynamic.0, dynamic.1, adjoint.0, adjoint.1
+    );
+    assert!(
+        dynamic.0 < 2e-2 && dynamic.1 < 8e-2,
+        "dynamic walls: {:.2e}, {:.2e}",
+        dynamic.0,
+        dynamic.1
+    );
+    assert!(adjoint.0 > 0.1, "adjoint walls: {:.2e}", adjoint.0);
+}
+
+#[test]
 fn the_dam_break_never_gains_energy() {
     // Textbook SPH, whose operators with the walls' mirrored fields lose energy only to the
     // artificial viscosity and the diffusion: measured (N = 10, to T = 2.5, before the front

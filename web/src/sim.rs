@@ -5,7 +5,7 @@
 use sphi::model::{
     Adjoint, AtWalls, BodyForce, Diffusion, FickianShifting, Integrator, Lambda42,
     LaplacianViscosity, Lattice, Model, ModelParticles, NoDiffusion, NoShifting, NodeDensity,
-    Paper, Params, Physics, Stepper, Terms, ThermalDiffusion, UniformBody, Walls, remesh_at_walls,
+    Paper, Params, Physics, Stepper, Terms, ThermalDiffusion, UniformBody, remesh_at_walls,
 };
 use sphi::ops::FitForm;
 use sphi::scene::{DamBreak, DoubleShearLayer, Sample, Scene, Setup, TaylorGreen, wall_layers};
@@ -158,16 +158,11 @@ fn model(cfg: &Config, setup: &Setup) -> Result<Box<dyn Stepper<f64, 2>>, Error>
         if cfg.baseline {
             return textbook(h, setup, physics);
         }
-        // The truncated support of a free surface wants the FIT exact for constants, and at
-        // n ≥ 1 the walls enter as the adjoint of the continuity equation (the driver's
-        // defaults).
+        // The truncated support of a free surface wants the FIT exact for constants, and the
+        // walls are the driver's (both defaults are the driver's).
         let params = Params {
             fit_form: FitForm::Difference,
-            walls: if cfg.order >= 1 {
-                Walls::Adjoint
-            } else {
-                Walls::Mirrored
-            },
+            walls: crate::defaults::sph_i_walls(DamBreak::default().info().name, cfg.order),
             ..symplectic
         };
         return sph_i(cfg, h, setup, physics, params);

@@ -4,6 +4,7 @@
 use super::dispatch::{FILTER_NAMES, max_order};
 use clap::{Parser, ValueEnum};
 use sphi::Par;
+use sphi::model::Walls;
 use sphi::scene::{Cavity, DamBreak, DoubleShearLayer, Poiseuille, Scene, TaylorGreen};
 use std::path::PathBuf;
 
@@ -344,7 +345,6 @@ pub fn config(cli: Cli) -> Result<Config, String> {
     // textbook SPH is more accurate at less cost (docs/boundaries.md): there the default is
     // textbook SPH, and an explicit --order asks for SPH-i.
     let cavity = matches!(cli.scene, SceneName::Cavity);
-    let poiseuille = matches!(cli.scene, SceneName::Poiseuille);
     let baseline = cli.baseline || ((free_surface || cavity) && cli.order.is_none());
     let cli = Cli { baseline, ..cli };
     // G₉ at n = 1 goes unstable in the Poiseuille channel within ten steps (the fluid rows
@@ -456,9 +456,7 @@ pub fn config(cli: Cli) -> Result<Config, String> {
     } else {
         FitName::Direct
     });
-    // Measured (docs/dam_break.md, section 6; docs/boundaries.md, Poiseuille): the adjoint walls
-    // make SPH-i at n = 1 stable on the dam break and cut its Poiseuille error threefold; at
-    // n = 0 (stable either way) and in the cavity they are not measured yet.
+    // The adjoint walls where they were measured to win (`sph_i_walls`).
     let walls = match cli.walls {
         Some(w @ (WallsName::Adjoint | WallsName::Dynamic))
             if cli.baseline || scheme != SchemeName::Adjoint =>
@@ -473,14 +471,12 @@ pub fn config(cli: Cli) -> Result<Config, String> {
             ));
         }
         Some(w) => w,
-        None if (free_surface || poiseuille)
-            && !cli.baseline
-            && scheme == SchemeName::Adjoint
-            && order >= 1 =>
-        {
-            WallsName::Adjoint
-        }
-        None => WallsName::Mirrored,
+        None if cli.baseline || scheme != SchemeName::Adjoint => WallsName::Mirrored,
+        None => match crate::defaults::sph_i_walls(scene.info().name, order) {
+            Walls::Mirrored => WallsName::Mirrored,
+            Walls::Adjoint => WallsName::Adjoint,
+            Walls::Dynamic => WallsName::Dynamic,
+        },
     };
     let outputs = cli.outputs.unwrap_or(scene.info().outputs);
     if outputs == 0 || outputs > 10_000 {

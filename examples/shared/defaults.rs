@@ -1,5 +1,8 @@
 //! Defaults shared by the driver (`drivers/src/sph2d`) and the studies built on its configurations.
 
+// Each includer reads what it needs.
+#![allow(dead_code)]
+
 /// Default h/Δx per order: order 0 at the usual 1.5; order n ≥ 1 where its operators leave the
 /// lattice-sum floor (`docs/accuracy.md`, `docs/diagnosis.md` section 3): 3 for n ≤ 2 (2 for
 /// the Gaussian), 4 above. Below these, the deconvolved kernels alias on the lattice and lose.

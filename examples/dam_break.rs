@@ -48,6 +48,16 @@ struct Case {
     variant: Variant,
 }
 
+impl From<(&'static str, Kind, Variant)> for Case {
+    fn from((label, kind, variant): (&'static str, Kind, Variant)) -> Self {
+        Case {
+            label,
+            kind,
+            variant,
+        }
+    }
+}
+
 #[derive(Clone, Copy)]
 enum Kind {
     Textbook,
@@ -169,6 +179,45 @@ fn tank_row(label: &str, tank: &DamBreak, r: &Run) -> String {
         reached(r),
         r.seconds
     )
+}
+
+/// The rows of a surge-front table, the experiments' first: each case at each N of `sizes`, to
+/// T = `t_end`.
+fn front_rows(
+    md: &mut String,
+    cases: &[Case],
+    sizes: &[usize],
+    t_end: f64,
+) -> Result<(), sphi::Error> {
+    let _ = writeln!(md, "| experiments | | | | {} | | | |", experiment_cells());
+    for c in cases {
+        for &n in sizes {
+            let line = front_row(c.label, n, &run_case(c, n, t_end)?);
+            eprintln!("{line}");
+            let _ = writeln!(md, "{line}");
+        }
+    }
+    Ok(())
+}
+
+/// The rows of a resting-tank table: each case at N = 10, to T = `t_end`.
+fn tank_rows(md: &mut String, cases: &[Case], t_end: f64) -> Result<(), sphi::Error> {
+    let tank = DamBreak::hydrostatic();
+    for c in cases {
+        let line = tank_row(c.label, &tank, &run_scene(c, &tank, 10, t_end)?);
+        eprintln!("{line}");
+        let _ = writeln!(md, "{line}");
+    }
+    Ok(())
+}
+
+/// The whole dam break of sections 6 and 7: N and the end T.
+fn full_runs(quick: bool) -> (&'static [usize], f64) {
+    if quick {
+        (&[10], 0.5)
+    } else {
+        (&[10, 20, 40], 3.2)
+    }
 }
 
 fn main() -> ExitCode {
@@ -405,7 +454,6 @@ fn study(out: &std::path::Path, quick: bool, balance_only: bool) -> Result<(), S
          walls left out, as in `tests/suite/dam_break.rs`), and the kinetic energy at the end in \
          M g L.\n\n| variant | T reached | mean | max | kinetic | s |\n|---|---|---|---|---|---|"
     );
-    let tank = DamBreak::hydrostatic();
     let tanks = [
         ("textbook, h/Δx 1.5", Kind::Textbook, tb),
         ("SPH-i n = 0, adjoint, difference FIT", Kind::Adjoint0, i0),
@@ -416,21 +464,10 @@ fn study(out: &std::path::Path, quick: bool, balance_only: bool) -> Result<(), S
             Kind::Consistent1,
             i1,
         ),
-    ];
-    for (label, kind, variant) in tanks {
-        let c = Case {
-            label,
-            kind,
-            variant,
-        };
-        let r = run_scene(&c, &tank, 10, 3.0).map_err(|e| e.to_string())?;
-        let line = tank_row(label, &tank, &r);
-        eprintln!("{line}");
-        let _ = writeln!(md, "{line}");
-        if quick {
-            break;
-        }
-    }
+    ]
+    .map(Case::from);
+    let tanks = if quick { &tanks[..1] } else { &tanks[..] };
+    tank_rows(&mut md, tanks, 3.0).map_err(|e| e.to_string())?;
     if !quick {
         md.push_str(&why_ahead(false).map_err(|e| e.to_string())?);
     }
@@ -509,7 +546,8 @@ fn dynamic_walls(quick: bool) -> Result<String, sphi::Error> {
                 ..i1
             },
         ),
-    ];
+    ]
+    .map(Case::from);
     let t_tank = if quick { 0.5 } else { 3.0 };
     let _ = writeln!(
         md,
@@ -523,50 +561,15 @@ fn dynamic_walls(quick: bool) -> Result<String, sphi::Error> {
          section 4 (N = 10, to T = {t_tank}):\n\n| variant | T reached | mean | max | kinetic | \
          s |\n|---|---|---|---|---|---|"
     );
-    let tank = DamBreak::hydrostatic();
-    for (label, kind, variant) in rows {
-        let r = run_scene(
-            &Case {
-                label,
-                kind,
-                variant,
-            },
-            &tank,
-            10,
-            t_tank,
-        )?;
-        let line = tank_row(label, &tank, &r);
-        eprintln!("{line}");
-        let _ = writeln!(md, "{line}");
-    }
-    let (sizes, t_full): (&[usize], f64) = if quick {
-        (&[10], 0.5)
-    } else {
-        (&[10, 20, 40], 3.2)
-    };
+    tank_rows(&mut md, &rows, t_tank)?;
+    let (sizes, t_full) = full_runs(quick);
     let _ = writeln!(
         md,
         "\nThe dam break to T = {t_full}, the columns of section 2 (max ΔE with the walls' e(ρ) \
          for the dynamic walls).\n\n| variant | N | particles | T reached | z/L at 1 | 1.5 | 2 | \
          2.5 | max ΔE | s | particle-steps/s |\n|---|---|---|---|---|---|---|---|---|---|---|"
     );
-    let _ = writeln!(md, "| experiments | | | | {} | | | |", experiment_cells());
-    for (label, kind, variant) in rows {
-        for &n in sizes {
-            let r = run_case(
-                &Case {
-                    label,
-                    kind,
-                    variant,
-                },
-                n,
-                t_full,
-            )?;
-            let line = front_row(label, n, &r);
-            eprintln!("{line}");
-            let _ = writeln!(md, "{line}");
-        }
-    }
+    front_rows(&mut md, &rows, sizes, t_full)?;
     Ok(md)
 }
 
@@ -646,11 +649,7 @@ fn energy_sources(quick: bool) -> Result<String, sphi::Error> {
         let _ = writeln!(md, "{line}");
     }
     // The whole run with the adjoint walls, as section 2 (the same columns).
-    let (sizes, t_full): (&[usize], f64) = if quick {
-        (&[10], 0.5)
-    } else {
-        (&[10, 20, 40], 3.2)
-    };
+    let (sizes, t_full) = full_runs(quick);
     let _ = writeln!(
         md,
         "\nThe dam break to T = {t_full} with the adjoint walls (`sphi::model::Walls::Adjoint`, \
@@ -659,27 +658,11 @@ fn energy_sources(quick: bool) -> Result<String, sphi::Error> {
          particles | T reached | z/L at 1 | 1.5 | 2 | 2.5 | max ΔE | s | particle-steps/s \
          |\n|---|---|---|---|---|---|---|---|---|---|---|"
     );
-    let _ = writeln!(md, "| experiments | | | | {} | | | |", experiment_cells());
     let full = [
         ("textbook, h/Δx 1.5", Kind::Textbook, tb),
         (adjoint_walls, Kind::Adjoint1, adjoint),
     ];
-    for (label, kind, variant) in full {
-        for &n in sizes {
-            let r = run_case(
-                &Case {
-                    label,
-                    kind,
-                    variant,
-                },
-                n,
-                t_full,
-            )?;
-            let line = front_row(label, n, &r);
-            eprintln!("{line}");
-            let _ = writeln!(md, "{line}");
-        }
-    }
+    front_rows(&mut md, &full.map(Case::from), sizes, t_full)?;
     // The resting tank of section 4 with the adjoint walls.
     let t_tank = if quick { 0.5 } else { 3.0 };
     let _ = writeln!(
@@ -688,22 +671,8 @@ fn energy_sources(quick: bool) -> Result<String, sphi::Error> {
          section 4's rows for textbook SPH and SPH-i n = 1 again.\n\n| variant | T reached | \
          mean | max | kinetic | s |\n|---|---|---|---|---|---|"
     );
-    let tank = DamBreak::hydrostatic();
-    for (label, kind, variant) in [full[0], (sph_i, Kind::Adjoint1, i1), full[1]] {
-        let r = run_scene(
-            &Case {
-                label,
-                kind,
-                variant,
-            },
-            &tank,
-            10,
-            t_tank,
-        )?;
-        let line = tank_row(label, &tank, &r);
-        eprintln!("{line}");
-        let _ = writeln!(md, "{line}");
-    }
+    let tanks = [full[0], (sph_i, Kind::Adjoint1, i1), full[1]].map(Case::from);
+    tank_rows(&mut md, &tanks, t_tank)?;
     let (nx, t_drop, t_box) = if quick {
         (16, 0.05, 0.05)
     } else {

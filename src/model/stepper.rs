@@ -1290,7 +1290,8 @@ where
         let adjoint = S::ADJOINT;
         let on_w = S::DISSIPATION_ON_W;
         // Walls::Adjoint: the walls have no energy, so no Q of theirs (`Walls`).
-        let wall_q = move |j: usize| !(adjoint_walls && !dynamic && tag[j].wall);
+        let cut_walls = self.params.walls == Walls::Adjoint;
+        let wall_q = move |j: usize| !(cut_walls && tag[j].wall);
         // The pressure the momentum equation sees: max(p, 0) under the pressure floor (read by
         // the consistent rows only).
         #[cfg(feature = "alloc")]

@@ -45,9 +45,9 @@ pub enum WallsName {
     /// The walls' own velocity and no pressure term of theirs: the exact adjoint of the
     /// continuity equation, energy-conserving with walls (adjoint scheme only).
     Adjoint,
-    /// Dynamic boundary particles: the adjoint walls' velocity, with a density and pressure of
-    /// their own by their own continuity equation, extrapolated from the fluid at the start
-    /// (adjoint scheme only).
+    /// Dynamic boundary particles: each wall a fluid particle with a prescribed velocity, its
+    /// density and pressure its own by its own continuity equation, extrapolated from the fluid
+    /// at the start (adjoint scheme only).
     Dynamic,
 }
 

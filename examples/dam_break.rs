@@ -14,6 +14,8 @@
 
 #[path = "shared/dam.rs"]
 mod dam;
+#[path = "shared/defaults.rs"]
+mod defaults;
 #[path = "shared/energy.rs"]
 mod energy;
 
@@ -546,6 +548,15 @@ fn dynamic_walls(quick: bool) -> Result<String, sphi::Error> {
                 ..i1
             },
         ),
+        (
+            "SPH-i n = 1, dynamic walls, cap 1.5",
+            Kind::Adjoint1,
+            Variant {
+                walls: Walls::Dynamic,
+                wall_cap: Some(defaults::WALL_CAP),
+                ..i1
+            },
+        ),
     ]
     .map(Case::from);
     let t_tank = if quick { 0.5 } else { 3.0 };
@@ -557,7 +568,10 @@ fn dynamic_walls(quick: bool) -> Result<String, sphi::Error> {
          the FIT over its neighbours), its density and pressure its own, extrapolated from the \
          fluid at the start and then evolved by its own continuity equation, its p/ρ and Q \
          pushing the fluid as a fluid particle's do; the walls' e(ρ) is part of the energy \
-         balance. The resting tank of \
+         balance. With a cap κ (`Params::wall_cap`, the driver's `--wall-cap`, 1.5 here) each \
+         wall's density is kept after every update between that of zero pressure and κ times \
+         what Adami's extrapolation from the fluid beside it gives, which only removes energy. \
+         The resting tank of \
          section 4 (N = 10, to T = {t_tank}):\n\n| variant | T reached | mean | max | kinetic | \
          s |\n|---|---|---|---|---|---|"
     );

@@ -88,11 +88,16 @@ fn defaults_are_the_documented_ones() {
     let c = parse("dam-break --order 1").unwrap();
     assert!(!c.baseline);
     assert_eq!(
-        (c.scheme, c.fit, c.walls),
-        (SchemeName::Adjoint, FitName::Difference, WallsName::Adjoint)
+        (c.scheme, c.fit, c.walls, c.wall_cap),
+        (
+            SchemeName::Adjoint,
+            FitName::Difference,
+            WallsName::Dynamic,
+            Some(1.5)
+        )
     );
-    // The adjoint walls are SPH-i's default at n ≥ 1 on the dam break and Poiseuille only
-    // (measured there).
+    // SPH-i's walls at n ≥ 1: dynamic (capped) on the dam break, adjoint on Poiseuille, where
+    // each was measured to win; mirrored elsewhere.
     assert_eq!(parse("dam-break").unwrap().walls, WallsName::Mirrored);
     assert_eq!(
         parse("dam-break --order 0").unwrap().walls,
@@ -107,10 +112,19 @@ fn defaults_are_the_documented_ones() {
         parse("dam-break --order 1 --walls mirrored").unwrap().walls,
         WallsName::Mirrored
     );
+    let c = parse("dam-break --order 1 --walls dynamic").unwrap();
+    assert_eq!((c.walls, c.wall_cap), (WallsName::Dynamic, Some(1.5)));
+    let cap = |args: &str| parse(args).unwrap().wall_cap;
     assert_eq!(
-        parse("dam-break --order 1 --walls dynamic").unwrap().walls,
-        WallsName::Dynamic
+        cap("dam-break --order 1 --walls dynamic --wall-cap 3"),
+        Some(3.0)
     );
+    assert_eq!(
+        cap("dam-break --order 1 --walls dynamic --wall-cap 0"),
+        None
+    );
+    assert_eq!(cap("dam-break --order 1 --walls adjoint"), None);
+    assert_eq!(cap("dam-break --order 1 --wall-cap 2"), Some(2.0));
     let c = parse("dam-break --tensile floor --diffusion 0").unwrap();
     assert_eq!((c.tensile, c.diffusion), (TensileName::Floor, 0.0));
 }
@@ -154,6 +168,18 @@ fn configurations_that_cannot_run_are_refused_before_the_run() {
         "poiseuille --scheme paper --walls adjoint",
         "adjoint scheme",
     );
+    refused(
+        "dam-break --order 1 --walls adjoint --wall-cap 2",
+        "--wall-cap 2 needs --walls dynamic",
+    );
+    refused("dam-break --wall-cap 2", "needs --walls dynamic");
+    refused("poiseuille --wall-cap 2", "needs --walls dynamic");
+    for k in ["0.5", "-1", "inf", "NaN"] {
+        refused(
+            &format!("dam-break --order 1 --walls dynamic --wall-cap {k}"),
+            "must be 0 (none) or at least 1",
+        );
+    }
 }
 
 #[test]

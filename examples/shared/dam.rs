@@ -33,6 +33,8 @@ pub struct Variant {
     pub cfl: f64,
     /// How the walls enter the pressure terms.
     pub walls: Walls,
+    /// The dynamic walls' pressure cap (`Params::wall_cap`).
+    pub wall_cap: Option<f64>,
 }
 
 impl Variant {
@@ -47,6 +49,7 @@ impl Variant {
             shifting: 0.0,
             cfl: 0.25,
             walls: Walls::Mirrored,
+            wall_cap: None,
         }
     }
 
@@ -61,6 +64,7 @@ impl Variant {
             shifting: 0.0,
             cfl: 0.25,
             walls: Walls::Mirrored,
+            wall_cap: None,
         }
     }
 }
@@ -166,6 +170,7 @@ where
         fit_form: v.fit,
         integrator: v.integrator,
         walls: v.walls,
+        wall_cap: v.wall_cap,
         ..Params::default()
     };
     let mut model =

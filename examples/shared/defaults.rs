@@ -15,16 +15,29 @@ pub fn default_hdx(filter: &str, order: usize) -> f64 {
     }
 }
 
+/// The dynamic walls' pressure cap κ (`sphi::model::Params::wall_cap`) where a run does not
+/// give one: on the dam break at N = 10 and 20 it puts SPH-i n = 1's front within 0.1 L of the
+/// experiments at T = 2, against 0.8–1.4 L behind without it (`docs/dam_break.md`, section 7).
+pub const WALL_CAP: f64 = 1.5;
+
 /// SPH-i's walls in the scene named `scene` (its `SceneInfo::name`) at order `order`, with the
-/// adjoint scheme: the adjoint pairing (`Walls::Adjoint`) at n ≥ 1 on the dam break and the
-/// Poiseuille channel, where it was measured to win (`docs/dam_break.md`, section 6, for the
-/// surge; `docs/boundaries.md`, Poiseuille); Adami's mirrored walls elsewhere (at n = 0 either is
-/// stable; the cavity is not measured with them). `Walls::Dynamic` holds the resting tank but
-/// holds the dam break's surge back (section 7), so it is no scene's default.
+/// adjoint scheme, where they were measured to win: at n ≥ 1 dynamic walls (`Walls::Dynamic`,
+/// with [`WALL_CAP`]) on the dam break (`docs/dam_break.md`, section 7: the front within 0.1 L
+/// of the experiments at T = 2 and the resting tank 14 times closer to hydrostatic than with the
+/// adjoint walls) and the adjoint pairing (`Walls::Adjoint`) on the Poiseuille channel
+/// (`docs/boundaries.md`, Poiseuille); Adami's mirrored walls elsewhere (at n = 0 either is
+/// stable; the cavity is not measured with them).
 pub fn sph_i_walls(scene: &str, order: usize) -> sphi::model::Walls {
-    if order >= 1 && matches!(scene, "dam-break" | "poiseuille") {
-        sphi::model::Walls::Adjoint
-    } else {
-        sphi::model::Walls::Mirrored
+    match (scene, order) {
+        (_, 0) => sphi::model::Walls::Mirrored,
+        ("dam-break", _) => sphi::model::Walls::Dynamic,
+        ("poiseuille", _) => sphi::model::Walls::Adjoint,
+        _ => sphi::model::Walls::Mirrored,
     }
+}
+
+/// The pressure cap that goes with `walls` (`sphi::model::Params::wall_cap`): [`WALL_CAP`] for
+/// dynamic walls, none otherwise.
+pub fn wall_cap(walls: sphi::model::Walls) -> Option<f64> {
+    (walls == sphi::model::Walls::Dynamic).then_some(WALL_CAP)
 }

@@ -163,6 +163,19 @@ impl<T: Real> Eos<T> {
         self.rho0 + (p - self.p_background) / (self.c0 * self.c0)
     }
 
+    /// `rho` and `p` of a dynamic wall under [`Params::wall_cap`] κ, with `p_fluid` Adami's
+    /// extrapolation: ρ into [ρ*, ρ* + κ (ρ_A − ρ*)⁺] (ρ* = ρ(0), ρ_A = ρ(p_fluid)), p moved by
+    /// c₀² times ρ's change. The interval holds ρ*, so ρ moves towards ρ* and never past it.
+    pub(crate) fn cap_wall(&self, kappa: T, p_fluid: T, rho: &mut T, p: &mut T) {
+        let star = self.density(T::zero());
+        let high = star + (self.density(p_fluid) - star).max(T::zero()) * kappa;
+        let capped = rho.max(star).min(high);
+        if capped != *rho {
+            *p += self.c0 * self.c0 * (capped - *rho);
+            *rho = capped;
+        }
+    }
+
     /// The specific internal energy e(ρ) with de = (p/ρ²) dρ and e(ρ₀) = 0:
     /// e = p_b (1/ρ₀ − 1/ρ) + c₀² (ln(ρ/ρ₀) + ρ₀/ρ − 1). The last bracket is evaluated as a
     /// series near ρ₀, where it is ½x² − ⅔x³ + … with x = (ρ − ρ₀)/ρ and cancels badly.
@@ -296,6 +309,18 @@ pub struct Params<T> {
     pub reuse_neighbours: bool,
     /// How the walls enter the pressure terms.
     pub walls: Walls,
+    /// Bounds on a [`Walls::Dynamic`] wall's density after every update of its ρ and p: with
+    /// `Some(κ)` (κ ≥ 1) ρ is kept in [ρ*, ρ* + κ (ρ_A − ρ*)⁺], where ρ* is the density of zero
+    /// pressure and ρ_A that of Adami's extrapolation from the fluid beside the wall (computed
+    /// at every evaluation anyway), and p moves with it by c₀². A wall then holds no tension
+    /// (DualSPHysics clamps its boundary particles' density at ρ₀ for the same reason), and
+    /// no more than κ times the pressure of the fluid it supports: the impact of a surge or
+    /// the weight of water that has left no longer stays in it. Each bound moves ρ towards ρ*
+    /// without crossing it, so it can only lower the wall's e(ρ): the energy balance of the
+    /// pairing stays exact and the bounds only dissipate. `None` (the default) leaves the
+    /// walls to their own continuity equation. Refused unless the walls are dynamic.
+    /// `docs/dam_break.md` (section 7) measures it.
+    pub wall_cap: Option<T>,
 }
 
 impl<T: Real> Params<T> {
@@ -319,6 +344,47 @@ impl<T: Real> Default for Params<T> {
             integrator: Integrator::Midpoint,
             reuse_neighbours: false,
             walls: Walls::Mirrored,
+            wall_cap: None,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Eos;
+
+    /// The cap against its definition, on a grid of wall states, fluid pressures and κ, with a
+    /// background pressure so that ρ* differs from ρ₀: ρ ends in [ρ*, ρ* + κ (ρ_A − ρ*)⁺], is
+    /// left alone (to the bit) inside it, p moves by c₀² Δρ, ρ moves towards ρ* and never past
+    /// it, and e(ρ) by its closed form (`Eos::internal_energy`) never rises.
+    #[test]
+    fn the_wall_cap_keeps_its_interval_and_only_lowers_the_internal_energy() {
+        let eos = Eos::new(1000.0, 20.0, 800.0).unwrap();
+        let star = eos.density(0.0);
+        let c2 = eos.c0 * eos.c0;
+        for a in 0..=40 {
+            let rho = star * (0.96 + 0.002 * a as f64);
+            for b in 0..=20 {
+                let p_fluid = -4e4 + 6e3 * b as f64;
+                for kappa in [1.0, 1.5, 4.0] {
+                    let p = eos.pressure(rho) + 3.0; // a wall whose p has drifted from p(ρ)
+                    let (mut r, mut q) = (rho, p);
+                    eos.cap_wall(kappa, p_fluid, &mut r, &mut q);
+                    let high = star + kappa * (eos.density(p_fluid) - star).max(0.0);
+                    let inside = rho >= star && rho <= high;
+                    if inside {
+                        assert_eq!((r, q), (rho, p), "ρ {rho}, p_A {p_fluid}, κ {kappa}");
+                        continue;
+                    }
+                    assert!(r >= star && r <= high * (1.0 + 1e-15), "{r} outside");
+                    assert!(((q - p) - c2 * (r - rho)).abs() <= 1e-9 * p.abs().max(1.0));
+                    // Towards ρ*, never past it.
+                    assert!((r - star).abs() < (rho - star).abs() + 1e-12);
+                    assert!((r - star) * (rho - star) >= 0.0);
+                    let (e0, e1) = (eos.internal_energy(rho), eos.internal_energy(r));
+                    assert!(e1 <= e0 + 1e-12 * e0.abs(), "e {e0} → {e1}");
+                }
+            }
         }
     }
 }

@@ -406,6 +406,18 @@ where
                 "Walls::Mirrored unless the scheme is adjoint",
             ));
         }
+        if let Some(kappa) = params.wall_cap {
+            if params.walls != Walls::Dynamic {
+                return Err(bad(
+                    "wall_cap",
+                    kappa,
+                    "None unless the walls are Walls::Dynamic",
+                ));
+            }
+            if !(kappa >= T::one() && kappa.is_finite()) {
+                return Err(bad("wall_cap", kappa, "finite and at least 1"));
+            }
+        }
         let (lo, hi) = params.density_band;
         if !(lo > T::zero() && lo < T::one() && hi > T::one() && hi.is_finite()) {
             return Err(bad("density_band", lo, "0 < low < 1 < high"));
@@ -1625,6 +1637,10 @@ where
                 if dynamic && stage != Stage::Kick {
                     c.rho[i] = w.rho0[i] + w.drho[i] * h;
                     c.p[i] = w.p0[i] + w.dp[i] * h;
+                    if let Some(kappa) = self.params.wall_cap {
+                        self.eos
+                            .cap_wall(kappa, w.wall_p[i], &mut c.rho[i], &mut c.p[i]);
+                    }
                 }
                 continue;
             }
@@ -1665,6 +1681,10 @@ where
             }
             c.rho[i] += w.drho[i] * h;
             c.p[i] += w.dp[i] * h;
+            if let (true, Some(kappa)) = (c.extra[i].wall, self.params.wall_cap) {
+                self.eos
+                    .cap_wall(kappa, w.wall_p[i], &mut c.rho[i], &mut c.p[i]);
+            }
         }
         halo.exchange(&mut [HaloColumn::Scalar(c.rho), HaloColumn::Scalar(c.p)])
     }

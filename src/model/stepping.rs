@@ -36,6 +36,11 @@ pub trait Stepper<T: Real, const D: usize, M: ModelStore = DefaultModelStore> {
         &self,
         particles: &ModelParticles<T, D, M::Particles>,
     ) -> Result<Diagnostics<T, D>, Error>;
+    /// [`Model::extrapolate_walls`].
+    fn extrapolate_walls(
+        &mut self,
+        particles: &mut ModelParticles<T, D, M::Particles>,
+    ) -> Result<(), Error>;
     /// [`Model::step`].
     fn step(
         &mut self,
@@ -91,6 +96,12 @@ where
         particles: &ModelParticles<T, D, M::Particles>,
     ) -> Result<Diagnostics<T, D>, Error> {
         Model::diagnostics(self, particles)
+    }
+    fn extrapolate_walls(
+        &mut self,
+        particles: &mut ModelParticles<T, D, M::Particles>,
+    ) -> Result<(), Error> {
+        Model::extrapolate_walls(self, particles)
     }
     fn step(
         &mut self,

@@ -59,12 +59,12 @@ fn the_hydrostatic_tank_stays_at_rest() {
 #[test]
 fn the_tank_at_order_1_holds_its_pressure_with_dynamic_walls_and_not_with_adjoint_ones() {
     // Measured (N = 10, T = 3, docs/dam_break.md section 7): |p − ρ₀gd| 9.6e-3 mean, 4.4e-2 max
-    // of ρ₀gH with dynamic walls; the adjoint walls (the driver's SPH-i default for the surge)
-    // cut the second sum of the momentum at the wall: 0.26 and 2.2. Textbook SPH: 1.7e-3, 1.1e-2.
+    // of ρ₀gH with dynamic walls; the adjoint walls cut the second sum of the momentum at the wall: 0.26 and 2.2. Textbook SPH: 1.7e-3, 1.1e-2.
     let scene = DamBreak::hydrostatic();
-    let tank = |walls: Walls| {
+    let tank = |walls: Walls, wall_cap: Option<f64>| {
         let v = Variant {
             walls,
+            wall_cap,
             ..Variant::sph_i(3.0, FitForm::Difference)
         };
         let r =
@@ -73,10 +73,20 @@ fn the_tank_at_order_1_holds_its_pressure_with_dynamic_walls_and_not_with_adjoin
         assert!(r.stopped.is_none(), "{walls:?}: {:?}", r.stopped);
         hydrostatic_error(&scene, &r.particles, 0.1)
     };
-    let (dynamic, adjoint) = (tank(Walls::Dynamic), tank(Walls::Adjoint));
+    let (dynamic, adjoint) = (tank(Walls::Dynamic, None), tank(Walls::Adjoint, None));
+    let capped = tank(Walls::Dynamic, Some(1.5));
     eprintln!(
-        "p − ρ₀gd (mean, max) of ρ₀gH: dynamic walls {:.2e}, {:.2e}; adjoint {:.2e}, {:.2e}",
-        dynamic.0, dynamic.1, adjoint.0, adjoint.1
+        "p − ρ₀gd (mean, max) of ρ₀gH: dynamic walls {:.2e}, {:.2e}; capped at 1.5 {:.2e}, \
+         {:.2e}; adjoint {:.2e}, {:.2e}",
+        dynamic.0, dynamic.1, capped.0, capped.1, adjoint.0, adjoint.1
+    );
+    // The cap's clamp at zero pressure biases the walls by the free surface (measured 1.9e-2,
+    // 0.20): worse than the plain dynamic walls, still ten times better than the adjoint ones.
+    assert!(
+        capped.0 < 3e-2 && capped.1 < 0.3 && capped.0 < 0.1 * adjoint.0,
+        "capped dynamic walls: {:.2e}, {:.2e}",
+        capped.0,
+        capped.1
     );
     assert!(
         dynamic.0 < 2e-2 && dynamic.1 < 8e-2,
@@ -313,6 +323,75 @@ fn a_particle_that_leaves_the_tank_is_reported() {
             assert!(p.x()[index].y <= scene.walls * scene.column);
         }
         e => panic!("expected an Unstable position, got {e}"),
+    }
+}
+
+#[test]
+fn the_pressure_cap_frees_the_surge_that_dynamic_walls_hold_back_and_only_dissipates() {
+    // N = 10 to T = 2 (docs/dam_break.md, section 7: the front at T = 2 is 0.82 L with plain
+    // dynamic walls, 2.20 L with the cap at 1.5; the experiments 2.30..2.35 L, textbook SPH 2.54).
+    // The experiments are the reference: the capped front must lie within 0.3 L of their range.
+    let v = Variant {
+        walls: Walls::Dynamic,
+        ..Variant::sph_i(3.0, FitForm::Difference)
+    };
+    let surge = |wall_cap: Option<f64>| {
+        let r = run::<W6, 1, Adjoint, NoShifting, NoTensileTreatment>(
+            &DamBreak::default(),
+            10,
+            Variant { wall_cap, ..v },
+            2.0,
+            20,
+            Par::Seq,
+        )
+        .unwrap();
+        assert!(r.stopped.is_none(), "{wall_cap:?}: {:?}", r.stopped);
+        (r.front_at(2.0).unwrap(), r.energy_changes().0)
+    };
+    let (lo, hi) = DamBreak::reference_front(2.0).unwrap();
+    let ((capped, rise), (plain, _)) = (surge(Some(1.5)), surge(None));
+    eprintln!(
+        "front at T = 2: capped {capped:.3} L (largest ΔE {rise:+.2e} M g L), plain {plain:.3} L, \
+         experiments {lo:.3}..{hi:.3}"
+    );
+    assert!(
+        capped > lo - 0.3 && capped < hi + 0.3,
+        "capped front {capped:.3} L, experiments {lo:.3}..{hi:.3}"
+    );
+    assert!(plain < lo - 0.5, "plain dynamic walls' front {plain:.3} L");
+    // The cap moves a wall's ρ towards the density of zero pressure only, so it can only take
+    // energy out: none above the start beyond the sums' round-off.
+    assert!(rise <= 1e-9, "the energy rose by {rise:+.2e} M g L");
+}
+
+#[test]
+fn a_wall_cap_is_refused_without_dynamic_walls_and_below_one() {
+    let scene = DamBreak::default();
+    let v = Variant::sph_i(3.0, FitForm::Difference);
+    for (walls, cap) in [
+        (Walls::Mirrored, 2.0),
+        (Walls::Adjoint, 2.0),
+        (Walls::Dynamic, 0.5),
+        (Walls::Dynamic, f64::INFINITY),
+        (Walls::Dynamic, f64::NAN),
+    ] {
+        let variant = Variant {
+            walls,
+            wall_cap: Some(cap),
+            ..v
+        };
+        match run::<W6, 1, Adjoint, NoShifting, NoTensileTreatment>(
+            &scene,
+            10,
+            variant,
+            0.1,
+            1,
+            Par::Seq,
+        ) {
+            Err(Error::InvalidParameter { name, .. }) => assert_eq!(name, "wall_cap"),
+            Err(e) => panic!("{walls:?}, {cap}: {e}"),
+            Ok(_) => panic!("{walls:?}, {cap} was accepted"),
+        }
     }
 }
 

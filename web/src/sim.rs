@@ -5,7 +5,7 @@
 use sphi::model::{
     Adjoint, AtWalls, BodyForce, Diffusion, FickianShifting, Integrator, Lambda42,
     LaplacianViscosity, Lattice, Model, ModelParticles, NoDiffusion, NoShifting, NodeDensity,
-    Paper, Params, Physics, Stepper, Terms, ThermalDiffusion, UniformBody, remesh_at_walls,
+    Paper, Params, Physics, Stepper, Terms, ThermalDiffusion, UniformBody, Walls, remesh_at_walls,
 };
 use sphi::ops::FitForm;
 use sphi::scene::{DamBreak, DoubleShearLayer, Sample, Scene, Setup, TaylorGreen, wall_layers};
@@ -160,9 +160,11 @@ fn model(cfg: &Config, setup: &Setup) -> Result<Box<dyn Stepper<f64, 2>>, Error>
         }
         // The truncated support of a free surface wants the FIT exact for constants, and the
         // walls are the driver's (both defaults are the driver's).
+        let walls = crate::defaults::sph_i_walls(DamBreak::default().info().name, cfg.order);
         let params = Params {
             fit_form: FitForm::Difference,
-            walls: crate::defaults::sph_i_walls(DamBreak::default().info().name, cfg.order),
+            walls,
+            wall_cap: crate::defaults::wall_cap(walls),
             ..symplectic
         };
         return sph_i(cfg, h, setup, physics, params);
@@ -287,8 +289,12 @@ impl Pane {
             }
         };
         let layers = wall_layers(hdx(&cfg) * filter_support)?;
-        let setup = scene.setup(cfg.resolution, layers)?;
-        let model = model(&cfg, &setup)?;
+        let mut setup = scene.setup(cfg.resolution, layers)?;
+        let mut model = model(&cfg, &setup)?;
+        if model.params().walls == Walls::Dynamic {
+            // Dynamic walls start from the fluid's state and then keep their own.
+            model.extrapolate_walls(&mut setup.particles)?;
+        }
         let d = model.diagnostics(&setup.particles)?;
         let now = Sample {
             time: model.time(),

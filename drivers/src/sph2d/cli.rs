@@ -51,6 +51,26 @@ pub enum WallsName {
     Dynamic,
 }
 
+impl From<WallsName> for Walls {
+    fn from(w: WallsName) -> Walls {
+        match w {
+            WallsName::Mirrored => Walls::Mirrored,
+            WallsName::Adjoint => Walls::Adjoint,
+            WallsName::Dynamic => Walls::Dynamic,
+        }
+    }
+}
+
+impl From<Walls> for WallsName {
+    fn from(w: Walls) -> WallsName {
+        match w {
+            Walls::Mirrored => WallsName::Mirrored,
+            Walls::Adjoint => WallsName::Adjoint,
+            Walls::Dynamic => WallsName::Dynamic,
+        }
+    }
+}
+
 /// The time integrator.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum IntegratorName {
@@ -224,10 +244,16 @@ pub struct Cli {
     /// Time integrator (default symplectic for SPH-i, midpoint for --baseline).
     #[arg(long, value_enum)]
     integrator: Option<IntegratorName>,
-    /// How the walls enter the pressure terms (default adjoint for SPH-i at n ≥ 1 on the dam
-    /// break and Poiseuille, mirrored elsewhere; adjoint needs the adjoint scheme)
+    /// How the walls enter the pressure terms (default for SPH-i at n ≥ 1: dynamic on the dam
+    /// break, adjoint on Poiseuille, mirrored elsewhere; adjoint and dynamic need the adjoint
+    /// scheme)
     #[arg(long, value_enum)]
     walls: Option<WallsName>,
+    /// Dynamic walls only: keep each wall's pressure between 0 and this many times the
+    /// fluid's beside it (`sphi::model::Params::wall_cap`; at least 1, or 0 for none; default
+    /// 1.5)
+    #[arg(long)]
+    wall_cap: Option<f64>,
     /// Remesh the fluid onto its lattice every k steps (0: never; default 1 for SPH-i on the
     /// periodic scenes and for every scheme in the cavity, 0 for --baseline elsewhere and for the
     /// other scenes with walls).
@@ -304,6 +330,8 @@ pub struct Config {
     pub integrator: IntegratorName,
     /// How the walls enter the pressure terms.
     pub walls: WallsName,
+    /// The dynamic walls' pressure cap (`Params::wall_cap`).
+    pub wall_cap: Option<f64>,
     /// Keep the neighbour lists across steps (`Params::reuse_neighbours`).
     pub reuse_neighbours: bool,
     /// Remesh every this many steps (0: never).
@@ -456,7 +484,7 @@ pub fn config(cli: Cli) -> Result<Config, String> {
     } else {
         FitName::Direct
     });
-    // The adjoint walls where they were measured to win (`sph_i_walls`).
+    // The walls where they were measured to win (`sph_i_walls`).
     let walls = match cli.walls {
         Some(w @ (WallsName::Adjoint | WallsName::Dynamic))
             if cli.baseline || scheme != SchemeName::Adjoint =>
@@ -472,11 +500,18 @@ pub fn config(cli: Cli) -> Result<Config, String> {
         }
         Some(w) => w,
         None if cli.baseline || scheme != SchemeName::Adjoint => WallsName::Mirrored,
-        None => match crate::defaults::sph_i_walls(scene.info().name, order) {
-            Walls::Mirrored => WallsName::Mirrored,
-            Walls::Adjoint => WallsName::Adjoint,
-            Walls::Dynamic => WallsName::Dynamic,
-        },
+        None => crate::defaults::sph_i_walls(scene.info().name, order).into(),
+    };
+    let wall_cap = match (cli.wall_cap, walls) {
+        (None, w) => crate::defaults::wall_cap(w.into()),
+        (Some(0.0), WallsName::Dynamic) => None,
+        (Some(k), WallsName::Dynamic) if k >= 1.0 && k.is_finite() => Some(k),
+        (Some(k), WallsName::Dynamic) => {
+            return Err(format!("--wall-cap {k} must be 0 (none) or at least 1"));
+        }
+        (Some(k), _) => {
+            return Err(format!("--wall-cap {k} needs --walls dynamic"));
+        }
     };
     let outputs = cli.outputs.unwrap_or(scene.info().outputs);
     if outputs == 0 || outputs > 10_000 {
@@ -519,6 +554,7 @@ pub fn config(cli: Cli) -> Result<Config, String> {
             IntegratorName::Symplectic
         }),
         walls,
+        wall_cap,
         reuse_neighbours: cli.reuse_neighbours,
         remesh,
         remesh_kernel: cli.remesh_kernel,

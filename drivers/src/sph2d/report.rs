@@ -5,9 +5,7 @@ use super::budget::{self, Estimate};
 use super::cli::{Config, FitName, IntegratorName, WallsName};
 use crate::backend::{Backend, Remeshing};
 use indicatif::{ProgressBar, ProgressStyle};
-use sphi::model::{
-    Integrator, Lattice, Model, ModelParticles, Params, Physics, Scheme, Stepper, Walls,
-};
+use sphi::model::{Integrator, Lattice, Model, ModelParticles, Params, Physics, Scheme, Stepper};
 use sphi::scene::{Sample, Scene, Setup};
 use sphi::{CellList, Filter, FitForm, Real};
 use sphi_support::files::{Csv, Frame, VtkSeries};
@@ -138,11 +136,8 @@ fn params(cfg: &Config) -> Params<f64> {
             IntegratorName::Symplectic => Integrator::Symplectic,
         },
         reuse_neighbours: cfg.reuse_neighbours,
-        walls: match cfg.walls {
-            WallsName::Mirrored => Walls::Mirrored,
-            WallsName::Adjoint => Walls::Adjoint,
-            WallsName::Dynamic => Walls::Dynamic,
-        },
+        walls: cfg.walls.into(),
+        wall_cap: cfg.wall_cap,
         ..Params::default()
     }
 }
@@ -246,7 +241,10 @@ fn report(
         let walls = match cfg.walls {
             WallsName::Mirrored => "",
             WallsName::Adjoint => " walls=adjoint",
-            WallsName::Dynamic => " walls=dynamic",
+            WallsName::Dynamic => match cfg.wall_cap {
+                Some(k) => &format!(" walls=dynamic wall-cap={k}"),
+                None => " walls=dynamic",
+            },
         };
         format!(" {:?} fit={:?}{walls}", cfg.scheme, cfg.fit).to_lowercase()
     };

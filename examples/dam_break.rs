@@ -14,8 +14,6 @@
 
 #[path = "shared/dam.rs"]
 mod dam;
-#[path = "shared/defaults.rs"]
-mod defaults;
 #[path = "shared/energy.rs"]
 mod energy;
 
@@ -553,7 +551,7 @@ fn dynamic_walls(quick: bool) -> Result<String, sphi::Error> {
             Kind::Adjoint1,
             Variant {
                 walls: Walls::Dynamic,
-                wall_cap: Some(defaults::WALL_CAP),
+                wall_cap: Some(1.5),
                 ..i1
             },
         ),

@@ -93,7 +93,7 @@ fn defaults_are_the_documented_ones() {
             SchemeName::Adjoint,
             FitName::Difference,
             WallsName::Dynamic,
-            Some(1.5)
+            Some(2.0)
         )
     );
     // SPH-i's walls at n ≥ 1: dynamic (capped) on the dam break, adjoint on Poiseuille, where
@@ -113,7 +113,7 @@ fn defaults_are_the_documented_ones() {
         WallsName::Mirrored
     );
     let c = parse("dam-break --order 1 --walls dynamic").unwrap();
-    assert_eq!((c.walls, c.wall_cap), (WallsName::Dynamic, Some(1.5)));
+    assert_eq!((c.walls, c.wall_cap), (WallsName::Dynamic, Some(2.0)));
     let cap = |args: &str| parse(args).unwrap().wall_cap;
     assert_eq!(
         cap("dam-break --order 1 --walls dynamic --wall-cap 3"),

@@ -251,7 +251,7 @@ pub struct Cli {
     walls: Option<WallsName>,
     /// Dynamic walls only: keep each wall's pressure between 0 and this many times the
     /// fluid's beside it (`sphi::model::Params::wall_cap`; at least 1, or 0 for none; default
-    /// 1.5)
+    /// 2)
     #[arg(long)]
     wall_cap: Option<f64>,
     /// Remesh the fluid onto its lattice every k steps (0: never; default 1 for SPH-i on the

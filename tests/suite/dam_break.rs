@@ -6,7 +6,7 @@
 #[path = "../../examples/shared/dam.rs"]
 mod dam;
 
-use dam::{Variant, hydrostatic_error, run};
+use dam::{Run, Variant, hydrostatic_error, run};
 use nalgebra::Vector2;
 use sphi::model::{
     Adjoint, AdjointSurfaceCorrected, ConsistentSurface, Eos, Euler, Integrator, Model,
@@ -17,6 +17,27 @@ use sphi::scene::{DamBreak, FrontRule, Scene};
 use sphi::{Domain, Error, FitForm, Par, Quantity, WendlandC6};
 
 type W6 = WendlandC6;
+
+/// SPH-i n = 1 (Wendland C6, adjoint) in `scene` at N = 10 to T = `t_end` with `outputs`
+/// samples, which must not stop.
+fn order_1(scene: &DamBreak, v: Variant, t_end: f64, outputs: usize) -> Run {
+    let r = run::<W6, 1, Adjoint, NoShifting, NoTensileTreatment>(
+        scene,
+        10,
+        v,
+        t_end,
+        outputs,
+        Par::Seq,
+    )
+    .unwrap();
+    let (walls, cap) = (v.walls, v.wall_cap);
+    assert!(
+        r.stopped.is_none(),
+        "{walls:?}, cap {cap:?}: {:?}",
+        r.stopped
+    );
+    r
+}
 
 #[test]
 fn the_hydrostatic_tank_stays_at_rest() {
@@ -59,7 +80,8 @@ fn the_hydrostatic_tank_stays_at_rest() {
 #[test]
 fn the_tank_at_order_1_holds_its_pressure_with_dynamic_walls_and_not_with_adjoint_ones() {
     // Measured (N = 10, T = 3, docs/dam_break.md section 7): |p − ρ₀gd| 9.6e-3 mean, 4.4e-2 max
-    // of ρ₀gH with dynamic walls; the adjoint walls cut the second sum of the momentum at the wall: 0.26 and 2.2. Textbook SPH: 1.7e-3, 1.1e-2.
+    // of ρ₀gH with dynamic walls; the adjoint walls cut the second sum of the momentum at the
+    // wall: 0.26 and 2.2. Textbook SPH: 1.7e-3, 1.1e-2.
     let scene = DamBreak::hydrostatic();
     let tank = |walls: Walls, wall_cap: Option<f64>| {
         let v = Variant {
@@ -67,11 +89,7 @@ fn the_tank_at_order_1_holds_its_pressure_with_dynamic_walls_and_not_with_adjoin
             wall_cap,
             ..Variant::sph_i(3.0, FitForm::Difference)
         };
-        let r =
-            run::<W6, 1, Adjoint, NoShifting, NoTensileTreatment>(&scene, 10, v, 3.0, 3, Par::Seq)
-                .unwrap();
-        assert!(r.stopped.is_none(), "{walls:?}: {:?}", r.stopped);
-        hydrostatic_error(&scene, &r.particles, 0.1)
+        hydrostatic_error(&scene, &order_1(&scene, v, 3.0, 3).particles, 0.1)
     };
     let (dynamic, adjoint) = (tank(Walls::Dynamic, None), tank(Walls::Adjoint, None));
     let capped = tank(Walls::Dynamic, Some(1.5));
@@ -336,16 +354,7 @@ fn the_pressure_cap_frees_the_surge_that_dynamic_walls_hold_back_and_only_dissip
         ..Variant::sph_i(3.0, FitForm::Difference)
     };
     let surge = |wall_cap: Option<f64>| {
-        let r = run::<W6, 1, Adjoint, NoShifting, NoTensileTreatment>(
-            &DamBreak::default(),
-            10,
-            Variant { wall_cap, ..v },
-            2.0,
-            20,
-            Par::Seq,
-        )
-        .unwrap();
-        assert!(r.stopped.is_none(), "{wall_cap:?}: {:?}", r.stopped);
+        let r = order_1(&DamBreak::default(), Variant { wall_cap, ..v }, 2.0, 20);
         (r.front_at(2.0).unwrap(), r.energy_changes().0)
     };
     let (lo, hi) = DamBreak::reference_front(2.0).unwrap();
@@ -787,17 +796,9 @@ fn the_dam_break_at_order_1_stops_gaining_energy_with_adjoint_walls() {
     // mirrored walls gain +1.1e-2 M g L by then, δ-SPH diffusion included).
     let v = Variant::sph_i(3.0, FitForm::Difference);
     let largest = |walls: Walls| {
-        let r = run::<W6, 1, Adjoint, NoShifting, NoTensileTreatment>(
-            &DamBreak::default(),
-            10,
-            Variant { walls, ..v },
-            1.2,
-            12,
-            Par::Seq,
-        )
-        .unwrap();
-        assert!(r.stopped.is_none(), "{walls:?}: {:?}", r.stopped);
-        r.energy_changes().0
+        order_1(&DamBreak::default(), Variant { walls, ..v }, 1.2, 12)
+            .energy_changes()
+            .0
     };
     let (adjoint, mirrored) = (largest(Walls::Adjoint), largest(Walls::Mirrored));
     eprintln!(

@@ -1184,7 +1184,7 @@ where
                 // The least ∇·r within the support: φ_n's rows are cut wherever a neighbour's
                 // support is.
                 let near = &self.work.near;
-                let op = sph.sum_skipping(
+                let op = sph.sum_every_pair(
                     |i| tag[i].wall.then_some(T::of(D as f64)),
                     |i| near[i],
                     move |m, _, j, _, _| {

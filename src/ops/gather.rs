@@ -9,7 +9,7 @@
 
 use super::Sph;
 use crate::error::{Error, Quantity};
-use crate::kernel::Filter;
+use crate::kernel::{Adf, Filter};
 use crate::math::real::Real;
 use crate::neighbours::Neighbours;
 use crate::par::{Par, Split, for_blocks};
@@ -67,6 +67,14 @@ pub trait PairSum<T: Real, const D: usize>: Sync {
     fn skip(&self, _i: usize) -> Option<Self::Row> {
         None
     }
+    /// `true` when every pair term is an exact zero from the kernel's support radius on (a term
+    /// weighted by w, φ_N or their gradients, which are cut there by
+    /// [`Radial::value`](crate::math::radial::Radial::value)): the gather then skips the
+    /// candidates that the neighbour structure's skin adds beyond the support (a sixth of a
+    /// Verlet list's in 2D, a quarter in 3D) instead of adding their zeros. The sums are the
+    /// same to the bit: a sum that starts at +0 is never −0, so adding ±0 leaves it unchanged.
+    /// `false`, the default, visits every pair within the structure's radius.
+    const WITHIN_SUPPORT: bool = false;
 }
 
 /// Output buffers written one particle's row at a time: a slice, or a tuple of slices of equal
@@ -142,15 +150,15 @@ rows_tuple!(A 0, B 1, C 2);
 rows_tuple!(A 0, B 1, C 2, E 3);
 
 /// A [`PairSum`] from closures (skip, init, pair, finish): how the crate's own operators are
-/// written (see [`Sph::sum`]).
-pub(crate) struct Sum<K, I, P, F> {
+/// written (see [`Sph::sum`]); `CUT` is its [`PairSum::WITHIN_SUPPORT`].
+pub(crate) struct Sum<K, I, P, F, const CUT: bool = true> {
     pub(super) skip: K,
     pub(super) init: I,
     pub(super) pair: P,
     pub(super) finish: F,
 }
 
-impl<T, const D: usize, A, R, K, I, P, F> PairSum<T, D> for Sum<K, I, P, F>
+impl<T, const D: usize, A, R, K, I, P, F, const CUT: bool> PairSum<T, D> for Sum<K, I, P, F, CUT>
 where
     T: Real,
     K: Fn(usize) -> Option<R> + Sync,
@@ -160,6 +168,7 @@ where
 {
     type Acc = A;
     type Row = R;
+    const WITHIN_SUPPORT: bool = CUT;
     #[inline(always)]
     fn skip(&self, i: usize) -> Option<R> {
         (self.skip)(i)
@@ -232,11 +241,12 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
     {
         out.check(x.len())?;
         self.check_neighbours(nb, x)?;
-        fill_rows(par, out, |i| Self::row(nb, x, op, i))
+        fill_rows(par, out, |i| self.row(nb, x, op, i))
     }
 
     /// The operator with accumulator `init(i)`, pair term `pair(acc, i, j, r_ij, |r_ij|)` and
-    /// output `finish(i, acc)`, for every particle.
+    /// output `finish(i, acc)`, for every particle; the pair term must vanish from the support
+    /// on, as a kernel-weighted one does ([`PairSum::WITHIN_SUPPORT`]).
     #[inline(always)]
     pub(crate) fn sum<A, R, I, P, Fin>(
         &self,
@@ -253,7 +263,8 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
     }
 
     /// [`Sph::sum`] with `skip(i)`: `Some(row)` writes `row` for particle i without visiting
-    /// its neighbours (see [`PairSum::skip`]).
+    /// its neighbours (see [`PairSum::skip`]). For a pair term that does not vanish beyond the
+    /// support, [`Sph::sum_every_pair`].
     #[inline(always)]
     pub(crate) fn sum_skipping<A, R, K, I, P, Fin>(
         &self,
@@ -276,9 +287,51 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         }
     }
 
+    /// [`Sph::sum_skipping`] over every pair within the neighbour structure's radius, for a
+    /// pair term that does not vanish beyond the support (a minimum over the neighbours).
+    #[cfg(any(feature = "alloc", test))]
+    #[inline(always)]
+    pub(crate) fn sum_every_pair<A, R, K, I, P, Fin>(
+        &self,
+        skip: K,
+        init: I,
+        pair: P,
+        finish: Fin,
+    ) -> Sum<K, I, P, Fin, false>
+    where
+        K: Fn(usize) -> Option<R> + Sync,
+        I: Fn(usize) -> A + Sync,
+        P: Fn(&mut A, usize, usize, &SVector<T, D>, T) + Sync,
+        Fin: Fn(usize, A) -> R + Sync,
+    {
+        Sum {
+            skip,
+            init,
+            pair,
+            finish,
+        }
+    }
+
+    /// Every closed form a kernel-weighted sum reads (w, φ_N, their derivatives) ends at the
+    /// filter's support, which the cut of [`PairSum::WITHIN_SUPPORT`] therefore is.
+    const CUT_IS_THE_SUPPORT: () = {
+        let forms = [Adf::<F, D, 0>::TABLE, Adf::<F, D, N>::TABLE];
+        let mut k = 0;
+        while k < forms.len() {
+            let f = &forms[k];
+            assert!(
+                f.value.support() == F::SUPPORT
+                    && f.deriv.support() == F::SUPPORT
+                    && f.deriv_over_q.support() == F::SUPPORT,
+                "a kernel's closed form does not end at the filter's support"
+            );
+            k += 1;
+        }
+    };
+
     /// The output of `op` for particle `i` (unchecked: `i` and `nb` as in [`Sph::gather`]).
     #[inline(always)]
-    pub(crate) fn row<Nb, P>(nb: &Nb, x: &[SVector<T, D>], op: &P, i: usize) -> P::Row
+    pub(crate) fn row<Nb, P>(&self, nb: &Nb, x: &[SVector<T, D>], op: &P, i: usize) -> P::Row
     where
         Nb: Neighbours<T, D>,
         P: PairSum<T, D>,
@@ -288,7 +341,18 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         }
         let mut acc = op.init(i);
         // Cannot be refused: the gather checked `nb` against `x` and `i` is one of its particles.
-        let visited = nb.for_each(x, i, |j, rij, r| op.pair(&mut acc, i, j, &rij, r));
+        let visited = if P::WITHIN_SUPPORT {
+            let () = Self::CUT_IS_THE_SUPPORT;
+            // The kernels' own test, on the same q = r/h (`Sph::w`): zero from `end` on.
+            let (inv_h, end) = (self.inv_h, T::of(F::SUPPORT));
+            nb.for_each(x, i, |j, rij, r| {
+                if r * inv_h < end {
+                    op.pair(&mut acc, i, j, &rij, r)
+                }
+            })
+        } else {
+            nb.for_each(x, i, |j, rij, r| op.pair(&mut acc, i, j, &rij, r))
+        };
         debug_assert!(visited.is_ok());
         op.finish(i, acc)
     }

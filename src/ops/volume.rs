@@ -81,7 +81,7 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         let zero = |_| (T::zero(), T::zero());
         let product = self.sum(zero, pair, |_, (sp, sw)| sp * sw);
         for i in 0..n {
-            let v = Self::row(nb, x, &product, i);
+            let v = self.row(nb, x, &product, i);
             if !(v.is_finite() && v > T::zero()) {
                 return Err(Error::NonPositive {
                     quantity: Quantity::Volume,

@@ -346,4 +346,98 @@ mod tests {
             "a refused weighing leaves the weights as they were"
         );
     }
+
+    /// A kernel-weighted gather skips the candidates at and beyond the support
+    /// (`PairSum::WITHIN_SUPPORT`): the same sums to the bit as the traversal of every
+    /// candidate within the list's radius, the zeros of the skin left out, for a rational and
+    /// a polynomial filter, with w, φ₁ and both gradients.
+    #[test]
+    fn the_cut_at_the_support_skips_the_skin_and_leaves_every_sum_to_the_bit() {
+        fn check<F: crate::kernel::Filter>() {
+            let n = 24;
+            let sph = Sph::<F, 2, 1, f64>::new(3.0 / n as f64).unwrap();
+            let (p, verlet) = moved_set(sph.radius(), n);
+            let f = p.fields();
+            let (u, vol) = (f.u, f.vol);
+            type Acc = (f64, f64, SVector<f64, 2>, SVector<f64, 2>, usize);
+            let pair = |s: &mut Acc, i: usize, j: usize, rij: &SVector<f64, 2>, r: f64| {
+                s.0 += sph.w(r) * vol[j];
+                s.1 += sph.phi(r) * vol[j];
+                if r > 0.0 {
+                    s.2 += rij * (sph.grad_factor(r) * vol[j]) * (u[i] - u[j]).x;
+                    s.3 += rij * (sph.grad_factor_w(r) * vol[j]);
+                }
+                s.4 += 1;
+            };
+            let init = |_| (0.0, 0.0, SVector::zeros(), SVector::zeros(), 0);
+            let finish = |_, s: Acc| s;
+            let run = |cut: bool| {
+                let mut out = vec![init(0); p.len()];
+                let res = if cut {
+                    let op = sph.sum_skipping(|_| None, init, pair, finish);
+                    sph.gather(Par::Seq, &verlet, f.x, &op, Rowed(&mut out))
+                } else {
+                    let op = sph.sum_every_pair(|_| None, init, pair, finish);
+                    sph.gather(Par::Seq, &verlet, f.x, &op, Rowed(&mut out))
+                };
+                res.unwrap();
+                out
+            };
+            let (cut, every) = (run(true), run(false));
+            let (mut visited, mut all, mut inside) = (0, 0, 0);
+            for (i, (c, e)) in cut.iter().zip(&every).enumerate() {
+                assert_eq!(c.0.to_bits(), e.0.to_bits(), "w at {i}");
+                assert_eq!(c.1.to_bits(), e.1.to_bits(), "phi at {i}");
+                for a in 0..2 {
+                    assert_eq!(c.2[a].to_bits(), e.2[a].to_bits(), "grad phi at {i}");
+                    assert_eq!(c.3[a].to_bits(), e.3[a].to_bits(), "grad w at {i}");
+                }
+                visited += c.4;
+                all += e.4;
+                // The pairs inside the support, counted from the positions directly.
+                for j in 0..p.len() {
+                    let r = verlet.separation(&f.x[i], &f.x[j]).norm();
+                    if r < sph.radius() {
+                        inside += 1;
+                    }
+                }
+            }
+            // The moved set has pairs in the skin, and the cut visits those inside alone (to
+            // within the rounding of r at the support, where both counts are exact zeros' worth).
+            assert!(visited < all, "{visited} against {all}");
+            assert!(
+                visited.abs_diff(inside) <= p.len() / 100,
+                "{visited} against {inside}"
+            );
+        }
+        check::<Rational<9>>();
+        check::<WendlandC6>();
+    }
+
+    /// Rows of a plain slice of any accumulator type (the test's tuple is not `Finite`).
+    struct Rowed<'a, A>(&'a mut [A]);
+
+    impl<A: Send> crate::par::Split for Rowed<'_, A> {
+        fn len(&self) -> usize {
+            self.0.len()
+        }
+        fn split_at(self, mid: usize) -> (Self, Self) {
+            let (a, b) = self.0.split_at_mut(mid);
+            (Rowed(a), Rowed(b))
+        }
+    }
+
+    impl<A: Send> crate::ops::Rows for Rowed<'_, A> {
+        type Row = A;
+        fn set(&mut self, k: usize, row: A) {
+            self.0[k] = row;
+        }
+        fn check(&self, n: usize) -> Result<(), Error> {
+            assert_eq!(self.0.len(), n);
+            Ok(())
+        }
+        fn finite(_: &A) -> bool {
+            true
+        }
+    }
 }

@@ -73,7 +73,9 @@ pub trait PairSum<T: Real, const D: usize>: Sync {
     /// candidates that the neighbour structure's skin adds beyond the support (a sixth of a
     /// Verlet list's in 2D, a quarter in 3D) instead of adding their zeros. The sums are the
     /// same to the bit: a sum that starts at +0 is never −0, so adding ±0 leaves it unchanged.
-    /// `false`, the default, visits every pair within the structure's radius.
+    /// (A non-finite input of a skipped neighbour no longer reaches the row: check the inputs
+    /// first, as the crate's operators do.) `false`, the default, visits every pair within the
+    /// structure's radius.
     const WITHIN_SUPPORT: bool = false;
 }
 

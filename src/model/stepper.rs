@@ -1184,16 +1184,19 @@ where
                 // The least ∇·r within the support: φ_n's rows are cut wherever a neighbour's
                 // support is.
                 let near = &self.work.near;
-                let op = sph.sum_every_pair(
-                    |i| tag[i].wall.then_some(T::of(D as f64)),
-                    |i| near[i],
-                    move |m, _, j, _, _| {
-                        if !tag[j].wall {
-                            *m = m.min(near[j]);
-                        }
-                    },
-                    |_, m| m,
-                );
+                let op = sph
+                    .sum_skipping(
+                        |i| tag[i].wall.then_some(T::of(D as f64)),
+                        |i| near[i],
+                        move |m, _, j, _, _| {
+                            if !tag[j].wall {
+                                *m = m.min(near[j]);
+                            }
+                        },
+                        |_, m| m,
+                    )
+                    // A minimum, not a kernel sum: it reads every candidate.
+                    .every_pair();
                 sph.gather(par, nb, x, &op, &mut self.work.surface_reach[..])?;
             }
             let near = &self.work.surface_reach;

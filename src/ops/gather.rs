@@ -160,6 +160,27 @@ pub(crate) struct Sum<K, I, P, F, const CUT: bool = true> {
     pub(super) finish: F,
 }
 
+impl<K, I, P, F> Sum<K, I, P, F> {
+    /// The same sum over every pair within the neighbour structure's radius, for a pair term
+    /// that does not vanish beyond the support (a minimum over the neighbours).
+    #[cfg(any(feature = "alloc", test))]
+    #[inline(always)]
+    pub(crate) fn every_pair(self) -> Sum<K, I, P, F, false> {
+        let Sum {
+            skip,
+            init,
+            pair,
+            finish,
+        } = self;
+        Sum {
+            skip,
+            init,
+            pair,
+            finish,
+        }
+    }
+}
+
 impl<T, const D: usize, A, R, K, I, P, F, const CUT: bool> PairSum<T, D> for Sum<K, I, P, F, CUT>
 where
     T: Real,
@@ -266,7 +287,7 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
 
     /// [`Sph::sum`] with `skip(i)`: `Some(row)` writes `row` for particle i without visiting
     /// its neighbours (see [`PairSum::skip`]). For a pair term that does not vanish beyond the
-    /// support, [`Sph::sum_every_pair`].
+    /// support, [`Sum::every_pair`].
     #[inline(always)]
     pub(crate) fn sum_skipping<A, R, K, I, P, Fin>(
         &self,
@@ -275,31 +296,6 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         pair: P,
         finish: Fin,
     ) -> Sum<K, I, P, Fin>
-    where
-        K: Fn(usize) -> Option<R> + Sync,
-        I: Fn(usize) -> A + Sync,
-        P: Fn(&mut A, usize, usize, &SVector<T, D>, T) + Sync,
-        Fin: Fn(usize, A) -> R + Sync,
-    {
-        Sum {
-            skip,
-            init,
-            pair,
-            finish,
-        }
-    }
-
-    /// [`Sph::sum_skipping`] over every pair within the neighbour structure's radius, for a
-    /// pair term that does not vanish beyond the support (a minimum over the neighbours).
-    #[cfg(any(feature = "alloc", test))]
-    #[inline(always)]
-    pub(crate) fn sum_every_pair<A, R, K, I, P, Fin>(
-        &self,
-        skip: K,
-        init: I,
-        pair: P,
-        finish: Fin,
-    ) -> Sum<K, I, P, Fin, false>
     where
         K: Fn(usize) -> Option<R> + Sync,
         I: Fn(usize) -> A + Sync,

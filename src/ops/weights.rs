@@ -377,7 +377,7 @@ mod tests {
                     let op = sph.sum_skipping(|_| None, init, pair, finish);
                     sph.gather(Par::Seq, &verlet, f.x, &op, Rowed(&mut out))
                 } else {
-                    let op = sph.sum_every_pair(|_| None, init, pair, finish);
+                    let op = sph.sum_skipping(|_| None, init, pair, finish).every_pair();
                     sph.gather(Par::Seq, &verlet, f.x, &op, Rowed(&mut out))
                 };
                 res.unwrap();

@@ -182,9 +182,7 @@ where
         .map(|i| p.m()[i])
         .sum();
     let unit = mass * scene.g * scene.column;
-    if v.walls == Walls::Dynamic {
-        model.extrapolate_walls(&mut p)?;
-    }
+    model.start_walls(&mut p)?;
     let now = |model: &Model<F, 2, N, f64, _, S>, p: &ModelParticles<f64, 2>| {
         let d = model.diagnostics(p)?;
         Ok::<_, Error>(sphi::scene::Sample {

@@ -120,9 +120,7 @@ pub fn run<F: Filter, const N: usize, S: Scheme<f64> + Default>(
     };
     let domain = Domain::new([-4.0; 2], [4.0; 2], [false; 2])?;
     let mut model = Model::<F, 2, N, f64, _, S>::new(h, eos, physics, params, domain, par)?;
-    if walls == Walls::Dynamic {
-        model.extrapolate_walls(&mut p)?;
-    }
+    model.start_walls(&mut p)?;
     // K and Σ m e(ρ), the dynamic walls' e(ρ) included.
     let energies = |model: &Model<F, 2, N, f64, _, S>, p: &ModelParticles<f64, 2>| {
         model

@@ -277,7 +277,7 @@ pub enum Walls {
     /// balance: K + Σ m e(ρ) over fluid *and* walls is conserved ([`Model::diagnostics`] counts
     /// the walls' e(ρ) in its internal energy), and the second sum of the adjoint momentum is
     /// whole at a wall, which [`Walls::Adjoint`] cuts. Start the walls' ρ and p from the fluid
-    /// ([`Model::extrapolate_walls`]) or the scene's own values. Requires the adjoint scheme.
+    /// ([`Model::start_walls`]) or the scene's own values. Requires the adjoint scheme.
     Dynamic,
 }
 

@@ -680,6 +680,20 @@ where
         self.walls(particles, &mut NoHalo, true)
     }
 
+    /// Readies the walls of `particles` for the first step: [`Walls::Dynamic`]'s walls start
+    /// from the fluid's state ([`Model::extrapolate_walls`]) and keep their own from then on;
+    /// the other walls are extrapolated at every evaluation, so they need nothing, and their
+    /// particles keep their order.
+    pub fn start_walls(
+        &mut self,
+        particles: &mut ModelParticles<T, D, M::Particles>,
+    ) -> Result<(), Error> {
+        if self.params.walls == Walls::Dynamic {
+            self.extrapolate_walls(particles)?;
+        }
+        Ok(())
+    }
+
     /// Sets the de-filtered pressure from the density with the equation of state.
     pub fn init_pressure(&self, particles: &mut ModelParticles<T, D, M::Particles>) {
         let c = particles.columns_mut();

@@ -41,6 +41,11 @@ pub trait Stepper<T: Real, const D: usize, M: ModelStore = DefaultModelStore> {
         &mut self,
         particles: &mut ModelParticles<T, D, M::Particles>,
     ) -> Result<(), Error>;
+    /// [`Model::start_walls`].
+    fn start_walls(
+        &mut self,
+        particles: &mut ModelParticles<T, D, M::Particles>,
+    ) -> Result<(), Error>;
     /// [`Model::step`].
     fn step(
         &mut self,
@@ -102,6 +107,12 @@ where
         particles: &mut ModelParticles<T, D, M::Particles>,
     ) -> Result<(), Error> {
         Model::extrapolate_walls(self, particles)
+    }
+    fn start_walls(
+        &mut self,
+        particles: &mut ModelParticles<T, D, M::Particles>,
+    ) -> Result<(), Error> {
+        Model::start_walls(self, particles)
     }
     fn step(
         &mut self,

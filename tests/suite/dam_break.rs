@@ -807,3 +807,69 @@ fn the_dam_break_at_order_1_stops_gaining_energy_with_adjoint_walls() {
     assert!(adjoint < 1e-4, "adjoint walls: {adjoint:+.2e}");
     assert!(mirrored > 1e-3, "mirrored walls: {mirrored:+.2e}");
 }
+
+#[test]
+fn start_walls_extrapolates_the_dynamic_walls_and_leaves_the_others_alone() {
+    // Dynamic walls start from Adami's extrapolation and then keep their own state; the other
+    // walls are extrapolated at every evaluation, so readying them changes nothing, not even
+    // the particles' order. The fluid's density is disturbed so that the extrapolation differs
+    // from the walls' initial state, which makes the Dynamic case able to fail.
+    let eos = Eos::new(1000.0, 10.0, 0.0).unwrap();
+    let (nx, hdx) = (10, 1.5);
+    let dx = 2.0 / nx as f64;
+    let layers = sphi::scene::wall_layers(hdx * <W6 as sphi::Filter>::SUPPORT).unwrap();
+    let set = || {
+        let mut p = energy::particles(energy::Vessel::Box, nx, layers).unwrap();
+        let c = p.columns_mut();
+        for i in 0..c.x.len() {
+            if !c.extra[i].wall {
+                c.rho[i] *= 1.0 + 0.01 * ((i % 7) as f64 - 3.0) / 3.0;
+                c.p[i] = eos.pressure(c.rho[i]);
+            }
+        }
+        p
+    };
+    let model = |walls| {
+        let params = Params {
+            fit_form: FitForm::Difference,
+            integrator: Integrator::Symplectic,
+            walls,
+            ..Params::default()
+        };
+        let domain = Domain::new([-4.0, -4.0], [4.0, 4.0], [false, false]).unwrap();
+        Model::<W6, 2, 0, f64, Euler, Adjoint>::new(
+            hdx * dx,
+            eos,
+            Euler::default(),
+            params,
+            domain,
+            Par::Seq,
+        )
+        .unwrap()
+    };
+    let columns = |p: &ModelParticles<f64, 2>| (p.x().to_vec(), p.rho().to_vec(), p.p().to_vec());
+    for walls in [Walls::Mirrored, Walls::Adjoint, Walls::Dynamic] {
+        let (before, mut started, mut extrapolated) = (set(), set(), set());
+        model(walls).start_walls(&mut started).unwrap();
+        model(walls).extrapolate_walls(&mut extrapolated).unwrap();
+        if walls == Walls::Dynamic {
+            assert_eq!(columns(&started), columns(&extrapolated), "{walls:?}");
+            // The walls' densities as a set (the extrapolation reorders the particles).
+            let walls_rho = |p: &ModelParticles<f64, 2>| {
+                let mut r: Vec<u64> = (0..p.len())
+                    .filter(|&i| p.extra()[i].wall)
+                    .map(|i| p.rho()[i].to_bits())
+                    .collect();
+                r.sort_unstable();
+                r
+            };
+            assert_ne!(
+                walls_rho(&started),
+                walls_rho(&before),
+                "{walls:?}: unchanged"
+            );
+        } else {
+            assert_eq!(columns(&started), columns(&before), "{walls:?}");
+        }
+    }
+}

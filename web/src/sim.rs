@@ -5,7 +5,7 @@
 use sphi::model::{
     Adjoint, AtWalls, BodyForce, Diffusion, FickianShifting, Integrator, Lambda42,
     LaplacianViscosity, Lattice, Model, ModelParticles, NoDiffusion, NoShifting, NodeDensity,
-    Paper, Params, Physics, Stepper, Terms, ThermalDiffusion, UniformBody, Walls, remesh_at_walls,
+    Paper, Params, Physics, Stepper, Terms, ThermalDiffusion, UniformBody, remesh_at_walls,
 };
 use sphi::ops::FitForm;
 use sphi::scene::{DamBreak, DoubleShearLayer, Sample, Scene, Setup, TaylorGreen, wall_layers};
@@ -291,10 +291,7 @@ impl Pane {
         let layers = wall_layers(hdx(&cfg) * filter_support)?;
         let mut setup = scene.setup(cfg.resolution, layers)?;
         let mut model = model(&cfg, &setup)?;
-        if model.params().walls == Walls::Dynamic {
-            // Dynamic walls start from the fluid's state and then keep their own.
-            model.extrapolate_walls(&mut setup.particles)?;
-        }
+        model.start_walls(&mut setup.particles)?;
         let d = model.diagnostics(&setup.particles)?;
         let now = Sample {
             time: model.time(),

@@ -167,10 +167,7 @@ pub fn run<F: Filter, const N: usize, P: Physics<f64, 2>, S: Scheme<f64> + Defau
     let mut model =
         Model::<F, 2, N, f64, P, S>::new(h, setup.eos, physics, params(cfg), setup.domain, cfg.par)
             .map_err(io)?;
-    if cfg.walls == WallsName::Dynamic {
-        // The dynamic walls start from the fluid's state and then keep their own.
-        model.extrapolate_walls(&mut setup.particles).map_err(io)?;
-    }
+    model.start_walls(&mut setup.particles).map_err(io)?;
     report(
         cfg,
         scene,

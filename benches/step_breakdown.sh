@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
-# Where a time step's work goes: instruction counts (callgrind) of the driver's Taylor–Green
-# vortex, SPH-i at its defaults against textbook SPH at the same filter, h/Δx and remeshing, with
-# one variant per difference between them, so that each difference is the subtraction of two
-# rows. Instructions, not seconds: they are exact and repeatable on this noisy machine, and the
-# total ratio can be checked against the timed one (docs/validation.md).
+# Where a time step's work goes: instruction counts (callgrind) of a driver scene, SPH-i at its
+# defaults against textbook SPH, with one variant per difference between them, so that each
+# difference is the subtraction of two rows. Instructions, not seconds: they are exact and
+# repeatable on this noisy machine, and the total ratio can be checked against the timed one
+# (docs/validation.md).
 #
-#   bash benches/step_breakdown.sh            # prints the markdown table of docs/bench-steps.md
+#   bash benches/step_breakdown.sh            # the Taylor–Green table of docs/bench-steps.md
+#   bash benches/step_breakdown.sh dam-break  # the dam-break table of docs/bench-steps.md
 #
 # Needs valgrind. Builds the driver with line tables into target/prof (release profile), or into
 # $CARGO_TARGET_DIR when set (e.g. for RUSTFLAGS="-C target-cpu=x86-64-v3" beside the default).
@@ -17,29 +18,53 @@ CARGO_PROFILE_RELEASE_DEBUG=line-tables-only CARGO_TARGET_DIR=$target \
 bin=$target/release/examples/sph2d
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-t_end=0.03
+scene=${1:-taylor-green}
 
 # name | label | evaluations per step | driver arguments
-variants=(
-    "tb-mid|textbook, midpoint (the baseline)|2|--baseline --filter rational-9 --hdx 3 --remesh 1"
-    "tb-sym|textbook, symplectic|3|--baseline --filter rational-9 --hdx 3 --remesh 1 --integrator symplectic"
-    "i0-paper|SPH-i n = 0, paper operators (adds the FIT)|3|--order 0 --hdx 3 --scheme paper"
-    "i0-adj|SPH-i n = 0, adjoint (adds the ⟨Q⟩ pass)|3|--order 0 --hdx 3"
-    "i1-mid|SPH-i n = 1, adjoint, midpoint|2|--integrator midpoint"
-    "i1|SPH-i n = 1, adjoint, symplectic (the default)|3|"
-)
+case $scene in
+taylor-green)
+    t_end=0.03
+    variants=(
+        "tb-mid|textbook, midpoint (the baseline)|2|--baseline --filter rational-9 --hdx 3 --remesh 1"
+        "tb-sym|textbook, symplectic|3|--baseline --filter rational-9 --hdx 3 --remesh 1 --integrator symplectic"
+        "i0-paper|SPH-i n = 0, paper operators (adds the FIT)|3|--order 0 --hdx 3 --scheme paper"
+        "i0-adj|SPH-i n = 0, adjoint (adds the ⟨Q⟩ pass)|3|--order 0 --hdx 3"
+        "i1-mid|SPH-i n = 1, adjoint, midpoint|2|--integrator midpoint"
+        "i1|SPH-i n = 1, adjoint, symplectic (the default)|3|"
+    )
+    caption="Taylor–Green, rational-9 (G₉), h/Δx = 3, 32 × 32 particles, remeshed every step, to t = $t_end"
+    ;;
+dam-break)
+    t_end=0.02
+    variants=(
+        "tb|textbook, h/Δx 1.5, midpoint (the scene's default, the baseline)|2|--resolution 20"
+        "tb-h3|textbook, h/Δx 3 (SPH-i's support and walls)|2|--resolution 20 --hdx 3"
+        "tb-h3-sym|textbook, h/Δx 3, symplectic|3|--resolution 20 --hdx 3 --integrator symplectic"
+        "i1|SPH-i n = 1, dynamic walls κ = 2, h/Δx 3, symplectic (the default at n = 1)|3|--order 1 --resolution 20"
+        "i1-h2|SPH-i n = 1 at h/Δx 2|3|--order 1 --resolution 20 --hdx 2"
+        "tb-reuse|textbook, neighbour lists kept across steps|2|--resolution 20 --reuse-neighbours"
+        "i1-reuse|SPH-i n = 1, neighbour lists kept across steps|3|--order 1 --resolution 20 --reuse-neighbours"
+    )
+    caption="the dam break, Wendland C6, N = 20, to t = $t_end s"
+    ;;
+*)
+    echo "unknown scene $scene (taylor-green or dam-break)" >&2
+    exit 2
+    ;;
+esac
 
 inclusive() { # file, pattern → the inclusive count of the first matching function
     grep -E "$2" "$1" | head -1 | awk '{gsub(",", "", $1); print $1}'
 }
 
-echo "| configuration | steps | per step, M instr. | of which: evaluations | weights w_ij V_j | FIT | remeshing | per evaluation | ratio to the baseline step |"
-echo "|---|---|---|---|---|---|---|---|---|"
+echo "| configuration | steps | per step, M instr. | of which: evaluations | weights w_ij V_j | FIT | remeshing | neighbour rebuild | per evaluation | ratio to the baseline step | ratio over the same time |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|"
 base=""
+base_total=""
 for v in "${variants[@]}"; do
     IFS='|' read -r name label evals args <<<"$v"
     # shellcheck disable=SC2086 # the arguments are words
-    valgrind --tool=callgrind --callgrind-out-file="$work/$name.cg" "$bin" taylor-green $args \
+    valgrind --tool=callgrind --callgrind-out-file="$work/$name.cg" "$bin" "$scene" $args \
         --t-end "$t_end" --outputs 1 --out "$work/$name" >"$work/$name.txt" 2>/dev/null
     callgrind_annotate --inclusive=yes "$work/$name.cg" >"$work/$name.ann" 2>/dev/null
     steps=$(grep -oE '[0-9]+ steps' "$work/$name.txt" | head -1 | awk '{print $1}')
@@ -47,18 +72,20 @@ for v in "${variants[@]}"; do
     eval_=$(inclusive "$work/$name.ann" '::evaluate \[')
     weigh=$(inclusive "$work/$name.ann" 'src/ops/weights.rs:.*>::weigh$' || true)
     fit=$(inclusive "$work/$name.ann" 'src/ops/filtering.rs:.*>::fit_weighted$' || true)
-    remesh=$(inclusive "$work/$name.ann" 'remesh::remesh_at_walls \[')
-    awk -v label="$label" -v steps="$steps" -v step="$step" -v ev="$eval_" -v fit="${fit:-0}" -v weigh="${weigh:-0}" \
-        -v rm="$remesh" -v evals="$evals" -v base="$base" 'BEGIN {
-        s = (step + rm) / steps / 1e6
-        if (base == "") base = s
-        printf "| %s | %d | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.2f |\n", label, steps, s,
-            ev / steps / 1e6, weigh / steps / 1e6, fit / steps / 1e6, rm / steps / 1e6,
-            ev / steps / evals / 1e6, s / base
+    remesh=$(inclusive "$work/$name.ann" 'remesh::remesh_at_walls \[' || true)
+    rebuild=$(inclusive "$work/$name.ann" '::rebuild_neighbours \[' || true)
+    # shellcheck disable=SC2016 # awk's own variables
+    read -r per_step total < <(awk -v step="$step" -v rm="${remesh:-0}" -v steps="$steps" \
+        'BEGIN { print (step + rm) / steps / 1e6, (step + rm) / 1e6 }')
+    base=${base:-$per_step}
+    base_total=${base_total:-$total}
+    awk -v label="$label" -v steps="$steps" -v s="$per_step" -v total="$total" -v ev="$eval_" \
+        -v fit="${fit:-0}" -v weigh="${weigh:-0}" -v rm="${remesh:-0}" -v rb="${rebuild:-0}" \
+        -v evals="$evals" -v base="$base" -v base_total="$base_total" 'BEGIN {
+        printf "| %s | %d | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.2f | %.2f |\n", label,
+            steps, s, ev / steps / 1e6, weigh / steps / 1e6, fit / steps / 1e6, rm / steps / 1e6,
+            rb / steps / 1e6, ev / steps / evals / 1e6, s / base, total / base_total
     }'
-    if [ -z "$base" ]; then
-        base=$(awk -v step="$step" -v rm="$remesh" -v steps="$steps" 'BEGIN { print (step + rm) / steps / 1e6 }')
-    fi
 done
 echo
-echo "Taylor–Green, rational-9 (G₉), h/Δx = 3, 32 × 32 particles, remeshed every step, to t = $t_end; millions of instructions per step (the driver's step plus its remeshing)."
+echo "$caption; millions of instructions per step (the driver's step plus its remeshing); the last column compares the instructions to the same simulated time."

@@ -14,6 +14,8 @@
 
 #[path = "shared/dam.rs"]
 mod dam;
+#[path = "shared/defaults.rs"]
+mod defaults;
 #[path = "shared/energy.rs"]
 mod energy;
 
@@ -528,6 +530,11 @@ fn dynamic_walls(quick: bool) -> Result<String, sphi::Error> {
     let mut md = String::new();
     let tb = Variant::textbook(1.5);
     let i1 = Variant::sph_i(3.0, FitForm::Difference);
+    let capped = Variant {
+        walls: Walls::Dynamic,
+        wall_cap: Some(defaults::WALL_CAP),
+        ..i1
+    };
     let rows = [
         ("textbook, h/Δx 1.5", Kind::Textbook, tb),
         (
@@ -555,6 +562,16 @@ fn dynamic_walls(quick: bool) -> Result<String, sphi::Error> {
                 ..i1
             },
         ),
+        (
+            "SPH-i n = 1, dynamic walls, cap 2 (the driver's default)",
+            Kind::Adjoint1,
+            capped,
+        ),
+        (
+            "SPH-i n = 1, dynamic walls, cap 2, h/Δx 2",
+            Kind::Adjoint1,
+            Variant { hdx: 2.0, ..capped },
+        ),
     ]
     .map(Case::from);
     let t_tank = if quick { 0.5 } else { 3.0 };
@@ -566,7 +583,7 @@ fn dynamic_walls(quick: bool) -> Result<String, sphi::Error> {
          the FIT over its neighbours), its density and pressure its own, extrapolated from the \
          fluid at the start and then evolved by its own continuity equation, its p/ρ and Q \
          pushing the fluid as a fluid particle's do; the walls' e(ρ) is part of the energy \
-         balance. With a cap κ (`Params::wall_cap`, the driver's `--wall-cap`, 1.5 here) each \
+         balance. With a cap κ (`Params::wall_cap`, the driver's `--wall-cap`, default 2) each \
          wall's density is kept after every update between that of zero pressure and κ times \
          what Adami's extrapolation from the fluid beside it gives, which only removes energy. \
          The resting tank of \

@@ -27,7 +27,8 @@ pub const WALL_CAP: f64 = 2.0;
 /// experiments than textbook SPH's, to T = 3.2 at N = 40, and the resting tank 14 times closer
 /// to hydrostatic than with the adjoint walls) and the adjoint pairing (`Walls::Adjoint`) on
 /// the Poiseuille channel (`docs/boundaries.md`, Poiseuille); Adami's mirrored walls elsewhere
-/// (at n = 0 either is stable; the cavity is not measured with them).
+/// (at n = 0 either is stable; in the remeshed cavity dynamic walls are further from Ghia,
+/// `docs/boundaries.md`).
 pub fn sph_i_walls(scene: &str, order: usize) -> sphi::model::Walls {
     match (scene, order) {
         (_, 0) => sphi::model::Walls::Mirrored,

@@ -6,8 +6,10 @@
 //! * [`sph3d`]: the 3D driver, the Taylor–Green vortex at Re 1600
 //!   (`cargo run --release --features rayon --example sph3d -- taylor-green`).
 //! * [`backend`]: where both drivers' steps happen (this process, or MPI ranks in `sphi-mpi`).
+//! * [`budget`]: what a run of either driver will cost, estimated and refused before it starts.
 
 pub mod backend;
+pub mod budget;
 #[path = "../../examples/shared/defaults.rs"]
 mod defaults;
 mod gradient;

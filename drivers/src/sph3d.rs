@@ -97,9 +97,13 @@ pub struct Cli {
     /// One thread (the default uses rayon on every core; results are identical).
     #[arg(long)]
     pub serial: bool,
-    /// No progress bar.
+    /// No progress bar, no estimate.
     #[arg(long)]
     pub quiet: bool,
+    /// Check the configuration and print its estimate (particles, steps, memory, output), but
+    /// do not run.
+    #[arg(long)]
+    pub dry_run: bool,
 }
 
 /// A checked configuration.
@@ -136,6 +140,12 @@ pub fn config(cli: Cli) -> Result<Config, String> {
             Err(format!("--{name} {v} must be finite and positive"))
         }
     };
+    if !(4..=1024).contains(&cli.resolution) {
+        return Err(format!(
+            "--resolution {} is out of range: choose 4..=1024 particles per box length",
+            cli.resolution
+        ));
+    }
     positive("t-end", cli.t_end)?;
     positive("cfl", cli.cfl)?;
     positive("reynolds", cli.reynolds)?;
@@ -215,7 +225,27 @@ where
     config(cli)
 }
 
-/// A finished run.
+impl Config {
+    /// The run as the budget sees it ([`crate::budget::estimate`]): a frame every `--vtk-every`
+    /// outputs and one at the start, with the fields `simulate` writes (three scalars and the
+    /// velocity).
+    pub fn budget(&self) -> crate::budget::Run<'_> {
+        let frames = match self.cli.vtk_every {
+            0 => 0,
+            k => (self.cli.outputs / k) as u64 + 1,
+        };
+        crate::budget::Run {
+            t_end: self.cli.t_end,
+            outputs: self.cli.outputs,
+            frames,
+            frame_fields: (3, 1),
+            bytes_per_particle: crate::budget::BYTES_PER_PARTICLE_3D,
+            out: &self.out,
+        }
+    }
+}
+
+/// A finished run (or, with `--dry-run`, an empty one: no line, no steps).
 #[derive(Clone, Debug)]
 pub struct Summary {
     /// The line the driver prints.
@@ -281,6 +311,11 @@ fn model<F: Filter, const N: usize, Sh: Shifting<f64>, S: Scheme<f64> + Default>
         mach: cfg.cli.mach,
         ..TaylorGreen3d::default()
     };
+    // The memory first: the particle set itself can exceed the machine.
+    crate::budget::memory(
+        cfg.cli.resolution.pow(3),
+        crate::budget::BYTES_PER_PARTICLE_3D,
+    )?;
     let setup = scene.setup(cfg.cli.resolution).map_err(io)?;
     let h = cfg.hdx * setup.dx;
     let physics = Terms::new(
@@ -303,6 +338,20 @@ fn model<F: Filter, const N: usize, Sh: Shifting<f64>, S: Scheme<f64> + Default>
     let mut m =
         Model::<F, 3, N, f64, _, S>::new(h, setup.eos, physics, params, setup.domain, cfg.par)
             .map_err(io)?;
+    let limits = m.worst_time_step_limits();
+    let estimate = crate::budget::estimate(&cfg.budget(), setup.particles.len(), limits)?;
+    if !cfg.cli.quiet {
+        eprintln!("sph3d: {estimate}");
+    }
+    if cfg.cli.dry_run {
+        return Ok(Summary {
+            line: String::new(),
+            steps: 0,
+            samples: Vec::new(),
+            momentum: Vec::new(),
+            momentum_scale: 0.0,
+        });
+    }
     let label = format!(
         "{} n={}{} h/dx={} remesh={}/{}{}{}",
         F::NAME,
@@ -685,7 +734,9 @@ pub fn main() -> ExitCode {
     };
     match config(cli).and_then(|cfg| run(&cfg)) {
         Ok(s) => {
-            println!("{}", s.line);
+            if !s.line.is_empty() {
+                println!("{}", s.line);
+            }
             ExitCode::SUCCESS
         }
         Err(e) => {

@@ -320,10 +320,10 @@ fn output_that_does_not_fit_the_disk_is_refused() {
         body: None,
     };
     let cfg = parse("taylor-green --outputs 10000 --t-end 1").unwrap();
-    let e = sph2d::budget::estimate(&cfg, 1_000_000, limits).unwrap_err();
+    let e = sphi_drivers::budget::estimate(&cfg.budget(), 1_000_000, limits).unwrap_err();
     assert!(e.contains("free under") && e.contains("--outputs"), "{e}");
     let cfg = parse("taylor-green --outputs 1 --t-end 1").unwrap();
-    let ok = sph2d::budget::estimate(&cfg, 1000, limits).unwrap();
+    let ok = sphi_drivers::budget::estimate(&cfg.budget(), 1000, limits).unwrap();
     assert_eq!(ok.steps, 100 + 2);
 }
 

@@ -39,6 +39,14 @@ fn defaults_and_refusals() {
         ("taylor-green --shifting 0.3", "--baseline only"),
         ("taylor-green --outputs 0", "--outputs"),
         ("taylor-green --resolution x", "resolution"),
+        (
+            "taylor-green --resolution 3",
+            "--resolution 3 is out of range",
+        ),
+        (
+            "taylor-green --resolution 100000",
+            "--resolution 100000 is out of range",
+        ),
     ] {
         match parse(args, "r") {
             Ok(c) => panic!("'{args}' was accepted: {c:?}"),
@@ -127,4 +135,21 @@ fn a_short_run_keeps_momentum_and_loses_energy() {
         );
         assert!(s.line.starts_with("taylor-green-3d |"), "{}", s.line);
     }
+}
+
+/// `--dry-run` builds the model and its estimate but takes no step and writes nothing; a run
+/// the machine cannot hold is refused before it starts, with the numbers. 400³ particles need
+/// 64e6 × 32 KiB ≈ 2 TB by the budget's 3D margin, more than any machine this runs on.
+#[test]
+fn a_dry_run_only_estimates_and_a_run_too_large_is_refused() {
+    let c = parse("taylor-green --resolution 16 --dry-run --quiet", "dry").unwrap();
+    let s = sph3d::run(&c).unwrap();
+    assert_eq!((s.steps, s.line.as_str()), (0, ""));
+    assert!(!c.out.exists(), "{} was written", c.out.display());
+    let e =
+        sph3d::run(&parse("taylor-green --resolution 400 --dry-run", "big").unwrap()).unwrap_err();
+    assert!(
+        e.contains("MiB available") && e.contains("--resolution"),
+        "{e}"
+    );
 }

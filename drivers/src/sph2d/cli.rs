@@ -274,7 +274,7 @@ pub struct Cli {
     /// Number of output times (default 20; 64 for the dam break, whose front is a time series).
     #[arg(long)]
     outputs: Option<usize>,
-    /// Output directory (default out/<scene>).
+    /// Output directory (default `out/<scene>`).
     #[arg(long)]
     out: Option<PathBuf>,
     /// Keep the neighbour lists across steps while the particles move less than a quarter of
@@ -354,6 +354,21 @@ pub struct Config {
     pub dry_run: bool,
     /// No estimate line and no progress bar (`--quiet`).
     pub quiet: bool,
+}
+
+impl Config {
+    /// The run as the budget sees it ([`crate::budget::estimate`]): a frame per output time and
+    /// one at the start, with the fields `report.rs` writes (seven scalars and the velocity).
+    pub fn budget(&self) -> crate::budget::Run<'_> {
+        crate::budget::Run {
+            t_end: self.t_end,
+            outputs: self.outputs,
+            frames: self.outputs as u64 + 1,
+            frame_fields: (7, 1),
+            bytes_per_particle: crate::budget::BYTES_PER_PARTICLE_2D,
+            out: &self.out,
+        }
+    }
 }
 
 pub use crate::defaults::default_hdx;

@@ -13,16 +13,15 @@
 //! with a colour bar), `diagnostics.png`,
 //! and the scene's tables (`profile.csv` for Poiseuille, `centerline_u.csv`/`centerline_v.csv`
 //! for the cavity). Four parts: [`cli`] checks the command line, [`dispatch`] turns it into a
-//! monomorphised model, [`budget`] estimates what the run will cost and refuses what it
+//! monomorphised model, [`crate::budget`] estimates what the run will cost and refuses what it
 //! cannot afford, [`report`] runs it and writes every output.
 
-pub mod budget;
 pub mod cli;
 pub mod dispatch;
 pub mod report;
 
 pub use crate::backend::{Backend, Remeshing, Serial};
-pub use budget::Estimate;
+pub use crate::budget::Estimate;
 pub use cli::{Config, parse};
 pub use dispatch::{dispatch as run, dispatch_on as run_on};
 pub use report::Summary;

@@ -1,9 +1,9 @@
 //! One run of a scene and everything it writes: the diagnostics CSV and VTK series while it
 //! runs, then the scene's tables, a snapshot and a diagnostics plot, and the summary line.
 
-use super::budget::{self, Estimate};
 use super::cli::{Config, FitName, IntegratorName, WallsName};
 use crate::backend::{Backend, Remeshing};
+use crate::budget::{self, Estimate};
 use indicatif::{ProgressBar, ProgressStyle};
 use sphi::model::{Integrator, Lattice, Model, ModelParticles, Params, Physics, Scheme, Stepper};
 use sphi::scene::{Sample, Scene, Setup};
@@ -193,7 +193,11 @@ fn report(
     (filter, order): (&str, usize),
     backend: &mut dyn Backend<2>,
 ) -> Result<Summary, String> {
-    let estimate = budget::estimate(cfg, setup.particles.len(), model.worst_time_step_limits())?;
+    let estimate = budget::estimate(
+        &cfg.budget(),
+        setup.particles.len(),
+        model.worst_time_step_limits(),
+    )?;
     if !cfg.quiet {
         eprintln!("sph2d: {estimate}");
     }

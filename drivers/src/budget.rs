@@ -1,17 +1,23 @@
 //! What a run will cost, estimated before it starts from the same time step and margins the
 //! model uses: an upper bound on the time steps, the memory and the output on disk. A
 //! configuration that passes every range check but exceeds a bound is refused with the numbers.
+//! Both drivers use it: each describes its run as a [`Run`] (`sph2d::Config::budget`,
+//! `sph3d::Config::budget`).
 
-use super::cli::Config;
 use sphi::model::TimeStepLimits;
 use sphi_support::files::VtkSeries;
 use std::fmt;
 use std::path::Path;
 
-/// Resident memory per particle, with a margin of about 2: Taylor–Green with rational-9
+/// Resident memory per particle in 2D, with a margin of about 2: Taylor–Green with rational-9
 /// n = 4 and rayon grew from 17.0 to 48.3 MiB between N = 100 and 200 (`/usr/bin/time -v`),
 /// 1.07 KiB per particle.
-const BYTES_PER_PARTICLE: u64 = 2048;
+pub const BYTES_PER_PARTICLE_2D: u64 = 2048;
+
+/// Resident memory per particle in 3D, with a margin of about 2: the Taylor–Green vortex with
+/// rational-9 n = 1, h/Δx 3 and rayon grew from 66.4 to 213.0 MiB between 16³ and 24³
+/// (`/usr/bin/time -v`), 15.4 KiB per particle (its Verlet lists hold about 1200 candidates each).
+pub const BYTES_PER_PARTICLE_3D: u64 = 32 << 10;
 
 /// Time steps a run may take.
 const MAX_STEPS: f64 = 1e7;
@@ -19,11 +25,25 @@ const MAX_STEPS: f64 = 1e7;
 /// Particle-steps a run may take: about a day at the driver's fastest, 1e6 particle-steps/s.
 const MAX_PARTICLE_STEPS: f64 = 1e11;
 
-/// The scalar and vector fields of every VTK frame the driver writes (see `report.rs`).
-pub(crate) const FRAME_FIELDS: (usize, usize) = (6, 1);
-
 /// Room for the CSV tables and PNG figures beside the frames.
 const OTHER_OUTPUT: u64 = 16 << 20;
+
+/// What a run is, as far as its cost goes.
+#[derive(Clone, Copy, Debug)]
+pub struct Run<'a> {
+    /// The end time.
+    pub t_end: f64,
+    /// The output times the run stops at.
+    pub outputs: usize,
+    /// The VTK frames it writes.
+    pub frames: u64,
+    /// The scalar and vector fields of each frame.
+    pub frame_fields: (usize, usize),
+    /// Resident memory per particle ([`BYTES_PER_PARTICLE_2D`], [`BYTES_PER_PARTICLE_3D`]).
+    pub bytes_per_particle: u64,
+    /// The output directory (its file system's free space bounds the output).
+    pub out: &'a Path,
+}
 
 /// The cost of a run, as printed before it starts.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -58,16 +78,16 @@ impl fmt::Display for Estimate {
     }
 }
 
-/// The estimate of `cfg` with `particles` particles and the model's smallest time step
+/// The estimate of `run` with `particles` particles and the model's smallest time step
 /// `limits` ([`sphi::model::Model::worst_time_step_limits`]); refused where it exceeds the
-/// step budget, the machine's available memory or the free space under `cfg.out`.
+/// step budget, the machine's available memory or the free space under `run.out`.
 pub fn estimate(
-    cfg: &Config,
+    run: &Run<'_>,
     particles: usize,
     limits: TimeStepLimits<f64>,
 ) -> Result<Estimate, String> {
     let (dt, binding) = (limits.dt(), limits.binding());
-    let steps = (cfg.t_end / dt).ceil() + 2.0 * cfg.outputs as f64;
+    let steps = (run.t_end / dt).ceil() + 2.0 * run.outputs as f64;
     let advice = match binding {
         "acoustic" => "raise --cfl or --mach, or lower --t-end",
         "viscous" => "lower --resolution or --t-end (the viscous limit falls with h²)",
@@ -77,7 +97,7 @@ pub fn estimate(
     if !(steps.is_finite() && steps <= MAX_STEPS) {
         return Err(format!(
             "the run would take up to {steps:.3e} time steps (t_end {} over dt {dt:.3e}, the {binding} limit), more than {MAX_STEPS:.0e}: {advice}",
-            cfg.t_end
+            run.t_end
         ));
     }
     let particle_steps = steps * particles as f64;
@@ -86,24 +106,15 @@ pub fn estimate(
             "the run would take up to {particle_steps:.3e} particle-steps ({particles} particles, {steps:.3e} steps of dt {dt:.3e}, the {binding} limit), more than {MAX_PARTICLE_STEPS:.0e} (about a day): {advice}"
         ));
     }
-    let memory = particles as u64 * BYTES_PER_PARTICLE;
-    if let Some(have) = available_memory()
-        && memory > have
-    {
-        return Err(format!(
-            "{particles} particles need about {} MiB, more than the {} MiB available: lower --resolution",
-            memory >> 20,
-            have >> 20
-        ));
-    }
-    let frames = cfg.outputs as u64 + 1;
-    let (scalars, vectors) = FRAME_FIELDS;
+    let memory = memory(particles, run.bytes_per_particle)?;
+    let frames = run.frames;
+    let (scalars, vectors) = run.frame_fields;
     let frame = VtkSeries::frame_bytes_bound(particles, scalars, vectors);
     let disk = frames
         .saturating_mul(frame)
         .saturating_add(VtkSeries::collection_bytes_bound(frames))
         .saturating_add(OTHER_OUTPUT);
-    if let Some(free) = available_disk(&cfg.out)
+    if let Some(free) = available_disk(run.out)
         && disk > free
     {
         return Err(format!(
@@ -111,7 +122,7 @@ pub fn estimate(
             frame.div_ceil(1 << 20),
             disk >> 20,
             free >> 20,
-            cfg.out.display()
+            run.out.display()
         ));
     }
     Ok(Estimate {
@@ -122,6 +133,20 @@ pub fn estimate(
         memory,
         disk,
     })
+}
+
+/// The resident memory of `particles` particles at `bytes_per_particle`, refused where it exceeds
+/// the machine's available memory: a driver can call it before it builds the particle set.
+pub fn memory(particles: usize, bytes_per_particle: u64) -> Result<u64, String> {
+    let memory = (particles as u64).saturating_mul(bytes_per_particle);
+    match available_memory() {
+        Some(have) if memory > have => Err(format!(
+            "{particles} particles need about {} MiB, more than the {} MiB available: lower --resolution",
+            memory >> 20,
+            have >> 20
+        )),
+        _ => Ok(memory),
+    }
 }
 
 /// `MemAvailable` of `/proc/meminfo`, where there is one.

@@ -631,6 +631,23 @@ fn consistent_surface_rows_balance_the_resting_column_where_the_support_is_cut()
 #[path = "../../examples/shared/energy.rs"]
 mod energy;
 
+/// The model of `energy::particles`' closed box: Wendland C6 with smoothing length `h`, no
+/// body force or viscosity (`Euler`), the difference FIT, the symplectic integrator, one thread.
+fn box_model<const N: usize, S: sphi::model::Scheme<f64> + Default>(
+    walls: Walls,
+    h: f64,
+    eos: Eos<f64>,
+) -> Result<Model<W6, 2, N, f64, Euler, S>, Error> {
+    let params = Params {
+        fit_form: FitForm::Difference,
+        integrator: Integrator::Symplectic,
+        walls,
+        ..Params::default()
+    };
+    let domain = Domain::new([-4.0, -4.0], [4.0, 4.0], [false, false])?;
+    Model::new(h, eos, Euler::default(), params, domain, Par::Seq)
+}
+
 /// The power of the pressure terms at one instant in the closed box of `energy::Vessel::Box`
 /// (20 across, inviscid, no diffusion or gravity), its lattice jittered by up to ±0.2Δx and its
 /// density by up to ±1 % (p = p(ρ)): Σ_f m u·du/dt + Σ_f m p/ρ² dρ/dt over the fluid particles,
@@ -664,21 +681,7 @@ fn wall_power<const N: usize, S: sphi::model::Scheme<f64> + Default>(
             c.p[i] = eos.pressure(c.rho[i]);
         }
     }
-    let params = Params {
-        fit_form: FitForm::Difference,
-        integrator: Integrator::Symplectic,
-        walls,
-        ..Params::default()
-    };
-    let domain = Domain::new([-4.0, -4.0], [4.0, 4.0], [false, false])?;
-    let mut m = Model::<W6, 2, N, f64, Euler, S>::new(
-        hdx * dx,
-        eos,
-        Euler::default(),
-        params,
-        domain,
-        Par::Seq,
-    )?;
+    let mut m = box_model::<N, S>(walls, hdx * dx, eos)?;
     let r = m.rates(&mut p)?;
     let (mut power, mut scale) = (0.0, 0.0);
     for i in 0..p.len() {
@@ -829,24 +832,7 @@ fn start_walls_extrapolates_the_dynamic_walls_and_leaves_the_others_alone() {
         }
         p
     };
-    let model = |walls| {
-        let params = Params {
-            fit_form: FitForm::Difference,
-            integrator: Integrator::Symplectic,
-            walls,
-            ..Params::default()
-        };
-        let domain = Domain::new([-4.0, -4.0], [4.0, 4.0], [false, false]).unwrap();
-        Model::<W6, 2, 0, f64, Euler, Adjoint>::new(
-            hdx * dx,
-            eos,
-            Euler::default(),
-            params,
-            domain,
-            Par::Seq,
-        )
-        .unwrap()
-    };
+    let model = |walls| box_model::<0, Adjoint>(walls, hdx * dx, eos).unwrap();
     let columns = |p: &ModelParticles<f64, 2>| (p.x().to_vec(), p.rho().to_vec(), p.p().to_vec());
     for walls in [Walls::Mirrored, Walls::Adjoint, Walls::Dynamic] {
         let (before, mut started, mut extrapolated) = (set(), set(), set());

@@ -235,10 +235,10 @@ fn a_term_that_is_not_compiled_in_names_its_feature() {
 #[test]
 fn runs_stay_within_their_estimate() {
     // The limits at the smallest step (Ma 0.5), from the scenes' parameters: Taylor–Green and
-    // the cavity at N = 16 and 8 are acoustic (C h/(1.5 c₀) = 3.1e-3 and 6.3e-3 against
-    // 0.125 h²/ν = 0.44 and 1.8); Poiseuille at N = 8 is viscous (0.125 h²/ν = 0.018 against
-    // 0.25); the dam break at N = 6 acoustic (2.1e-3 √(L/g) against the diffusion's 2.6e-3);
-    // δ = 10 makes Taylor–Green's diffusion limit 3.9e-5.
+    // the cavity at N = 16 and 8 are acoustic (C h/(1.5 c₀) = 3.1e-3 and 6.3e-3, the viscous
+    // limits 2/(Λν) 50 times that and more); Poiseuille at N = 8 is viscous (6.3e-3 against
+    // 0.25); the dam break at N = 6 acoustic; δ = 10 makes Taylor–Green's diffusion limit the
+    // smallest.
     for (args, binding) in [
         ("taylor-green --resolution 16 --t-end 0.05", "acoustic"),
         (
@@ -367,24 +367,33 @@ fn the_shear_layer_writes_vorticity_and_spectra_at_its_snapshot_times() {
     assert_eq!(peak[0], 1.0, "{spectrum:?}");
 }
 
-/// Poiseuille's SPH-i default runs where the general SPH-i default, G₉ at n = 1, goes unstable
-/// within ten steps (the fluid rows beside the walls accelerating to 20 times the exact speed),
-/// and stays within 5 % of the series solution's peak (RMS error over u_max measured at t = 0.1:
-/// 6.8e-3, textbook SPH 3.2e-3; at t = 1: 2.1e-2 and 9.9e-3).
+/// Poiseuille's SPH-i default (G₉ at n = 1, the sums on ∇φ₁ at their own viscous time step)
+/// follows the series solution closer than textbook SPH at t = 0.1, 20 across (RMS error over
+/// u_max measured: 2.0e-3 against 3.2e-3). At the former limit, 0.125 h²/ν, it ran away within
+/// ten steps; `tests/suite/model.rs` keeps that case.
 #[test]
-fn poiseuille_runs_at_its_default_where_rational_9_fails() {
+fn poiseuille_sph_i_default_beats_textbook_sph() {
     let args = "poiseuille --t-end 0.1 --outputs 1 --serial --quiet";
-    let s = sph2d::run(&parse(args).unwrap()).unwrap_or_else(|e| panic!("{e}"));
-    let l2: f64 = s
-        .line
-        .split("profile L2 ")
-        .nth(1)
-        .and_then(|t| t.split(',').next())
-        .and_then(|v| v.parse().ok())
-        .unwrap_or_else(|| panic!("no profile error in '{}'", s.line));
-    assert!(l2 < 0.05, "{}", s.line);
-    let e = sph2d::run(&parse(&format!("{args} --filter rational-9")).unwrap()).unwrap_err();
-    assert!(e.contains("unstable"), "{e}");
+    let l2 = |extra: &str| -> f64 {
+        let s = sph2d::run(&parse(&format!("{args} {extra}")).unwrap())
+            .unwrap_or_else(|e| panic!("{e}"));
+        assert!(
+            s.line.contains("rational-9") || !extra.is_empty(),
+            "{}",
+            s.line
+        );
+        s.line
+            .split("profile L2 ")
+            .nth(1)
+            .and_then(|t| t.split(',').next())
+            .and_then(|v| v.parse().ok())
+            .unwrap_or_else(|| panic!("no profile error in '{}'", s.line))
+    };
+    let (sph_i, textbook) = (l2(""), l2("--baseline"));
+    assert!(
+        sph_i < textbook,
+        "SPH-i {sph_i} against textbook {textbook}"
+    );
 }
 
 /// The cavity's default (textbook SPH remeshed every step, image nodes at the walls, the

@@ -130,6 +130,40 @@ impl<F: Filter, const D: usize, const N: usize> Adf<F, D, N> {
         Self::TABLE.deriv_over_q.value(q)
     }
 
+    /// Γ_n = ∫ |∇φ_n(r)|/r dV in units of h⁻² (S_ν ∫₀^R |dφ_n/dq| q^{ν−2} dq), by the midpoint
+    /// rule on 4096 intervals per piece of the closed form (φ_n' may jump at the knots; the
+    /// integrand's kinks where φ_n' changes sign cost O(Δq²)).
+    ///
+    /// A Laplacian pair sum Σ_j (f_i − f_j) g_ij V_j with ∇φ_ij = g_ij r_ij has Gershgorin
+    /// radius 2Γ_n/h² wherever the neighbours integrate |g| as the continuum does, whatever the
+    /// sign of φ_n's lobes, and a spectral radius near Γ_n/h²; the explicit viscous and
+    /// diffusive time-step limits are built on it (`Model::time_step_limits`). For a monotone
+    /// kernel (φ₀ = w) it is 2π w(0) in 2D and 4π ∫₀^R w dq in 3D. In 1D the integral diverges
+    /// where φ_n'(0) ≠ 0 (a cusp of ∇²w at the origin); the rule then returns a large finite
+    /// value, set by its first interval, which errs on the side of a short step.
+    pub fn abs_gradient_integral() -> f64 {
+        let () = Self::CHECK;
+        const M: usize = 4096;
+        let t = &Self::TABLE.deriv_over_q;
+        let mut total = 0.0;
+        for i in 0..t.count {
+            let (a, b) = (t.start(i), t.pieces[i].end);
+            let dq = (b - a) / M as f64;
+            let mut sum = 0.0;
+            for k in 0..M {
+                let q = a + (k as f64 + 0.5) * dq;
+                let g = Self::dphi_over_q::<f64>(q);
+                let mut g = if g < 0.0 { -g } else { g };
+                for _ in 1..D {
+                    g *= q;
+                }
+                sum += g;
+            }
+            total += sum * dq;
+        }
+        Dim::<D>::SPHERE_AREA * total
+    }
+
     /// Binds the kernel to a smoothing length `h`, rejecting invalid values.
     pub fn scaled<T: Real>(h: T) -> Result<Scaled<Self, T>, Error> {
         Scaled::new(h)

@@ -34,10 +34,11 @@
 //! (symplectic for the mechanics; the explicit midpoint rule is not, and amplifies the acoustic
 //! modes), one neighbour rebuild per step at a radius enlarged by a skin (a cell list, whose
 //! candidates every pass of the step replays from a [`VerletList`](crate::VerletList)), and
-//! Δt = min(C h/(c₀ + |u|max), 0.125 h²/ν, 0.125 h²/((1 + γ)α), 0.25 √(h/|b|)), C the CFL
-//! number. A step is refused as unstable when a fluid particle gets a non-finite value, a
-//! density outside [`Params::density_band`], a speed above [`Params::max_mach`] c₀ or a
-//! position outside a non-periodic domain.
+//! Δt = min(C h/(c₀ + |u|max), 2/(Λν), z/(Λγα), 0.25 √(h/|b|)), C the CFL number, Λ the
+//! dissipative sums' spectral radius per unit diffusivity and z = 2 or 4 by the integrator
+//! ([`Model::time_step_limits`]). A step is refused as unstable when a fluid particle gets a
+//! non-finite value, a density outside [`Params::density_band`], a speed above
+//! [`Params::max_mach`] c₀ or a position outside a non-periodic domain.
 //!
 //! **What it delivers** is measured in `docs/validation.md` (the Taylor–Green vortex at
 //! several resolutions, SPH-i at every order beside textbook SPH).

@@ -5,7 +5,7 @@ use super::scheme::{Paper, Relaxation, Scheme};
 use super::terms::{BodyForce, Diffusion, Physics, ShiftedViscous, Shifting, Tensile, Viscosity};
 use super::{Eos, Integrator, ModelParticles, Params, Walls};
 use crate::error::{Error, Quantity, Storage};
-use crate::kernel::Filter;
+use crate::kernel::{Adf, Filter};
 use crate::math::real::Real;
 use crate::neighbours::{CellList, Neighbours, OwnRows, VerletList};
 #[cfg(feature = "alloc")]
@@ -52,9 +52,9 @@ pub struct Diagnostics<T: Real, const D: usize> {
 pub struct TimeStepLimits<T> {
     /// C h/(c₀ + |u|max).
     pub acoustic: T,
-    /// 0.125 h²/ν.
+    /// 2/(Λ ν) h² (see [`Model::time_step_limits`]).
     pub viscous: Option<T>,
-    /// 0.125 h²/((1 + γ)α).
+    /// z/(Λ γα) h², z = 2 for [`Integrator::Midpoint`] and 4 for [`Integrator::Symplectic`].
     pub diffusion: Option<T>,
     /// 0.25 √(h/|b|).
     pub body: Option<T>,
@@ -278,9 +278,23 @@ pub struct Model<
     /// The cell list's candidates, replayed by every pass of a step.
     pairs: VerletList<T, D, M::Particles, M::Slots>,
     work: Work<T, D, M>,
+    /// Λ: the bound on the dissipative sums' spectral radius per unit diffusivity (see
+    /// [`Model::time_step_limits`]).
+    laplacian_radius: T,
     time: T,
     steps: usize,
     builds: usize,
+}
+
+/// Λh² of [`Model::time_step_limits`]: 1.5 Γ per half of the dissipative sums, of the kernel
+/// they read (w or φ_n); textbook SPH's two halves are one (f̃ = f), so it counts twice.
+fn laplacian_radius<F: Filter, const D: usize, const N: usize>(textbook: bool, on_w: bool) -> f64 {
+    let gamma = if textbook || on_w {
+        Adf::<F, D, 0>::abs_gradient_integral()
+    } else {
+        Adf::<F, D, N>::abs_gradient_integral()
+    };
+    1.5 * gamma * if textbook { 2.0 } else { 1.0 }
 }
 
 /// Euclidean length, scaled by the largest component so that it overflows only where the
@@ -458,6 +472,10 @@ where
             cells: Default::default(),
             pairs: Default::default(),
             work: Work::default(),
+            laplacian_radius: T::of(laplacian_radius::<F, D, N>(
+                params.textbook,
+                S::DISSIPATION_ON_W,
+            )) / (h * h),
             time: T::zero(),
             steps: 0,
             builds: 0,
@@ -520,17 +538,30 @@ where
         self.work.uncorrected
     }
 
-    /// The stable time step: min(C h/(c₀ + |u|max), 0.125 h²/ν, 0.125 h²/((1 + γ)α),
-    /// 0.25 √(h/|b|)), the smallest of [`Model::time_step_limits`]. Refused (with
-    /// [`Error::NonPositive`] for [`Quantity::TimeStep`], naming the fastest particle) when it is
-    /// not a finite positive number, e.g. for speeds near the largest `T`.
+    /// The stable time step: min(C h/(c₀ + |u|max), 2/(Λν), z/(Λγα), 0.25 √(h/|b|)), the
+    /// smallest of [`Model::time_step_limits`]. Refused (with [`Error::NonPositive`] for
+    /// [`Quantity::TimeStep`], naming the fastest particle) when it is not a finite positive
+    /// number, e.g. for speeds near the largest `T`.
     pub fn dt(&self, particles: &ModelParticles<T, D, M::Particles>) -> Result<T, Error> {
         self.time_step_limits(particles).map(|l| l.dt())
     }
 
-    /// Every limit of the stable time step at the particles' state. The diffusion limit counts
-    /// both terms of (4.7): γα L(κ_s,p|φ) diffuses p with diffusivity γα, and
-    /// α L(1/ρ,ρ|φ)/κ_s ≈ α c₀²∇²ρ acts on p like a diffusivity α.
+    /// Every limit of the stable time step at the particles' state.
+    ///
+    /// The viscous and diffusive limits bound the spectral radius of the dissipative pair sums:
+    /// μΔu/ρ and the γα L(κ_s, p|φ) of (4.7) both read Σ_j [(f_i − f_j) + (f̃_i − f̃_j)] g_ij V_j
+    /// times a diffusivity (ν, or γα for p: the −α L(1/ρ, ρ|φ) term is driven by ρ, which the
+    /// diffusion does not move). The first half's radius scales with
+    /// Γ/h² ([`Adf::abs_gradient_integral`](crate::Adf::abs_gradient_integral), of ∇φ_n, or of ∇w
+    /// for the sums on w), whose Gershgorin bound is 2Γ/h²; the second half reads f̃ = ⟨f⟩,
+    /// filtered by w, which barely moves at the grid scale where the radius sits, except in
+    /// textbook SPH, where f̃ = f doubles the first. The largest eigenvalue of the discrete
+    /// operators, measured by power iteration on the periodic lattice and on a lattice jittered
+    /// by ±¼Δx (Wendland C6 and G₉, n = 0..2, h/Δx 1.5 and 3), is 0.9–1.33 Γ/h² per half; the
+    /// limits take Λ = 1.5 Γ/h² per half (3Γ/h² for textbook SPH) and are 2/(Λν) and z/(Λγα),
+    /// z = 2 or 4 by the integrator (see [`TimeStepLimits`]). The former 0.125 h²/ν, blind to
+    /// φ_n's sharper Laplacian (Γ is 3.2 times w's for Wendland C6 at n = 1, 8.3 times at
+    /// n = 2), let the ∇φ_n sums run away at n ≥ 1 and G₉'s textbook ones (`tests/suite/model.rs`).
     pub fn time_step_limits(
         &self,
         particles: &ModelParticles<T, D, M::Particles>,
@@ -567,9 +598,12 @@ where
             diffusion: None,
             body: None,
         };
+        // Both integrators advance u by 1 − z + z²/2 under u' = −λu (z = λΔt): stable for
+        // z ≤ 2. The symplectic one drifts p twice by (1 − z/2) from the same rates: z ≤ 4.
+        let two = T::of(2.0);
         if P::Viscosity::ON && self.physics.viscosity().mu() > T::zero() {
             let nu = self.physics.viscosity().mu() / self.eos.rho0;
-            limits.viscous = Some(T::of(0.125) * h * h / nu);
+            limits.viscous = Some(two / (self.laplacian_radius * nu));
         }
         if P::Diffusion::ON {
             let (alpha, gamma) = (
@@ -577,7 +611,11 @@ where
                 self.physics.diffusion().gamma(),
             );
             if alpha > T::zero() {
-                limits.diffusion = Some(T::of(0.125) * h * h / ((T::one() + gamma) * alpha));
+                let z = match self.params.integrator {
+                    Integrator::Midpoint => two,
+                    Integrator::Symplectic => two * two,
+                };
+                limits.diffusion = Some(z / (self.laplacian_radius * gamma * alpha));
             }
         }
         if P::Body::ON {

@@ -166,3 +166,35 @@ fn zeroth_order_is_the_filter_and_all_orders_are_normalised() {
     }
     for_all_filters!(run);
 }
+
+/// Γ_n = S_ν ∫ |φ_n'| q^{ν−2} dq (`Adf::abs_gradient_integral`, the time-step limits' radius)
+/// by a route that never differentiates: the Riemann–Stieltjes sum S_ν Σ_k |φ_n(q_{k+1}) −
+/// φ_n(q_k)| q̄_k^{ν−2} over a fine grid of φ_n's values (in 2D, 2π times its total variation), in 2D and 3D.
+#[test]
+fn the_gradient_integral_is_the_weighted_variation_of_phi() {
+    fn check<F: Filter, const D: usize, const N: usize>() {
+        if D == 1 {
+            return; // ∫ |φ_n'|/q dq diverges where φ_n'(0) ≠ 0 (a cusp of ∇²w at the origin)
+        }
+        let gamma = Adf::<F, D, N>::abs_gradient_integral();
+        let m = 200_000;
+        let r = F::SUPPORT * (1.0 - 1e-12);
+        let expected = sphere(D)
+            * (0..m)
+                .map(|k| {
+                    let (a, b) = (k as f64 * r / m as f64, (k + 1) as f64 * r / m as f64);
+                    let dphi = (phi_full::<F, D, N>(b) - phi_full::<F, D, N>(a)).abs();
+                    dphi * (0.5 * (a + b)).powi(D as i32 - 2)
+                })
+                .sum::<f64>();
+        assert!(
+            (gamma - expected).abs() <= 1e-5 * expected,
+            "{} D={D} n={N}: {gamma} against {expected}",
+            F::NAME
+        );
+    }
+    macro_rules! run {
+        ($f:ty, [$($n:literal)*]) => { each_dim_order!(check, $f, [$($n)*]); };
+    }
+    for_all_filters!(run);
+}

@@ -534,16 +534,21 @@ fn strong_thermal_diffusion_is_stable_at_the_reported_time_step() {
     assert!(ke < ke0 && ke > 0.5 * ke0, "{ke} vs {ke0}");
 }
 
-/// The Poiseuille channel's wall instability (`docs/boundaries.md`, last section), G₉ at n = 1,
-/// h/Δx = 3, 20 across, the symplectic integrator: with the viscous Laplacian on ∇φ₁ (the
-/// `Adjoint` scheme) the fluid rows beside the walls run away within ten steps; with the same
-/// Laplacian on ∇w (`AdjointOnW`, the dissipative sums on w, which has no negative lobe) the
-/// run stays on the series solution.
+/// The Poiseuille channel at G₉, n = 1, h/Δx = 3, 20 across, the symplectic integrator: with the
+/// viscous Laplacian on ∇φ₁ (the `Adjoint` scheme) the fluid rows beside the walls ran away
+/// within ten steps at the former viscous limit 0.125 h²/ν, which ignored that φ₁'s Laplacian
+/// has 3.3 times w's spectral radius; at the limit built on it the run follows the series
+/// solution and beats the same sums on ∇w (`AdjointOnW`: measured L2 / u_max 5.2e-3 against
+/// 1.25e-2 at t = 0.1).
 #[test]
-fn the_viscous_laplacian_on_phi_runs_away_at_walls_and_on_w_does_not() {
+fn the_viscous_laplacian_on_phi_runs_at_its_own_time_step_and_beats_the_sums_on_w() {
     use sphi::Rational;
     use sphi::model::{Adjoint, AdjointOnW, Integrator, Scheme};
-    fn run<S: Scheme<f64> + Default>(t_end: f64) -> Result<(usize, f64), Error> {
+    /// Steps to `t_end` at the model's step, or at `fixed` where given.
+    fn run<S: Scheme<f64> + Default>(
+        t_end: f64,
+        fixed: Option<f64>,
+    ) -> Result<(usize, f64), Error> {
         let pf = Poiseuille::default();
         let (n, hdx) = (20, 3.0);
         let layers = sphi::scene::wall_layers(hdx * Rational::<9>::SUPPORT).unwrap();
@@ -553,10 +558,10 @@ fn the_viscous_laplacian_on_phi_runs_away_at_walls_and_on_w_does_not() {
             integrator: Integrator::Symplectic,
             ..Params::default()
         };
-        let dx = pf.width / n as f64;
+        let h = hdx * pf.width / n as f64;
         let domain = pf.domain(n, layers).unwrap();
         let mut model = Model::<Rational<9>, 2, 1, f64, _, S>::new(
-            hdx * dx,
+            h,
             pf.eos(),
             terms,
             params,
@@ -564,18 +569,186 @@ fn the_viscous_laplacian_on_phi_runs_away_at_walls_and_on_w_does_not() {
             Par::Seq,
         )?;
         while model.time() < t_end * (1.0 - 1e-12) {
-            let dt = model.dt(&p)?.min(t_end - model.time());
+            let dt = fixed.unwrap_or(model.dt(&p)?).min(t_end - model.time());
             model.step(&mut p, dt)?;
         }
         Ok((model.steps(), pf.errors(n, t_end, &p)?.l2))
     }
-    match run::<Adjoint>(0.1) {
+    let pf = Poiseuille::default();
+    let h = 3.0 * pf.width / 20.0;
+    match run::<Adjoint>(0.1, Some(0.125 * h * h / pf.nu)) {
         Err(Error::Unstable { step, .. }) => assert!(step < 20, "unstable only at step {step}"),
-        other => panic!("the Laplacian on ∇φ₁ should run away at the walls: {other:?}"),
+        other => panic!("the former limit should run away: {other:?}"),
     }
-    let (steps, l2) = run::<AdjointOnW>(0.1).unwrap();
-    eprintln!("Poiseuille, G9 n = 1 on w: {steps} steps to t = 0.1, L2/u_max {l2:.3e}");
-    assert!(l2 < 0.02, "{l2}");
+    let (steps_phi, l2_phi) = run::<Adjoint>(0.1, None).unwrap();
+    let (steps_w, l2_w) = run::<AdjointOnW>(0.1, None).unwrap();
+    eprintln!(
+        "Poiseuille, G9 n = 1 to t = 0.1: on phi {steps_phi} steps, L2/u_max {l2_phi:.3e}; \
+         on w {steps_w} steps, {l2_w:.3e}"
+    );
+    assert!(l2_phi < 0.5 * l2_w, "{l2_phi} against {l2_w}");
+    assert!(l2_w < 0.02, "{l2_w}");
+}
+
+/// The viscous and diffusive time-step limits against the spectral radius of the operators
+/// they guard, measured by power iteration of the model's own rates (`Model::rates`) on the
+/// periodic lattice and on one jittered by ±¼Δx: du/dt as a function of u (p uniform) and
+/// dp/dt as one of p (u = 0), both linear there. Under u' = −λu both integrators are stable
+/// for λΔt ≤ 2 (the midpoint rule's p too); the limit must keep λΔt below that with a margin
+/// (≤ 1.8) and not waste more than 2.5 times the step (≥ 0.8), for textbook SPH and SPH-i at
+/// n = 0..2 with the sums on ∇φ_n and on ∇w, Wendland C6 and G₉.
+#[test]
+fn the_dissipative_time_step_limits_follow_the_operators_spectral_radius() {
+    use sphi::Rational;
+    use sphi::model::{AdjointOnW, Paper, Scheme, TimeStepLimits};
+    /// The largest |λ| of v ↦ J v = read(rates at set(v)) − read(rates at set(0)), by power
+    /// iteration from `v`.
+    fn power<F: Filter, const N: usize, S: Scheme<f64>, P: Physics<f64, 2>>(
+        model: &mut Model<F, 2, N, f64, P, S>,
+        p: &mut ModelParticles<f64, 2>,
+        mut v: Vec<f64>,
+        set: impl Fn(&mut ModelParticles<f64, 2>, &[f64]),
+        read: impl Fn(&sphi::model::Rates<'_, f64, 2>) -> Vec<f64>,
+    ) -> f64 {
+        set(p, &vec![0.0; v.len()]);
+        let base = read(&model.rates(p).unwrap());
+        let mut lambda = 0.0;
+        for _ in 0..150 {
+            let norm = v.iter().map(|a| a * a).sum::<f64>().sqrt();
+            v.iter_mut().for_each(|a| *a /= norm);
+            set(p, &v);
+            v = read(&model.rates(p).unwrap())
+                .iter()
+                .zip(&base)
+                .map(|(r, b)| r - b)
+                .collect();
+            lambda = v.iter().map(|a| a * a).sum::<f64>().sqrt();
+        }
+        lambda
+    }
+    fn radius<F: Filter, const N: usize, S: Scheme<f64> + Default>(
+        hdx: f64,
+        textbook: bool,
+        jitter: f64,
+    ) -> [f64; 2] {
+        let tg = TaylorGreen::default();
+        let n = 16;
+        let dx = 1.0 / n as f64;
+        let h = hdx * dx;
+        let gamma = 1.4;
+        let terms = Terms {
+            viscosity: LaplacianViscosity { mu: 1e-2 },
+            diffusion: ThermalDiffusion {
+                alpha: 0.1 * h * tg.eos().c0 / (gamma - 1.0),
+                gamma,
+            },
+            body: NoBodyForce,
+            shifting: NoShifting,
+            tensile: NoTensileTreatment,
+        };
+        let mut model = Model::<F, 2, N, f64, _, S>::new(
+            h,
+            tg.eos(),
+            terms,
+            params(textbook),
+            tg.domain(),
+            Par::Seq,
+        )
+        .unwrap();
+        let mut p = tg.particles(n).unwrap();
+        let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for x in p.columns_mut().x.iter_mut() {
+            for c in x.iter_mut() {
+                *c = (*c + jitter * dx * (2.0 * next() - 1.0)).rem_euclid(1.0);
+            }
+        }
+        p.columns_mut()
+            .u
+            .iter_mut()
+            .for_each(|u| *u = Vector2::zeros());
+        model.init_pressure(&mut p);
+        model.rates(&mut p).unwrap(); // sorts the particles by cell, once
+        let limits: TimeStepLimits<f64> = model.time_step_limits(&p).unwrap();
+        let len = p.len();
+        let (u0, p0) = (p.u().to_vec(), p.p().to_vec());
+        let start: Vec<f64> = (0..len).map(|_| next() - 0.5).collect();
+        let lambda_p = power(
+            &mut model,
+            &mut p,
+            start.clone(),
+            |p, v| {
+                for (i, q) in p.columns_mut().p.iter_mut().enumerate() {
+                    *q = p0[i] + v[i];
+                }
+            },
+            |r| r.pressure.to_vec(),
+        );
+        p.columns_mut().p.copy_from_slice(&p0);
+        // u along x only: the viscous sums act on each component alike.
+        let lambda_u = power(
+            &mut model,
+            &mut p,
+            start,
+            |p, v| {
+                for (i, u) in p.columns_mut().u.iter_mut().enumerate() {
+                    *u = u0[i] + Vector2::new(v[i], 0.0);
+                }
+            },
+            |r| r.velocity.iter().map(|a| a.x).collect(),
+        );
+        [
+            lambda_u * limits.viscous.unwrap(),
+            lambda_p * limits.diffusion.unwrap(),
+        ]
+    }
+    type Case = (&'static str, fn(f64) -> [f64; 2]);
+    let cases: [Case; 9] = [
+        ("textbook C6, h/dx 1.5", |j| {
+            radius::<WendlandC6, 0, Paper>(1.5, true, j)
+        }),
+        ("textbook G9, h/dx 3", |j| {
+            radius::<Rational<9>, 0, Paper>(3.0, true, j)
+        }),
+        ("C6 n = 0", |j| {
+            radius::<WendlandC6, 0, Paper>(3.0, false, j)
+        }),
+        ("C6 n = 1", |j| {
+            radius::<WendlandC6, 1, Paper>(3.0, false, j)
+        }),
+        ("C6 n = 2", |j| {
+            radius::<WendlandC6, 2, Paper>(3.0, false, j)
+        }),
+        ("C6 n = 1 on w", |j| {
+            radius::<WendlandC6, 1, AdjointOnW>(3.0, false, j)
+        }),
+        ("G9 n = 1", |j| {
+            radius::<Rational<9>, 1, Paper>(3.0, false, j)
+        }),
+        ("G9 n = 2", |j| {
+            radius::<Rational<9>, 2, Paper>(3.0, false, j)
+        }),
+        ("G9 n = 2 on w", |j| {
+            radius::<Rational<9>, 2, AdjointOnW>(3.0, false, j)
+        }),
+    ];
+    for (name, case) in cases {
+        for jitter in [0.0, 0.25] {
+            let [zu, zp] = case(jitter);
+            eprintln!("{name}, jitter {jitter}: lambda dt viscous {zu:.3}, diffusive {zp:.3}");
+            for z in [zu, zp] {
+                assert!(
+                    (0.8..=1.8).contains(&z),
+                    "{name}, jitter {jitter}: {zu}, {zp}"
+                );
+            }
+        }
+    }
 }
 
 /// Reused neighbour lists: fewer builds, the same run to round-off over a short run (the sums

@@ -390,12 +390,8 @@ pub fn config(cli: Cli) -> Result<Config, String> {
     let cavity = matches!(cli.scene, SceneName::Cavity);
     let baseline = cli.baseline || ((free_surface || cavity) && cli.order.is_none());
     let cli = Cli { baseline, ..cli };
-    // G₉ at n = 1 goes unstable in the Poiseuille channel within ten steps (the fluid rows
-    // beside the walls accelerate to 20 times the exact speed; docs/boundaries.md), Wendland C6
-    // at n = 1 does not.
-    let walled_channel = matches!(cli.scene, SceneName::Poiseuille);
     let filter = cli.filter.unwrap_or_else(|| {
-        if cli.baseline || free_surface || walled_channel {
+        if cli.baseline || free_surface {
             "wendland-c6".into()
         } else {
             "rational-9".into()

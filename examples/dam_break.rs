@@ -395,8 +395,8 @@ fn study(out: &std::path::Path, quick: bool, balance_only: bool) -> Result<(), S
          x + Δx/2 of a fluid particle within 1.5Δx of the floor), the experiments' range at the \
          same T (the three series, linearly interpolated), the largest total-energy change \
          (kinetic + potential + internal, in M g L) over the run, and the cost: textbook SPH with \
-         the midpoint rule, SPH-i with the symplectic integrator, CFL 0.25 throughout; \
-         particle-steps/s with every particle (walls too) counted. A run that stopped names the \
+         the midpoint rule, SPH-i with the symplectic integrator, CFL 0.2 throughout (the \
+         notes say why); particle-steps/s with every particle (walls too) counted. A run that stopped names the \
          step's failure.\n\n| variant | N | particles | T reached | z/L at 1 | 1.5 | 2 | 2.5 | max ΔE | s | particle-steps/s |\n|---|---|---|---|---|---|---|---|---|---|---|"
     );
     let _ = writeln!(md, "| experiments | | | | {} | | | |", experiment_cells());

@@ -74,9 +74,9 @@ fn defaults_are_the_documented_ones() {
     assert_eq!(c.shifting, 0.3);
     let c = parse("poiseuille").unwrap();
     assert_eq!((c.resolution, c.t_end, c.shifting), (20, 1.0, 0.0));
-    assert_eq!((c.filter.as_str(), c.order), ("wendland-c6", 1));
+    assert_eq!((c.filter.as_str(), c.order, c.cfl), ("rational-9", 1, 0.25));
     // The dam break: textbook SPH unless an order is given, then SPH-i with the difference
-    // FIT; δ = 0.1, 64 outputs, no tensile treatment, no shifting.
+    // FIT; δ = 0.1, 64 outputs, no tensile treatment, no shifting, CFL 0.2.
     let c = parse("dam-break").unwrap();
     assert!(c.baseline);
     assert_eq!(
@@ -84,7 +84,10 @@ fn defaults_are_the_documented_ones() {
         ("wendland-c6", 0, 40)
     );
     assert_eq!((c.diffusion, c.outputs, c.shifting), (0.1, 64, 0.0));
-    assert_eq!((c.tensile, c.fit), (TensileName::None, FitName::Direct));
+    assert_eq!(
+        (c.tensile, c.fit, c.cfl),
+        (TensileName::None, FitName::Direct, 0.2)
+    );
     let c = parse("dam-break --order 1").unwrap();
     assert!(!c.baseline);
     assert_eq!(

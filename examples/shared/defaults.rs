@@ -15,6 +15,14 @@ pub fn default_hdx(filter: &str, order: usize) -> f64 {
     }
 }
 
+/// The CFL number of the acoustic limit where a run does not give one: 0.25, and 0.2 on the
+/// dam break, whose runs the thermal diffusion's former limit held at 0.208 h/c₀
+/// (`docs/dam_break.md`, its notes): at 0.25 textbook SPH at h/Δx 2 and SPH-i n = 0 stop at
+/// T = 3.15 at N = 40 (a particle past Mach 0.5), where at 0.2 they reach T = 3.2.
+pub fn default_cfl(scene: &str) -> f64 {
+    if scene == "dam-break" { 0.2 } else { 0.25 }
+}
+
 /// The dynamic walls' pressure cap κ (`sphi::model::Params::wall_cap`) where a run does not
 /// give one: on the dam break it puts SPH-i n = 1's front within 0.25 L of the experiments at
 /// T = 2 at N = 10, 20 and 40 and runs to T = 3.2 at each, where κ = 1.5 (section 7's rows)

@@ -428,7 +428,9 @@ pub fn config(cli: Cli) -> Result<Config, String> {
     if !(t_end.is_finite() && t_end > 0.0) {
         return Err(format!("--t-end {t_end} must be finite and positive"));
     }
-    let cfl = cli.cfl.unwrap_or(0.25);
+    let cfl = cli
+        .cfl
+        .unwrap_or_else(|| crate::defaults::default_cfl(scene.info().name));
     if !(cfl > 0.0 && cfl <= 1.0) {
         return Err(format!("--cfl {cfl} must be in (0, 1]"));
     }

@@ -131,12 +131,16 @@ fn textbook<P: Physics<f64, 2> + 'static>(
     h: f64,
     setup: &Setup,
     physics: P,
+    cfl: f64,
 ) -> Result<Box<dyn Stepper<f64, 2>>, Error> {
     let m = Model::<WendlandC6, 2, 0, f64, P, Paper>::new(
         h,
         setup.eos,
         physics,
-        Params::textbook(),
+        Params {
+            cfl,
+            ..Params::textbook()
+        },
         setup.domain,
         Par::Seq,
     )?;
@@ -155,8 +159,9 @@ fn model(cfg: &Config, setup: &Setup) -> Result<Box<dyn Stepper<f64, 2>>, Error>
     if cfg.scene == SceneKind::DamBreak {
         let diffusion = ThermalDiffusion::from_delta(0.1, h, setup.eos.c0, 1.4);
         let physics: Surface = Terms::new(LaplacianViscosity { mu }, diffusion, body, NoShifting);
+        let cfl = crate::defaults::default_cfl(DamBreak::default().info().name);
         if cfg.baseline {
-            return textbook(h, setup, physics);
+            return textbook(h, setup, physics, cfl);
         }
         // The truncated support of a free surface wants the FIT exact for constants, and the
         // walls are the driver's (both defaults are the driver's).
@@ -165,6 +170,7 @@ fn model(cfg: &Config, setup: &Setup) -> Result<Box<dyn Stepper<f64, 2>>, Error>
             fit_form: FitForm::Difference,
             walls,
             wall_cap: crate::defaults::wall_cap(walls),
+            cfl,
             ..symplectic
         };
         return sph_i(cfg, h, setup, physics, params);
@@ -172,7 +178,7 @@ fn model(cfg: &Config, setup: &Setup) -> Result<Box<dyn Stepper<f64, 2>>, Error>
     if cfg.baseline {
         let shifting = FickianShifting { coefficient: 0.3 };
         let physics: Shifted = Terms::new(LaplacianViscosity { mu }, NoDiffusion, body, shifting);
-        return textbook(h, setup, physics);
+        return textbook(h, setup, physics, Params::<f64>::default().cfl);
     }
     let physics: Remeshed = Terms::new(LaplacianViscosity { mu }, NoDiffusion, body, NoShifting);
     sph_i(cfg, h, setup, physics, symplectic)

@@ -47,7 +47,7 @@ impl Variant {
             integrator: Integrator::Midpoint,
             delta: 0.1,
             shifting: 0.0,
-            cfl: crate::defaults::default_cfl("dam-break"),
+            cfl: super::defaults::default_cfl("dam-break"),
             walls: Walls::Mirrored,
             wall_cap: None,
         }
@@ -62,7 +62,7 @@ impl Variant {
             integrator: Integrator::Symplectic,
             delta: 0.1,
             shifting: 0.0,
-            cfl: crate::defaults::default_cfl("dam-break"),
+            cfl: super::defaults::default_cfl("dam-break"),
             walls: Walls::Mirrored,
             wall_cap: None,
         }

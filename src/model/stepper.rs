@@ -557,11 +557,12 @@ where
     /// filtered by w, which barely moves at the grid scale where the radius sits, except in
     /// textbook SPH, where f̃ = f doubles the first. The largest eigenvalue of the discrete
     /// operators, measured by power iteration on the periodic lattice and on a lattice jittered
-    /// by ±¼Δx (Wendland C6 and G₉, n = 0..2, h/Δx 1.5 and 3), is 0.9–1.33 Γ/h² per half; the
-    /// limits take Λ = 1.5 Γ/h² per half (3Γ/h² for textbook SPH) and are 2/(Λν) and z/(Λγα),
-    /// z = 2 or 4 by the integrator (see [`TimeStepLimits`]). The former 0.125 h²/ν, blind to
-    /// φ_n's sharper Laplacian (Γ is 3.2 times w's for Wendland C6 at n = 1, 8.3 times at
-    /// n = 2), let the ∇φ_n sums run away at n ≥ 1 and G₉'s textbook ones (`tests/suite/model.rs`).
+    /// by ±¼Δx (Wendland C6 and G₉, n = 0..2, h/Δx 1.5 to 3, 2D and 3D), is 0.75–1.33 Γ/h² per
+    /// half, the most on the jittered sets; the limits take Λ = 1.5 Γ/h² per half (3Γ/h² for
+    /// textbook SPH) and are 2/(Λν) and z/(Λγα), z = 2 or 4 by the integrator (see
+    /// [`TimeStepLimits`]). The former 0.125 h²/ν, blind to φ_n's sharper Laplacian (Γ is 3.2
+    /// times w's for Wendland C6 at n = 1, 8.3 times at n = 2), let the ∇φ_n sums run away at
+    /// n ≥ 1 and G₉'s textbook ones (`tests/suite/model.rs`).
     pub fn time_step_limits(
         &self,
         particles: &ModelParticles<T, D, M::Particles>,

@@ -5,6 +5,8 @@
 
 #[path = "../../examples/shared/dam.rs"]
 mod dam;
+#[path = "../../examples/shared/defaults.rs"]
+mod defaults;
 
 use dam::{Run, Variant, hydrostatic_error, run};
 use nalgebra::Vector2;

@@ -590,151 +590,174 @@ fn the_viscous_laplacian_on_phi_runs_at_its_own_time_step_and_beats_the_sums_on_
     assert!(l2_w < 0.02, "{l2_w}");
 }
 
+/// The largest |λ| of v ↦ J v = read(rates at set(v)) − read(rates at set(0)), by power
+/// iteration from `v`.
+fn power<F: Filter, const D: usize, const N: usize, S, P>(
+    model: &mut Model<F, D, N, f64, P, S>,
+    p: &mut ModelParticles<f64, D>,
+    mut v: Vec<f64>,
+    set: impl Fn(&mut ModelParticles<f64, D>, &[f64]),
+    read: impl Fn(&sphi::model::Rates<'_, f64, D>) -> Vec<f64>,
+) -> f64
+where
+    S: sphi::model::Scheme<f64>,
+    P: Physics<f64, D>,
+{
+    set(p, &vec![0.0; v.len()]);
+    let base = read(&model.rates(p).unwrap());
+    let mut lambda = 0.0;
+    for _ in 0..150 {
+        let norm = v.iter().map(|a| a * a).sum::<f64>().sqrt();
+        v.iter_mut().for_each(|a| *a /= norm);
+        set(p, &v);
+        v = read(&model.rates(p).unwrap())
+            .iter()
+            .zip(&base)
+            .map(|(r, b)| r - b)
+            .collect();
+        lambda = v.iter().map(|a| a * a).sum::<f64>().sqrt();
+    }
+    lambda
+}
+
+/// λΔt of the viscous and the diffusive limit: the largest eigenvalue of du/dt as a function
+/// of u (p uniform, the x component) and of dp/dt as one of p (u = 0), both linear there, times
+/// the limit, at the particles `p` of the periodic box from `lo` of side `side`, spacing `dx`,
+/// jittered by ±`jitter`·dx.
+#[allow(clippy::too_many_arguments)]
+fn spectral_steps<F: Filter, const D: usize, const N: usize, S>(
+    mut p: ModelParticles<f64, D>,
+    domain: sphi::Domain<f64, D>,
+    eos: Eos<f64>,
+    (lo, side, dx): (f64, f64, f64),
+    hdx: f64,
+    textbook: bool,
+    jitter: f64,
+) -> [f64; 2]
+where
+    S: sphi::model::Scheme<f64> + Default,
+{
+    let h = hdx * dx;
+    let gamma = 1.4;
+    let terms = Terms {
+        viscosity: LaplacianViscosity { mu: 1e-2 },
+        diffusion: ThermalDiffusion {
+            alpha: 0.1 * h * eos.c0 / (gamma - 1.0),
+            gamma,
+        },
+        body: NoBodyForce,
+        shifting: NoShifting,
+        tensile: NoTensileTreatment,
+    };
+    let mut model =
+        Model::<F, D, N, f64, _, S>::new(h, eos, terms, params(textbook), domain, Par::Seq)
+            .unwrap();
+    let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
+    let mut next = || {
+        seed = seed
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for x in p.columns_mut().x.iter_mut() {
+        for c in x.iter_mut() {
+            *c = lo + (*c - lo + jitter * dx * (2.0 * next() - 1.0)).rem_euclid(side);
+        }
+    }
+    p.columns_mut().u.iter_mut().for_each(|u| *u *= 0.0);
+    model.init_pressure(&mut p);
+    model.rates(&mut p).unwrap(); // sorts the particles by cell, once
+    let limits = model.time_step_limits(&p).unwrap();
+    let len = p.len();
+    let (u0, p0) = (p.u().to_vec(), p.p().to_vec());
+    let start: Vec<f64> = (0..len).map(|_| next() - 0.5).collect();
+    let lambda_p = power(
+        &mut model,
+        &mut p,
+        start.clone(),
+        |p, v| {
+            for (i, q) in p.columns_mut().p.iter_mut().enumerate() {
+                *q = p0[i] + v[i];
+            }
+        },
+        |r| r.pressure.to_vec(),
+    );
+    p.columns_mut().p.copy_from_slice(&p0);
+    // u along x only: the viscous sums act on each component alike.
+    let lambda_u = power(
+        &mut model,
+        &mut p,
+        start,
+        |p, v| {
+            for (i, u) in p.columns_mut().u.iter_mut().enumerate() {
+                *u = u0[i];
+                u[0] += v[i];
+            }
+        },
+        |r| r.velocity.iter().map(|a| a[0]).collect(),
+    );
+    [
+        lambda_u * limits.viscous.unwrap(),
+        lambda_p * limits.diffusion.unwrap(),
+    ]
+}
+
 /// The viscous and diffusive time-step limits against the spectral radius of the operators
 /// they guard, measured by power iteration of the model's own rates (`Model::rates`) on the
-/// periodic lattice and on one jittered by ±¼Δx: du/dt as a function of u (p uniform) and
-/// dp/dt as one of p (u = 0), both linear there. Under u' = −λu both integrators are stable
+/// periodic lattice and on one jittered by ±¼Δx. Under u' = −λu both integrators are stable
 /// for λΔt ≤ 2 (the midpoint rule's p too); the limit must keep λΔt below that with a margin
 /// (≤ 1.8) and not waste more than 2.5 times the step (≥ 0.8), for textbook SPH and SPH-i at
-/// n = 0..2 with the sums on ∇φ_n and on ∇w, Wendland C6 and G₉.
+/// n = 0..2 with the sums on ∇φ_n and on ∇w, Wendland C6 and G₉, in 2D and 3D.
 #[test]
 fn the_dissipative_time_step_limits_follow_the_operators_spectral_radius() {
     use sphi::Rational;
-    use sphi::model::{AdjointOnW, Paper, Scheme, TimeStepLimits};
-    /// The largest |λ| of v ↦ J v = read(rates at set(v)) − read(rates at set(0)), by power
-    /// iteration from `v`.
-    fn power<F: Filter, const N: usize, S: Scheme<f64>, P: Physics<f64, 2>>(
-        model: &mut Model<F, 2, N, f64, P, S>,
-        p: &mut ModelParticles<f64, 2>,
-        mut v: Vec<f64>,
-        set: impl Fn(&mut ModelParticles<f64, 2>, &[f64]),
-        read: impl Fn(&sphi::model::Rates<'_, f64, 2>) -> Vec<f64>,
-    ) -> f64 {
-        set(p, &vec![0.0; v.len()]);
-        let base = read(&model.rates(p).unwrap());
-        let mut lambda = 0.0;
-        for _ in 0..150 {
-            let norm = v.iter().map(|a| a * a).sum::<f64>().sqrt();
-            v.iter_mut().for_each(|a| *a /= norm);
-            set(p, &v);
-            v = read(&model.rates(p).unwrap())
-                .iter()
-                .zip(&base)
-                .map(|(r, b)| r - b)
-                .collect();
-            lambda = v.iter().map(|a| a * a).sum::<f64>().sqrt();
-        }
-        lambda
+    use sphi::model::{AdjointOnW, Paper};
+    use sphi::scene::TaylorGreen3d;
+    fn flat<F: Filter, const N: usize, S>(hdx: f64, textbook: bool, jitter: f64) -> [f64; 2]
+    where
+        S: sphi::model::Scheme<f64> + Default,
+    {
+        let (tg, n) = (TaylorGreen::default(), 16);
+        let p = tg.particles(n).unwrap();
+        let box_ = (0.0, 1.0, 1.0 / n as f64);
+        spectral_steps::<F, 2, N, S>(p, tg.domain(), tg.eos(), box_, hdx, textbook, jitter)
     }
-    fn radius<F: Filter, const N: usize, S: Scheme<f64> + Default>(
-        hdx: f64,
-        textbook: bool,
-        jitter: f64,
-    ) -> [f64; 2] {
-        let tg = TaylorGreen::default();
-        let n = 16;
-        let dx = 1.0 / n as f64;
-        let h = hdx * dx;
-        let gamma = 1.4;
-        let terms = Terms {
-            viscosity: LaplacianViscosity { mu: 1e-2 },
-            diffusion: ThermalDiffusion {
-                alpha: 0.1 * h * tg.eos().c0 / (gamma - 1.0),
-                gamma,
-            },
-            body: NoBodyForce,
-            shifting: NoShifting,
-            tensile: NoTensileTreatment,
-        };
-        let mut model = Model::<F, 2, N, f64, _, S>::new(
-            h,
-            tg.eos(),
-            terms,
-            params(textbook),
-            tg.domain(),
-            Par::Seq,
-        )
-        .unwrap();
-        let mut p = tg.particles(n).unwrap();
-        let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
-        for x in p.columns_mut().x.iter_mut() {
-            for c in x.iter_mut() {
-                *c = (*c + jitter * dx * (2.0 * next() - 1.0)).rem_euclid(1.0);
-            }
-        }
-        p.columns_mut()
-            .u
-            .iter_mut()
-            .for_each(|u| *u = Vector2::zeros());
-        model.init_pressure(&mut p);
-        model.rates(&mut p).unwrap(); // sorts the particles by cell, once
-        let limits: TimeStepLimits<f64> = model.time_step_limits(&p).unwrap();
-        let len = p.len();
-        let (u0, p0) = (p.u().to_vec(), p.p().to_vec());
-        let start: Vec<f64> = (0..len).map(|_| next() - 0.5).collect();
-        let lambda_p = power(
-            &mut model,
-            &mut p,
-            start.clone(),
-            |p, v| {
-                for (i, q) in p.columns_mut().p.iter_mut().enumerate() {
-                    *q = p0[i] + v[i];
-                }
-            },
-            |r| r.pressure.to_vec(),
-        );
-        p.columns_mut().p.copy_from_slice(&p0);
-        // u along x only: the viscous sums act on each component alike.
-        let lambda_u = power(
-            &mut model,
-            &mut p,
-            start,
-            |p, v| {
-                for (i, u) in p.columns_mut().u.iter_mut().enumerate() {
-                    *u = u0[i] + Vector2::new(v[i], 0.0);
-                }
-            },
-            |r| r.velocity.iter().map(|a| a.x).collect(),
-        );
-        [
-            lambda_u * limits.viscous.unwrap(),
-            lambda_p * limits.diffusion.unwrap(),
-        ]
+    fn solid<F: Filter, const N: usize, S>(hdx: f64, textbook: bool, jitter: f64) -> [f64; 2]
+    where
+        S: sphi::model::Scheme<f64> + Default,
+    {
+        // At least two supports across the box: 2 · 2h < n Δx.
+        let (tg, n) = (TaylorGreen3d::default(), (4.0 * hdx).ceil() as usize + 2);
+        let p = tg.particles(n).unwrap();
+        let pi = core::f64::consts::PI;
+        let box_ = (-pi, 2.0 * pi, 2.0 * pi / n as f64);
+        let domain = tg.domain().unwrap();
+        spectral_steps::<F, 3, N, S>(p, domain, tg.eos(), box_, hdx, textbook, jitter)
     }
     type Case = (&'static str, fn(f64) -> [f64; 2]);
-    let cases: [Case; 9] = [
+    let cases: [Case; 11] = [
         ("textbook C6, h/dx 1.5", |j| {
-            radius::<WendlandC6, 0, Paper>(1.5, true, j)
+            flat::<WendlandC6, 0, Paper>(1.5, true, j)
         }),
         ("textbook G9, h/dx 3", |j| {
-            radius::<Rational<9>, 0, Paper>(3.0, true, j)
+            flat::<Rational<9>, 0, Paper>(3.0, true, j)
         }),
-        ("C6 n = 0", |j| {
-            radius::<WendlandC6, 0, Paper>(3.0, false, j)
-        }),
-        ("C6 n = 1", |j| {
-            radius::<WendlandC6, 1, Paper>(3.0, false, j)
-        }),
-        ("C6 n = 2", |j| {
-            radius::<WendlandC6, 2, Paper>(3.0, false, j)
-        }),
+        ("C6 n = 0", |j| flat::<WendlandC6, 0, Paper>(3.0, false, j)),
+        ("C6 n = 1", |j| flat::<WendlandC6, 1, Paper>(3.0, false, j)),
+        ("C6 n = 2", |j| flat::<WendlandC6, 2, Paper>(3.0, false, j)),
         ("C6 n = 1 on w", |j| {
-            radius::<WendlandC6, 1, AdjointOnW>(3.0, false, j)
+            flat::<WendlandC6, 1, AdjointOnW>(3.0, false, j)
         }),
-        ("G9 n = 1", |j| {
-            radius::<Rational<9>, 1, Paper>(3.0, false, j)
-        }),
-        ("G9 n = 2", |j| {
-            radius::<Rational<9>, 2, Paper>(3.0, false, j)
-        }),
+        ("G9 n = 1", |j| flat::<Rational<9>, 1, Paper>(3.0, false, j)),
+        ("G9 n = 2", |j| flat::<Rational<9>, 2, Paper>(3.0, false, j)),
         ("G9 n = 2 on w", |j| {
-            radius::<Rational<9>, 2, AdjointOnW>(3.0, false, j)
+            flat::<Rational<9>, 2, AdjointOnW>(3.0, false, j)
+        }),
+        ("3D textbook C6, h/dx 1.5", |j| {
+            solid::<WendlandC6, 0, Paper>(1.5, true, j)
+        }),
+        ("3D G9 n = 1, h/dx 2", |j| {
+            solid::<Rational<9>, 1, Paper>(2.0, false, j)
         }),
     ];
     for (name, case) in cases {

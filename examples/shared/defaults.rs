@@ -24,16 +24,17 @@ pub fn default_cfl(scene: &str) -> f64 {
 }
 
 /// The dynamic walls' pressure cap κ (`sphi::model::Params::wall_cap`) where a run does not
-/// give one: on the dam break it puts SPH-i n = 1's front within 0.25 L of the experiments at
-/// T = 2 at N = 10, 20 and 40 and runs to T = 3.2 at each, where κ = 1.5 (section 7's rows)
-/// stops at 2.90 at N = 40 (`docs/dam_break.md`, section 7 and its notes).
+/// give one: on the dam break it puts SPH-i n = 1's front closer to the experiments than textbook
+/// SPH's at N = 10 and 20 and runs to T = 3.2 there; at N = 40 the capped runs are marginal (κ = 2
+/// stops at T = 2.70 at CFL 0.2, κ = 1.5 at 2.90 at the former step: `docs/dam_break.md`,
+/// section 7 and its notes).
 pub const WALL_CAP: f64 = 2.0;
 
 /// SPH-i's walls in the scene named `scene` (its `SceneInfo::name`) at order `order`, with the
 /// adjoint scheme, where they were measured to win: at n ≥ 1 dynamic walls (`Walls::Dynamic`,
 /// with [`WALL_CAP`]) on the dam break (`docs/dam_break.md`, section 7: the front closer to the
-/// experiments than textbook SPH's, to T = 3.2 at N = 40, and the resting tank 14 times closer
-/// to hydrostatic than with the adjoint walls) and the adjoint pairing (`Walls::Adjoint`) on
+/// experiments than textbook SPH's, and the resting tank 14 times closer to hydrostatic than
+/// with the adjoint walls) and the adjoint pairing (`Walls::Adjoint`) on
 /// the Poiseuille channel (`docs/boundaries.md`, Poiseuille); Adami's mirrored walls elsewhere
 /// (at n = 0 either is stable; in the remeshed cavity dynamic walls are further from Ghia,
 /// `docs/boundaries.md`).

@@ -8,7 +8,9 @@ use sphi::model::{
     Paper, Params, Physics, Stepper, Terms, ThermalDiffusion, UniformBody, remesh_at_walls,
 };
 use sphi::ops::FitForm;
-use sphi::scene::{DamBreak, DoubleShearLayer, Sample, Scene, Setup, TaylorGreen, wall_layers};
+use sphi::scene::{
+    DamBreak, DoubleShearLayer, Sample, Scene, SceneInfo, Setup, TaylorGreen, wall_layers,
+};
 use sphi::{Error, Filter, Par, Rational, WendlandC6};
 
 /// The scenes the page offers.
@@ -152,25 +154,26 @@ fn model(cfg: &Config, setup: &Setup) -> Result<Box<dyn Stepper<f64, 2>>, Error>
     let h = hdx(cfg) * setup.dx;
     let mu = setup.mu;
     let body = UniformBody::with_acceleration(setup.body);
+    let name = cfg.scene.info().name;
+    let cfl = crate::defaults::default_cfl(name);
     let symplectic = Params {
         integrator: Integrator::Symplectic,
+        cfl,
         ..Params::default()
     };
     if cfg.scene == SceneKind::DamBreak {
         let diffusion = ThermalDiffusion::from_delta(0.1, h, setup.eos.c0, 1.4);
         let physics: Surface = Terms::new(LaplacianViscosity { mu }, diffusion, body, NoShifting);
-        let cfl = crate::defaults::default_cfl(DamBreak::default().info().name);
         if cfg.baseline {
             return textbook(h, setup, physics, cfl);
         }
         // The truncated support of a free surface wants the FIT exact for constants, and the
         // walls are the driver's (both defaults are the driver's).
-        let walls = crate::defaults::sph_i_walls(DamBreak::default().info().name, cfg.order);
+        let walls = crate::defaults::sph_i_walls(name, cfg.order);
         let params = Params {
             fit_form: FitForm::Difference,
             walls,
             wall_cap: crate::defaults::wall_cap(walls),
-            cfl,
             ..symplectic
         };
         return sph_i(cfg, h, setup, physics, params);
@@ -178,7 +181,7 @@ fn model(cfg: &Config, setup: &Setup) -> Result<Box<dyn Stepper<f64, 2>>, Error>
     if cfg.baseline {
         let shifting = FickianShifting { coefficient: 0.3 };
         let physics: Shifted = Terms::new(LaplacianViscosity { mu }, NoDiffusion, body, shifting);
-        return textbook(h, setup, physics, Params::<f64>::default().cfl);
+        return textbook(h, setup, physics, cfl);
     }
     let physics: Remeshed = Terms::new(LaplacianViscosity { mu }, NoDiffusion, body, NoShifting);
     sph_i(cfg, h, setup, physics, symplectic)
@@ -201,13 +204,18 @@ fn order_refused(filter: FilterKind, n: usize) -> Error {
 }
 
 impl SceneKind {
-    /// The scene's default resolution and end time in the driver (`SceneInfo`).
-    pub fn defaults(self) -> (usize, f64) {
-        let info = match self {
+    /// The scene's description in the library.
+    fn info(self) -> SceneInfo {
+        match self {
             SceneKind::TaylorGreen => TaylorGreen::default().info(),
             SceneKind::DoubleShearLayer => DoubleShearLayer::default().info(),
             SceneKind::DamBreak => DamBreak::default().info(),
-        };
+        }
+    }
+
+    /// The scene's default resolution and end time in the driver (`SceneInfo`).
+    pub fn defaults(self) -> (usize, f64) {
+        let info = self.info();
         (info.resolution, info.t_end)
     }
 }

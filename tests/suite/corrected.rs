@@ -4,22 +4,11 @@
 //! fields, on random particle sets and where the box cuts the support; and on the jittered
 //! lattice the corrected operators converge at more than second order at fixed h/Δx.
 
+use crate::common::Lcg;
 use nalgebra::SVector;
 use sphi::ops::corrected::{MAX_DEGREE, Targets};
 use sphi::{CellList, Domain, Fields, Filter, Par, Particles, Sph};
 use sphi_support::measure::convergence_order;
-
-/// A deterministic generator in [0, 1).
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
 
 /// `side`^D particles of spacing `dx` in the box [0, side·dx]^D (not periodic, so that the box
 /// cuts the supports near its faces), jittered by up to ±`jitter`·dx, or uniformly random where

@@ -438,13 +438,8 @@ fn bad_parameters_are_refused_by_name() {
 /// its lattice jittered by up to ±`jitter` Δx per axis (a state without the square's point
 /// symmetry, which otherwise cancels the momentum errors of any scheme).
 fn blob_about(centre: Vector2<f64>, jitter: f64) -> ModelParticles<f64, 2> {
-    let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
-    let mut uniform = move || {
-        seed = seed
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    };
+    let mut rng = crate::common::Lcg(0x9e37_79b9_7f4a_7c15);
+    let mut uniform = move || rng.next() * 2.0 - 1.0;
     let n = 20;
     let dx = 1.0 / n as f64;
     let mut p = ModelParticles::<f64, 2>::default();

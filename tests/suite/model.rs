@@ -652,13 +652,8 @@ where
     let mut model =
         Model::<F, D, N, f64, _, S>::new(h, eos, terms, params(textbook), domain, Par::Seq)
             .unwrap();
-    let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
-    let mut next = || {
-        seed = seed
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = crate::common::Lcg(0x9e37_79b9_7f4a_7c15);
+    let mut next = || rng.next();
     for x in p.columns_mut().x.iter_mut() {
         for c in x.iter_mut() {
             *c = lo + (*c - lo + jitter * dx * (2.0 * next() - 1.0)).rem_euclid(side);

@@ -45,6 +45,20 @@ pub fn integrate(f: &dyn Fn(f64) -> f64, end: f64) -> f64 {
         .sum()
 }
 
+/// A deterministic generator in [0, 1) (Knuth's MMIX linear congruential step, the top 53 bits).
+pub struct Lcg(pub u64);
+
+impl Lcg {
+    /// The next value in [0, 1).
+    pub fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
 /// |S^{ν−1}|, written out independently of the crate.
 pub fn sphere(d: usize) -> f64 {
     [2.0, 2.0 * PI, 4.0 * PI][d - 1]

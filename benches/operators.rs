@@ -30,6 +30,15 @@ struct Setup<const D: usize> {
 }
 
 fn setup<F: Filter, const D: usize>(per_axis: usize) -> Setup<D> {
+    setup_with::<F, D>(per_axis, RATIO, None)
+}
+
+/// The lattice at h/Δx `hdx`, its cell list at `cells_per_radius` (`None`: the default).
+fn setup_with<F: Filter, const D: usize>(
+    per_axis: usize,
+    hdx: f64,
+    cells_per_radius: Option<usize>,
+) -> Setup<D> {
     let mut s: u64 = 0x9E37_79B9_7F4A_7C15;
     let mut rnd = move || {
         s ^= s << 13;
@@ -55,8 +64,11 @@ fn setup<F: Filter, const D: usize>(per_axis: usize) -> Setup<D> {
         )
         .unwrap();
     }
-    let h = RATIO * dx;
+    let h = hdx * dx;
     let mut cells = CellList::new();
+    if let Some(k) = cells_per_radius {
+        cells.set_cells_per_radius(k).unwrap();
+    }
     cells
         .rebuild(&mut p, &Domain::unit_periodic(), h * F::SUPPORT)
         .unwrap();
@@ -102,6 +114,41 @@ fn rebuild<F: Filter, const D: usize>(c: &mut Criterion, per_axis: usize) {
         });
     }
     g.finish();
+}
+
+/// The cell list's grid: 1 to 3 cells per search radius at h/Δx 1.5 and 3, one thread. The
+/// builds report particles, the density gather over the cells pairs.
+fn grid<F: Filter, const D: usize>(c: &mut Criterion, per_axis: [usize; 2]) {
+    let dom = Domain::unit_periodic();
+    for (hdx, per_axis) in [(RATIO, per_axis[0]), (2.0 * RATIO, per_axis[1])] {
+        for k in 1..=CellList::<f64, D>::MAX_CELLS_PER_RADIUS {
+            let s = setup_with::<F, D>(per_axis, hdx, Some(k));
+            let name = format!("operators/{D}d/{}/grid/hdx{hdx}/k{k}", F::NAME);
+            let mut g = c.benchmark_group(name);
+            g.throughput(Throughput::Elements(s.p.len() as u64));
+            let mut pl = PairList::<f64, D>::new();
+            g.bench_function("pairs", |b| {
+                b.iter(|| pl.rebuild(Par::Seq, &s.cells, s.p.x()).unwrap())
+            });
+            drop(pl);
+            let mut vl = VerletList::<f64, D>::new();
+            g.bench_function("verlet", |b| {
+                b.iter(|| vl.rebuild(Par::Seq, &s.cells, s.p.x(), &dom).unwrap())
+            });
+            let sph = Sph::<F, D, 0, f64>::new(s.h).unwrap();
+            let (m, ones) = (s.p.m().to_vec(), vec![1.0; s.p.len()]);
+            let mf = Fields::textbook(s.p.x(), &ones, s.p.rho(), s.p.p(), s.p.u());
+            let mut rf = vec![0.0; s.p.len()];
+            g.throughput(Throughput::Elements(s.pairs as u64));
+            g.bench_function("density", |b| {
+                b.iter(|| {
+                    sph.fit_scalar(Par::Seq, &s.cells, FitForm::Direct, &mf, &m, &mut rf)
+                        .unwrap()
+                })
+            });
+            g.finish();
+        }
+    }
 }
 
 /// The density gather ρ_i = Σ_j m_j w_ij (one field) and the full FIT (ρ, p, u).
@@ -216,6 +263,8 @@ fn all(c: &mut Criterion) {
     const N3: usize = 46;
     rebuild::<WendlandC4, 2>(c, N2);
     rebuild::<WendlandC4, 3>(c, N3);
+    grid::<WendlandC4, 2>(c, [N2, N2]);
+    grid::<WendlandC4, 3>(c, [N3, 30]);
     fit::<WendlandC4, 2>(c, N2);
     fit::<WendlandC6, 2>(c, N2);
     fit::<WendlandC4, 3>(c, N3);

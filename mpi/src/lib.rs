@@ -70,7 +70,8 @@ pub enum Failure {
         ranks: usize,
         /// The most this run's cells allow.
         limit: usize,
-        /// Thickness of a cell row.
+        /// Thickness of the thinnest slab the cells allow (as many cell rows as the cell list's
+        /// stencil reaches: the neighbour radius or a little more).
         row_width: f64,
     },
     /// Something the decomposition does not carry.

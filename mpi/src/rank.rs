@@ -76,7 +76,8 @@ impl<'w, const D: usize> Rank<'w, D> {
         let rows = cells[D - 1];
         let stride = cells[..D - 1].iter().product();
         let width = domain.length(D - 1) / rows as f64;
-        let slabs = crate::Slabs::new(rows, world.size() as usize, width)?;
+        let reach = grid.reach()[D - 1];
+        let slabs = crate::Slabs::new(rows, world.size() as usize, width, reach)?;
         let mut rank = Rank {
             world,
             me,
@@ -280,7 +281,8 @@ impl<'w, const D: usize> Rank<'w, D> {
     /// particles and ghosts of the last step, as [`remesh_nodes`] does in the serial run's
     /// whole-lattice call, with the wall treatment `walls` (a rank sees the walls beside its
     /// slab, the only ones its nodes' stencils reach). The ghosts cover the kernel's reach
-    /// when a cell row is at least its support plus one spacing thick (refused otherwise). The
+    /// when their rows (as many on each side as the cell list's stencil reaches) are at least
+    /// its support plus one spacing thick (refused otherwise). The
     /// rank keeps its own wall particles; the serial run's order (every node, then every wall
     /// particle) lives on in the keys.
     pub fn remesh<K: RemeshKernel>(
@@ -290,10 +292,11 @@ impl<'w, const D: usize> Rank<'w, D> {
         walls: AtWalls,
     ) -> Result<(), Failure> {
         let width = self.domain.length(D - 1) / self.slabs.rows() as f64;
+        let ghosts = width * self.slabs.reach() as f64;
         let spacing = lattice_spacing(lattice);
-        if width < (K::SUPPORT as f64 + 1.0) * spacing {
+        if ghosts < (K::SUPPORT as f64 + 1.0) * spacing {
             return Err(Failure::Unsupported {
-                what: "remeshing with cell rows thinner than the kernel's support plus a spacing",
+                what: "remeshing with ghost rows thinner than the kernel's support plus a spacing",
             });
         }
         let own = self.slabs.owned(self.me);

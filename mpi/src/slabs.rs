@@ -13,28 +13,41 @@ use core::ops::Range;
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Slabs {
     rows: usize,
+    reach: usize,
     bounds: Vec<usize>,
 }
 
 impl Slabs {
-    /// `rows` cell rows (each at least the neighbour radius thick) between `ranks` ranks.
-    /// Refused when a rank would get no whole row: its slab would be thinner than the support
-    /// radius, and its ghosts would have to come from beyond its neighbours.
-    pub fn new(rows: usize, ranks: usize, row_width: f64) -> Result<Self, Failure> {
-        if ranks == 0 || ranks > rows {
+    /// `rows` cell rows between `ranks` ranks, where the cell list's stencil reaches `reach`
+    /// rows on each side (`reach` rows are at least the neighbour radius thick). Refused when a
+    /// rank would get fewer than `reach` whole rows: its slab would be thinner than the
+    /// neighbour radius, and its ghosts would have to come from beyond its neighbours.
+    pub fn new(rows: usize, ranks: usize, row_width: f64, reach: usize) -> Result<Self, Failure> {
+        let reach = reach.max(1);
+        let limit = rows / reach;
+        if ranks == 0 || ranks > limit {
             return Err(Failure::Decomposition {
                 ranks,
-                limit: rows,
-                row_width,
+                limit,
+                row_width: row_width * reach as f64,
             });
         }
         let bounds = (0..=ranks).map(|r| r * rows / ranks).collect();
-        Ok(Slabs { rows, bounds })
+        Ok(Slabs {
+            rows,
+            reach,
+            bounds,
+        })
     }
 
     /// Ranks.
     pub fn ranks(&self) -> usize {
         self.bounds.len() - 1
+    }
+
+    /// Rows of copies on each side of a slab (the cell list's stencil's reach).
+    pub fn reach(&self) -> usize {
+        self.reach
     }
 
     /// Cell rows in all.
@@ -53,16 +66,18 @@ impl Slabs {
         self.bounds.partition_point(|&b| b <= row) - 1
     }
 
-    /// The rows rank `r` holds copies of: one on each side of its own, periodic (the cell
-    /// list's stencil reaches one cell), none that it owns, each once.
+    /// The rows rank `r` holds copies of: the stencil's reach on each side of its own,
+    /// periodic, none that it owns, each once (nearest first, below before above).
     pub fn ghost_rows(&self, r: usize) -> Vec<usize> {
         let own = self.owned(r);
-        let below = (own.start + self.rows - 1) % self.rows;
-        let above = own.end % self.rows;
         let mut rows = Vec::new();
-        for row in [below, above] {
-            if !own.contains(&row) && !rows.contains(&row) {
-                rows.push(row);
+        for d in 1..=self.reach {
+            let below = (own.start + self.rows * d - d) % self.rows;
+            let above = (own.end + d - 1) % self.rows;
+            for row in [below, above] {
+                if !own.contains(&row) && !rows.contains(&row) {
+                    rows.push(row);
+                }
             }
         }
         rows
@@ -86,10 +101,10 @@ mod tests {
     use super::*;
 
     #[test]
-    fn every_row_has_one_owner_and_its_two_neighbours_hold_copies() {
-        for rows in 1..12 {
-            for ranks in 1..=rows {
-                let s = Slabs::new(rows, ranks, 1.0).unwrap();
+    fn every_row_has_one_owner_and_the_ranks_within_reach_hold_copies() {
+        for (rows, reach) in (1..12).flat_map(|rows| (1..=3).map(move |k| (rows, k))) {
+            for ranks in 1..=rows / reach {
+                let s = Slabs::new(rows, ranks, 1.0, reach).unwrap();
                 let mut seen = vec![0; rows];
                 for r in 0..ranks {
                     assert!(!s.owned(r).is_empty());
@@ -100,12 +115,22 @@ mod tests {
                 }
                 assert!(seen.iter().all(|&n| n == 1));
                 for row in 0..rows {
-                    // A row's copies are with the ranks whose slab touches it (periodically).
+                    // A row's copies are with every rank whose slab lies within `reach` rows
+                    // of it (periodically) and only with those.
                     let h = s.holders(row);
-                    for &r in &h[1..] {
+                    for r in 0..ranks {
                         let own = s.owned(r);
-                        let touches = (own.start + rows - 1) % rows == row || own.end % rows == row;
-                        assert!(touches && !own.contains(&row));
+                        let near = (1..=reach).any(|d| {
+                            (own.start + rows * d - d) % rows == row
+                                || (own.end + d - 1) % rows == row
+                        });
+                        let copy = near && !own.contains(&row);
+                        assert_eq!(h[1..].contains(&r), copy, "row {row}, rank {r}");
+                        // Copies come from the neighbouring slabs only.
+                        if copy && ranks > 2 {
+                            let o = s.owner(row);
+                            assert!((o + 1) % ranks == r || (r + 1) % ranks == o);
+                        }
                     }
                 }
             }
@@ -114,11 +139,19 @@ mod tests {
 
     #[test]
     fn more_ranks_than_rows_is_refused_with_the_limit() {
-        let e = Slabs::new(4, 5, 0.25).unwrap_err();
+        let e = Slabs::new(4, 5, 0.25, 1).unwrap_err();
         assert_eq!(
             e.to_string(),
             "5 ranks leave a rank a slab thinner than the neighbour radius: this run's cells \
              (0.25 thick) allow at most 4 ranks"
         );
+        // Two rows per radius: 9 rows of 0.125 make four slabs of at least 0.25.
+        let e = Slabs::new(9, 5, 0.125, 2).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "5 ranks leave a rank a slab thinner than the neighbour radius: this run's cells \
+             (0.25 thick) allow at most 4 ranks"
+        );
+        assert!(Slabs::new(9, 4, 0.125, 2).is_ok());
     }
 }

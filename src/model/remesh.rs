@@ -562,7 +562,8 @@ fn gather<K: RemeshKernel, T: Real, const D: usize, S: Store>(
             )?;
         }
     }
-    // Cells of edge ≥ K::SUPPORT √D Δx: fewer than the nodes, so the particle store holds them.
+    // Cells of edge ≥ K::SUPPORT √D Δx / 2 (two per radius in 3D) > Δx: fewer than the nodes,
+    // so the particle store holds them.
     let mut cells = CellList::<T, D, S, S>::default();
     cells.rebuild(&mut fluid, &lattice.domain, radius)?;
     let mut sums = S::Col::<Sums<T, D>>::default();

@@ -23,6 +23,16 @@ pub struct CellList<T: Real, const D: usize, S: Store = DefaultStore, C: Store =
     length: [T; D],
     periodic: [bool; D],
     ncell: [usize; D],
+    /// Cells per axis the stencil reaches on each side: the least k with k·edge ≥ radius.
+    reach: [usize; D],
+    /// Cells per search radius the grid aims at (edge ≈ radius / cells_per_radius).
+    cells_per_radius: usize,
+    /// Cell edge per axis.
+    edge: [T; D],
+    /// How much nearer than its box a cell's particle may lie, per axis, when the traversal
+    /// culls cells: the largest slack `check_positions` allows, plus round-off.
+    give: [T; D],
+    cull: bool,
     radius: T,
     radius2: T,
     /// Flat cell index of every (sorted) particle.
@@ -42,6 +52,11 @@ impl<T: Real, const D: usize, S: Store, C: Store> Default for CellList<T, D, S, 
             length: [T::zero(); D],
             periodic: [false; D],
             ncell: [1; D],
+            reach: [1; D],
+            cells_per_radius: default_cells_per_radius(D),
+            edge: [T::zero(); D],
+            give: [T::zero(); D],
+            cull: false,
             radius: T::zero(),
             radius2: T::zero(),
             cell_of: Default::default(),
@@ -59,6 +74,20 @@ const CHUNK: usize = 32;
 /// a constant): a sparse set in a huge box then gets larger cells instead of a huge grid.
 const CELLS_PER_PARTICLE: usize = 4;
 
+/// The grid's default cells per search radius in `d` dimensions: one in 1D and 2D, two in 3D,
+/// where three cells of edge R hold 6.4 candidates per neighbour (2.9 in 2D). Measured on the
+/// jittered lattice of `benches/operators.rs` (docs/bench-operators.md). It depends on nothing
+/// but the dimension, so that every rank of a decomposition builds the serial grid.
+const fn default_cells_per_radius(d: usize) -> usize {
+    if d >= 3 { 2 } else { 1 }
+}
+
+/// [`CellList::MAX_CELLS_PER_RADIUS`] (a free constant for the stencil's array sizes).
+const MAX_CELLS_PER_RADIUS: usize = 3;
+
+/// Offsets per axis the stencil can hold (−k..k).
+const STENCIL: usize = 2 * MAX_CELLS_PER_RADIUS + 1;
+
 impl<T: Real, const D: usize> CellList<T, D> {
     /// An empty list with the default store; call [`CellList::rebuild`] before use. Other
     /// stores start from `Default::default()`.
@@ -68,9 +97,46 @@ impl<T: Real, const D: usize> CellList<T, D> {
 }
 
 impl<T: Real, const D: usize, S: Store, C: Store> CellList<T, D, S, C> {
+    /// The most cells per search radius [`CellList::set_cells_per_radius`] accepts (more
+    /// were slower on every set measured: the cells' bookkeeping outgrows the candidates saved).
+    pub const MAX_CELLS_PER_RADIUS: usize = MAX_CELLS_PER_RADIUS;
+
     /// Number of cells per axis of the current grid.
     pub fn cells(&self) -> [usize; D] {
         self.ncell
+    }
+
+    /// Cells per search radius the grid aims at on each axis (its edge is about the radius
+    /// divided by this; one in 1D and 2D, two in 3D unless set): the stencil reaches that many
+    /// cells on each side, and skips those farther from the particle than the radius. Finer
+    /// cells visit fewer candidates per neighbour (three cells of edge R hold 27 R³ for a ball
+    /// of 4.19 R³) for more cells to step through; the best choice grows with h/Δx
+    /// (docs/bench-operators.md).
+    pub fn cells_per_radius(&self) -> usize {
+        self.cells_per_radius
+    }
+
+    /// Sets [`CellList::cells_per_radius`] for the next [`CellList::rebuild`]. Refused (and
+    /// nothing changed) unless `1 ≤ k ≤` [`CellList::MAX_CELLS_PER_RADIUS`]. The pairs visited are the
+    /// same for every `k`; their order, and so a gather's round-off, is not.
+    pub fn set_cells_per_radius(&mut self, k: usize) -> Result<(), Error> {
+        if !(1..=MAX_CELLS_PER_RADIUS).contains(&k) {
+            return Err(Error::InvalidParameter {
+                name: "cells_per_radius",
+                value: k as f64,
+                requirement: "between 1 and MAX_CELLS_PER_RADIUS (3)",
+            });
+        }
+        self.cells_per_radius = k;
+        Ok(())
+    }
+
+    /// Cells per axis the current grid's stencil reaches on each side of a particle's cell:
+    /// the least k with k·edge ≥ the radius (at most [`CellList::cells_per_radius`]; one where
+    /// a coarse box caps the grid). A domain decomposition into slabs of cell rows holds this
+    /// many rows of copies on each side.
+    pub fn reach(&self) -> [usize; D] {
+        self.reach
     }
 
     /// The particles of flat cell `c`, as an index range into the (sorted) particle set.
@@ -109,9 +175,11 @@ impl<T: Real, const D: usize, S: Store, C: Store> CellList<T, D, S, C> {
         let budget = (CELLS_PER_PARTICLE * n + 64) as f64;
         let per_axis_cap = libm_pow(budget, 1.0 / D as f64).max(1.0);
         domain.check_radius(radius)?;
+        let per_radius = self.cells_per_radius;
         for a in 0..D {
             let l = domain.length(a);
-            let fit = (l / radius).floor().as_f64().clamp(1.0, per_axis_cap);
+            let k = T::of(per_radius as f64);
+            let fit = (l * k / radius).floor().as_f64().clamp(1.0, per_axis_cap);
             ncell[a] = fit as usize;
         }
         let total: usize = ncell.iter().product();
@@ -153,6 +221,21 @@ impl<T: Real, const D: usize, S: Store, C: Store> CellList<T, D, S, C> {
         }
         debug_assert_eq!(stride, total);
         self.ncell = ncell;
+        for a in 0..D {
+            // The least k with k·edge ≥ radius, in the binning's arithmetic (edge = 1/inv_cell).
+            // At most `cells_per_radius`, since ncell ≤ cells_per_radius·length/radius; the
+            // few ulps keep an exact multiple (edge = radius/k) from reaching one cell more.
+            let cells = radius * self.inv_cell[a] * (T::one() - T::of(8.0 * T::EPS));
+            self.reach[a] = (cells.ceil().as_f64().max(1.0) as usize).min(MAX_CELLS_PER_RADIUS);
+            // The slack of `check_positions` is (k·e − support)/2, and the gap a cull needs,
+            // |(gap − slack)₊| ≥ support, is hardest to meet at the largest support, the
+            // radius. The round-off term covers the box bounds against the binning's floor.
+            self.edge[a] = self.length[a] / T::of(ncell[a] as f64);
+            let reach = T::of(self.reach[a] as f64) * self.edge[a];
+            let ulps = T::of(16.0 * T::EPS) * (self.lo[a].abs() + self.length[a]);
+            self.give[a] = ((reach - radius) * T::of(0.5)).max(T::zero()) + ulps;
+        }
+        self.cull = self.reach.iter().any(|&k| k > 1);
         self.radius = radius;
         self.radius2 = radius * radius;
         // Wrap periodic coordinates, bin, counting sort.
@@ -254,9 +337,10 @@ impl<T: Real, const D: usize, S: Store, C: Store> Neighbours<T, D> for CellList<
 
 impl<T: Real, const D: usize, S: Store, C: Store> CellList<T, D, S, C> {
     /// [`Neighbours::check_positions`]: every particle still lies within `slack` of the box of
-    /// the cell it was sorted into, per axis, where `slack` is half the cell edge beyond
-    /// `support`. Then two particles closer than `support` sit in neighbouring cells, which
-    /// the traversal visits. The test runs in the binning's own arithmetic
+    /// the cell it was sorted into, per axis, where `slack` is half of what the stencil's reach
+    /// (k cells of edge e) leaves beyond `support`: (k·e − support)/2. Then two particles
+    /// closer than `support` sit at most k cells apart on every axis, which the traversal
+    /// visits. The test runs in the binning's own arithmetic
     /// ((x − lo)/edge against the cell's integer coordinates), so positions that have not
     /// moved pass at zero slack; the cells are walked in order with their coordinates counted
     /// up, since the particles are sorted by cell (no division, no floor).
@@ -276,7 +360,8 @@ impl<T: Real, const D: usize, S: Store, C: Store> CellList<T, D, S, C> {
         for a in 0..D {
             free[a] = self.ncell[a] == 1;
             let edge = self.length[a] / T::of(self.ncell[a] as f64);
-            let s = ((edge - support) * T::of(0.5)).max(T::zero()) * self.inv_cell[a];
+            let reach = T::of(self.reach[a] as f64) * edge;
+            let s = ((reach - support) * T::of(0.5)).max(T::zero()) * self.inv_cell[a];
             // A few ulps of the largest cell coordinate: the binning computed the same number.
             slack[a] = s + T::of(4.0 * T::EPS * self.ncell[a] as f64);
         }
@@ -346,6 +431,11 @@ impl<T: Real, const D: usize, S: Store, C: Store> PointNeighbours<T, D> for Cell
 impl<T: Real, const D: usize, S: Store, C: Store> CellList<T, D, S, C> {
     /// The traversal behind [`Neighbours::for_each`] and [`PointNeighbours::for_each_near`]: every
     /// particle within the radius of `xi`, which lies in the cell with coordinates `ci`.
+    ///
+    /// The stencil's cells are culled by their distance from `xi`: a cell whose box lies
+    /// farther than the radius (less the slack [`Neighbours::check_positions`] may allow its
+    /// particles beyond it) holds no neighbour, so culling skips candidates, never pairs, and
+    /// the pairs come in the same order as without it.
     #[inline(always)]
     fn visit<F: FnMut(usize, SVector<T, D>, T)>(
         &self,
@@ -354,76 +444,107 @@ impl<T: Real, const D: usize, S: Store, C: Store> CellList<T, D, S, C> {
         ci: [usize; D],
         mut f: F,
     ) {
-        // Axis 0 varies fastest in the flat cell index and particles are sorted by cell, so
-        // the cells c₀ − 1, c₀, c₀ + 1 of a row are one contiguous particle range, split only
-        // where axis 0 wraps periodically: at most three (first cell, last cell, shift₀)
-        // segments, merged when adjacent.
-        let n0 = self.ncell[0];
-        let mut seg = [(0usize, 0usize, T::zero()); 3];
-        let mut nseg = 0;
-        for o in [-1isize, 0, 1] {
-            let mut k = ci[0] as isize + o;
-            let mut shift = T::zero();
-            if k < 0 || k >= n0 as isize {
-                if !self.periodic[0] {
-                    continue;
+        // Per axis and offset o = −k..k: the cell, the image shift added to r_ij, and the
+        // squared gap from xi to the image of the cell's box (infinite beyond a wall, so that
+        // the distance test below culls those cells too).
+        let mut cell = [[0usize; STENCIL]; D];
+        let mut shift = [[T::zero(); STENCIL]; D];
+        let mut gap2 = [[T::zero(); STENCIL]; D];
+        for a in 0..D {
+            let k = self.reach[a] as isize;
+            let n = self.ncell[a] as isize;
+            for (t, o) in (-k..=k).enumerate() {
+                let mut c = ci[a] as isize + o;
+                let mut sh = T::zero();
+                if c < 0 || c >= n {
+                    if !self.periodic[a] {
+                        gap2[a][t] = T::infinity();
+                        continue;
+                    }
+                    // The image of cell c is at ∓L: x_j → x_j ∓ L, so r_ij gains ±L.
+                    if c < 0 {
+                        c += n;
+                        sh = self.length[a];
+                    } else {
+                        c -= n;
+                        sh = -self.length[a];
+                    }
                 }
-                if k < 0 {
-                    k += n0 as isize;
-                    shift = self.length[0];
+                // The box of the image, [lo + c·e, lo + (c + 1)·e] − shift, against xi.
+                let g2 = if self.cull {
+                    let first = self.lo[a] + T::of(c as f64) * self.edge[a] - sh;
+                    let (below, above) = (first - xi[a], xi[a] - (first + self.edge[a]));
+                    let g = (below.max(above) - self.give[a]).max(T::zero());
+                    g * g
                 } else {
-                    k -= n0 as isize;
-                    shift = -self.length[0];
-                }
-            }
-            let k = k as usize;
-            if nseg > 0 && seg[nseg - 1].1 + 1 == k && seg[nseg - 1].2 == shift {
-                seg[nseg - 1].1 = k;
-            } else {
-                seg[nseg] = (k, k, shift);
-                nseg += 1;
+                    T::zero()
+                };
+                (cell[a][t], shift[a][t], gap2[a][t]) = (c as usize, sh, g2);
             }
         }
+        let width = |a: usize| 2 * self.reach[a] + 1;
         // Branch-free compaction buffers (see below), initialised once per particle.
         let mut acc_j = [0u32; CHUNK];
         let mut acc_r2 = [T::zero(); CHUNK];
-        // Rows: the 3^(D−1) offsets on the other axes.
-        let mut rows = 1;
-        for _ in 1..D {
-            rows *= 3;
-        }
-        'rows: for s in 0..rows {
-            let mut digits = s;
-            let mut base = 0;
-            let mut stride = n0;
-            let mut shift = SVector::<T, D>::zeros();
-            for a in 1..D {
-                let o = (digits % 3) as isize - 1;
-                digits /= 3;
-                let n = self.ncell[a] as isize;
-                let mut k = ci[a] as isize + o;
-                if k < 0 || k >= n {
-                    if !self.periodic[a] {
-                        continue 'rows;
-                    }
-                    // The image of cell k is at ∓L: x_j → x_j ∓ L, so r_ij gains ±L.
-                    if k < 0 {
-                        k += n;
-                        shift[a] = self.length[a];
-                    } else {
-                        k -= n;
-                        shift[a] = -self.length[a];
-                    }
+        // Along axis 0 the row's cells within reach of xi are one run of offsets, in at most
+        // three contiguous segments (split where axis 0 wraps), merged when adjacent: the
+        // same for every row unless the cells are culled.
+        let segments = |near: T| {
+            let mut seg = [(0usize, 0usize, T::zero()); 3];
+            let mut nseg = 0;
+            for t in 0..width(0) {
+                if near + gap2[0][t] >= self.radius2 {
+                    continue;
                 }
-                base += k as usize * stride;
+                let (c, s0) = (cell[0][t], shift[0][t]);
+                if nseg > 0 && seg[nseg - 1].1 + 1 == c && seg[nseg - 1].2 == s0 {
+                    seg[nseg - 1].1 = c;
+                } else {
+                    seg[nseg] = (c, c, s0);
+                    nseg += 1;
+                }
+            }
+            (seg, nseg)
+        };
+        let (mut seg, mut nseg) = segments(T::zero());
+        // Rows: the (2k + 1)^(D−1) offsets on the other axes, axis 1 fastest.
+        let mut rows = 1;
+        for a in 1..D {
+            rows *= width(a);
+        }
+        // The row's offsets on axes 1.., counted up as an odometer (no division per row).
+        let mut t = [0usize; D];
+        for row in 0..rows {
+            if row > 0 {
+                for a in 1..D {
+                    t[a] += 1;
+                    if t[a] < width(a) {
+                        break;
+                    }
+                    t[a] = 0;
+                }
+            }
+            let mut base = 0;
+            let mut stride = self.ncell[0];
+            let mut sh = SVector::<T, D>::zeros();
+            let mut near = T::zero();
+            for a in 1..D {
+                near += gap2[a][t[a]];
+                sh[a] = shift[a][t[a]];
+                base += cell[a][t[a]] * stride;
                 stride *= self.ncell[a];
+            }
+            if near >= self.radius2 {
+                continue;
+            }
+            if self.cull {
+                (seg, nseg) = segments(near);
             }
             for &(first, last, s0) in &seg[..nseg] {
                 let (lo, hi) = (
                     self.start[base + first] as usize,
                     self.start[base + last + 1] as usize,
                 );
-                let mut sh = shift;
                 sh[0] = s0;
                 // The accept test is taken about a third of the time: as a branch it would
                 // mispredict constantly. Every candidate is written, the write index advances

@@ -85,7 +85,20 @@ fn scale_invariant<F: Filter, const D: usize, const N: usize, T: Real>(h: f64, t
         let sph = Sph::<F, D, N, T>::new(h).unwrap();
         let mut cells = CellList::new();
         cells.rebuild(&mut p, &dom, sph.radius()).unwrap();
-        fit_dit_gradient(&sph, &cells, &p)
+        let (f, d, g) = fit_dit_gradient(&sph, &cells, &p);
+        // Back in lattice order: the cell sort may order the two scales differently where a
+        // lattice plane lies on a cell face and rounding decides the side.
+        let mut slot = vec![0; p.len()];
+        for (i, x) in p.x().iter().enumerate() {
+            let k = (0..D).rev().fold(0, |k, a| {
+                k * n + ((*x)[a] / dx - T::of(0.5)).round().as_f64() as usize
+            });
+            slot[k] = i;
+        }
+        let f = slot.iter().map(|&i| f[i]).collect::<Vec<_>>();
+        let d = slot.iter().map(|&i| d[i]).collect::<Vec<_>>();
+        let g = slot.iter().map(|&i| g[i]).collect::<Vec<_>>();
+        (f, d, g)
     };
     let (f1, d1, g1) = run(T::one());
     let (fh, dh, gh) = run(T::of(h));

@@ -33,6 +33,7 @@ fn check<const D: usize>(
     len: [f64; 3],
     periodic: [bool; 3],
     rfrac: f64,
+    cells_per_radius: usize,
 ) {
     let lo: [f64; D] = core::array::from_fn(|a| lo[a]);
     let hi: [f64; D] = core::array::from_fn(|a| lo[a] + len[a]);
@@ -57,6 +58,7 @@ fn check<const D: usize>(
         m
     };
     let mut cells = CellList::<f64, D>::new();
+    cells.set_cells_per_radius(cells_per_radius).unwrap();
     cells.rebuild(&mut p, &dom, radius).unwrap();
     // Reordering is a permutation that carries every column along.
     let mut m = p.m().to_vec();
@@ -126,6 +128,50 @@ fn check<const D: usize>(
         }
     }
     check_verlet(&cells, p.x(), &dom, radius);
+    check_moved_cells(&cells, p.x(), &dom, radius);
+}
+
+/// After moves that its own check accepts, the cell list still visits every pair within the
+/// support: the culling of stencil cells by their distance leaves room for the slack. Two
+/// supports: 0.8 R (every particle 0.0999 R per axis), and R itself, with moves of just under
+/// the slack (k·e − R)/2 the grid leaves per axis (k cells of edge e reach R), which is where
+/// the culling has the least room.
+fn check_moved_cells<const D: usize>(
+    cells: &CellList<f64, D>,
+    x: &[SVector<f64, D>],
+    dom: &Domain<f64, D>,
+    radius: f64,
+) {
+    let edge: [f64; D] = core::array::from_fn(|a| dom.length(a) / cells.cells()[a] as f64);
+    let slack: [f64; D] = core::array::from_fn(|a| {
+        let k = (radius / edge[a] * (1.0 - 1e-12)).ceil().max(1.0);
+        0.5 * (k * edge[a] - radius)
+    });
+    for (support, step) in [(0.8 * radius, [0.0999 * radius; D]), (radius, slack)] {
+        let moved: Vec<SVector<f64, D>> = x
+            .iter()
+            .enumerate()
+            .map(|(k, xk)| {
+                let d = SVector::<f64, D>::from_fn(|a, _| {
+                    (1.3 * k as f64 + 0.7 * a as f64).cos().signum() * 0.999 * step[a]
+                });
+                xk + d
+            })
+            .collect();
+        cells.check_positions(&moved, support).unwrap();
+        for i in 0..x.len() {
+            let mut got = Vec::new();
+            cells
+                .for_each(&moved, i, |j, r, _| got.push((j, r)))
+                .unwrap();
+            for (j, r) in brute(&moved, dom, i, support) {
+                let found = got.iter().find(|g| g.0 == j);
+                let found =
+                    found.unwrap_or_else(|| panic!("moved pair ({i}, {j}) within {support}"));
+                assert!((found.1 - r).norm() <= 1e-12 * radius, "r_ij of ({i}, {j})");
+            }
+        }
+    }
 }
 
 /// The Verlet list replays the cell list (same pairs, same order, same r_ij to the bit) where
@@ -187,10 +233,11 @@ proptest! {
         len in prop::array::uniform3(0.5f64..3.0),
         periodic in prop::array::uniform3(any::<bool>()),
         rfrac in 0.05f64..1.0,
+        cells_per_radius in 1usize..=3,
     ) {
-        check::<1>(&raw, lo, len, periodic, rfrac);
-        check::<2>(&raw, lo, len, periodic, rfrac);
-        check::<3>(&raw, lo, len, periodic, rfrac);
+        check::<1>(&raw, lo, len, periodic, rfrac, cells_per_radius);
+        check::<2>(&raw, lo, len, periodic, rfrac, cells_per_radius);
+        check::<3>(&raw, lo, len, periodic, rfrac, cells_per_radius);
     }
 }
 
@@ -644,5 +691,48 @@ fn a_verlet_list_within_a_smaller_radius_asks_less_of_its_source() {
             verlet.rebuild_within(Par::Seq, &cells, p.x(), &dom, bad),
             Err(Error::InvalidParameter { name: "radius", .. })
         ));
+    }
+}
+
+/// The grid's fineness: refused outside 1..=MAX with nothing changed; every accepted value
+/// finds the same pairs (the brute-force property above covers all of them), and the reach
+/// covers the radius.
+#[test]
+fn cells_per_radius_outside_its_range_is_refused_and_changes_nothing() {
+    let mut cells = CellList::<f64, 3>::new();
+    assert_eq!(
+        cells.cells_per_radius(),
+        2,
+        "two cells per radius in 3D by default"
+    );
+    assert_eq!(CellList::<f64, 2>::new().cells_per_radius(), 1);
+    let max = CellList::<f64, 3>::MAX_CELLS_PER_RADIUS;
+    for k in [0, max + 1, usize::MAX] {
+        assert!(matches!(
+            cells.set_cells_per_radius(k),
+            Err(Error::InvalidParameter {
+                name: "cells_per_radius",
+                ..
+            })
+        ));
+        assert_eq!(cells.cells_per_radius(), 2);
+    }
+    let dom = Domain::<f64, 3>::unit_periodic();
+    // 8³ particles: enough that the grid is not capped at a few cells per particle.
+    let mut p = Particles::<f64, 3>::new();
+    for k in 0..512 {
+        let x =
+            SVector::<f64, 3>::from([k % 8, (k / 8) % 8, k / 64].map(|i| (i as f64 + 0.5) / 8.0));
+        p.push(x, SVector::zeros(), 1.0, 1.0, 0.0).unwrap();
+    }
+    for k in 1..=max {
+        cells.set_cells_per_radius(k).unwrap();
+        cells.rebuild(&mut p, &dom, 0.27).unwrap();
+        // floor(k / 0.27) cells per axis (3, 7, 11), and the least reach whose cells span the
+        // radius: k itself here.
+        let n = (k as f64 / 0.27).floor();
+        assert_eq!(cells.cells(), [n as usize; 3]);
+        assert_eq!(cells.reach(), [k; 3]);
+        assert!(k as f64 / n >= 0.27 && (k - 1) as f64 / n < 0.27);
     }
 }

@@ -6,7 +6,9 @@ use crate::math::real::Real;
 use crate::particles::{Column, DefaultStore, Domain, ParticleSet, Store};
 use nalgebra::SVector;
 
-/// A uniform grid of cells of edge ≥ the search radius, particles sorted by cell.
+/// A uniform grid of cells of edge ≥ the search radius divided by
+/// [`cells_per_radius`](CellList::cells_per_radius) (one in 1D and 2D, two in 3D), particles
+/// sorted by cell.
 ///
 /// [`CellList::rebuild`] validates every position, wraps periodic coordinates into the box,
 /// counting-sorts the particles by cell and **reorders the caller's particle set** accordingly
@@ -16,7 +18,8 @@ use nalgebra::SVector;
 /// [`Error::CapacityExceeded`] and the particles are left untouched.
 ///
 /// Neighbours are visited in a fixed order (stencil row, then index), with the periodic image
-/// chosen per stencil cell, so every gather sums in the same order on every run.
+/// chosen per stencil cell, so every gather sums in the same order on every run. Stencil cells
+/// farther from the particle than the radius are skipped (they hold no pair).
 pub struct CellList<T: Real, const D: usize, S: Store = DefaultStore, C: Store = S> {
     lo: [T; D],
     inv_cell: [T; D],

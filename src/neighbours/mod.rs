@@ -44,8 +44,8 @@ pub trait Neighbours<T: Real, const D: usize>: Sync {
     /// `Ok` when `x` is still a set this structure answers correctly for a kernel of support
     /// radius `support`: every pair closer than `support` in `x` is among the pairs it visits.
     /// Positions may change after a rebuild by what the structure allows: a [`CellList`] up to
-    /// half of what its cells' edge leaves beyond `support` (particles move between the stages
-    /// of a time step), a [`VerletList`] by half of what its radius leaves beyond `support`, a
+    /// half of what its stencil's reach (k cells of edge e: k·e ≥ its radius) leaves beyond
+    /// `support` (particles move between the stages of a time step), a [`VerletList`] by half of what its radius leaves beyond `support`, a
     /// [`PairList`] not at all (it replays the separations it stored).
     ///
     /// Every operator ([`Sph::gather`](crate::Sph::gather) and the interpolation) calls it once

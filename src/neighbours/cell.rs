@@ -432,6 +432,34 @@ impl<T: Real, const D: usize, S: Store, C: Store> PointNeighbours<T, D> for Cell
 }
 
 impl<T: Real, const D: usize, S: Store, C: Store> CellList<T, D, S, C> {
+    /// The cells along axis 0 (per offset: cell, shift, squared gap) within the radius of a
+    /// row whose other axes leave the squared gap `near`: one run of offsets, in at most three
+    /// contiguous segments (split where axis 0 wraps), merged when adjacent.
+    #[inline(always)]
+    fn segments(
+        &self,
+        cell: &[usize; STENCIL],
+        shift: &[T; STENCIL],
+        gap2: &[T; STENCIL],
+        near: T,
+    ) -> ([(usize, usize, T); 3], usize) {
+        let mut seg = [(0usize, 0usize, T::zero()); 3];
+        let mut nseg = 0;
+        for t in 0..2 * self.reach[0] + 1 {
+            if near + gap2[t] >= self.radius2 {
+                continue;
+            }
+            let (c, s0) = (cell[t], shift[t]);
+            if nseg > 0 && seg[nseg - 1].1 + 1 == c && seg[nseg - 1].2 == s0 {
+                seg[nseg - 1].1 = c;
+            } else {
+                seg[nseg] = (c, c, s0);
+                nseg += 1;
+            }
+        }
+        (seg, nseg)
+    }
+
     /// The traversal behind [`Neighbours::for_each`] and [`PointNeighbours::for_each_near`]: every
     /// particle within the radius of `xi`, which lies in the cell with coordinates `ci`.
     ///
@@ -489,27 +517,9 @@ impl<T: Real, const D: usize, S: Store, C: Store> CellList<T, D, S, C> {
         // Branch-free compaction buffers (see below), initialised once per particle.
         let mut acc_j = [0u32; CHUNK];
         let mut acc_r2 = [T::zero(); CHUNK];
-        // Along axis 0 the row's cells within reach of xi are one run of offsets, in at most
-        // three contiguous segments (split where axis 0 wraps), merged when adjacent: the
-        // same for every row unless the cells are culled.
-        let segments = |near: T| {
-            let mut seg = [(0usize, 0usize, T::zero()); 3];
-            let mut nseg = 0;
-            for t in 0..width(0) {
-                if near + gap2[0][t] >= self.radius2 {
-                    continue;
-                }
-                let (c, s0) = (cell[0][t], shift[0][t]);
-                if nseg > 0 && seg[nseg - 1].1 + 1 == c && seg[nseg - 1].2 == s0 {
-                    seg[nseg - 1].1 = c;
-                } else {
-                    seg[nseg] = (c, c, s0);
-                    nseg += 1;
-                }
-            }
-            (seg, nseg)
-        };
-        let (mut seg, mut nseg) = segments(T::zero());
+        // Along axis 0 the row's cells within reach of xi: the same for every row unless the
+        // cells are culled.
+        let (mut seg, mut nseg) = self.segments(&cell[0], &shift[0], &gap2[0], T::zero());
         // Rows: the (2k + 1)^(D−1) offsets on the other axes, axis 1 fastest.
         let mut rows = 1;
         for a in 1..D {
@@ -541,7 +551,7 @@ impl<T: Real, const D: usize, S: Store, C: Store> CellList<T, D, S, C> {
                 continue;
             }
             if self.cull {
-                (seg, nseg) = segments(near);
+                (seg, nseg) = self.segments(&cell[0], &shift[0], &gap2[0], near);
             }
             for &(first, last, s0) in &seg[..nseg] {
                 let (lo, hi) = (

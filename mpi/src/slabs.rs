@@ -119,12 +119,14 @@ mod tests {
                     // of it (periodically) and only with those.
                     let h = s.holders(row);
                     for r in 0..ranks {
-                        let own = s.owned(r);
-                        let near = (1..=reach).any(|d| {
-                            (own.start + rows * d - d) % rows == row
-                                || (own.end + d - 1) % rows == row
-                        });
-                        let copy = near && !own.contains(&row);
+                        // The periodic distance in rows from the row to the slab.
+                        let away = s
+                            .owned(r)
+                            .map(|o| (row + rows - o) % rows)
+                            .map(|d| d.min(rows - d))
+                            .min()
+                            .unwrap();
+                        let copy = (1..=reach).contains(&away);
                         assert_eq!(h[1..].contains(&r), copy, "row {row}, rank {r}");
                         // Copies come from the neighbouring slabs only.
                         if copy && ranks > 2 {

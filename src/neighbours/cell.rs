@@ -35,6 +35,8 @@ pub struct CellList<T: Real, const D: usize, S: Store = DefaultStore, C: Store =
     /// How much nearer than its box a cell's particle may lie, per axis, when the traversal
     /// culls cells: the largest slack `check_positions` allows, plus round-off.
     give: [T; D],
+    /// Whether the traversal culls cells: only where some axis reaches two cells or more. With
+    /// one cell per side the gaps cost more than the few corner candidates they save.
     cull: bool,
     radius: T,
     radius2: T,
@@ -178,10 +180,9 @@ impl<T: Real, const D: usize, S: Store, C: Store> CellList<T, D, S, C> {
         let budget = (CELLS_PER_PARTICLE * n + 64) as f64;
         let per_axis_cap = libm_pow(budget, 1.0 / D as f64).max(1.0);
         domain.check_radius(radius)?;
-        let per_radius = self.cells_per_radius;
+        let k = T::of(self.cells_per_radius as f64);
         for a in 0..D {
             let l = domain.length(a);
-            let k = T::of(per_radius as f64);
             let fit = (l * k / radius).floor().as_f64().clamp(1.0, per_axis_cap);
             ncell[a] = fit as usize;
         }
@@ -362,8 +363,7 @@ impl<T: Real, const D: usize, S: Store, C: Store> CellList<T, D, S, C> {
         let mut free = [false; D];
         for a in 0..D {
             free[a] = self.ncell[a] == 1;
-            let edge = self.length[a] / T::of(self.ncell[a] as f64);
-            let reach = T::of(self.reach[a] as f64) * edge;
+            let reach = T::of(self.reach[a] as f64) * self.edge[a];
             let s = ((reach - support) * T::of(0.5)).max(T::zero()) * self.inv_cell[a];
             // A few ulps of the largest cell coordinate: the binning computed the same number.
             slack[a] = s + T::of(4.0 * T::EPS * self.ncell[a] as f64);

@@ -1066,12 +1066,12 @@ where
         let two = T::of(2.0);
         let adjoint_walls = self.params.walls != Walls::Mirrored;
         let extrapolate = extrapolate || self.params.walls != Walls::Dynamic;
-        let op = sph.sum_skipping(
+        let op = sph.sum_kernel_skipping(
             |i| (!tag[i].wall).then_some((T::zero(), zero, zero)),
             |_| (T::zero(), T::zero(), zero, zero),
-            move |(sw, sp, su, sr), _, j, rij, r| {
+            |r| sph.w(r),
+            move |(sw, sp, su, sr), _, j, rij, _, wv| {
                 if !tag[j].wall {
-                    let wv = sph.w(r);
                     *sw += wv;
                     *sp += p[j] * wv;
                     *su += u[j] * wv;
@@ -1218,12 +1218,13 @@ where
         if S::SURFACE_ON_W || S::SURFACE_CORRECTED.is_some() {
             // ∇·r with w: below 0.95 ν the support is truncated by a free surface.
             let (x, vol, tag) = (particles.x(), particles.vol(), particles.extra());
-            let op = sph.sum_skipping(
+            let op = sph.sum_kernel_skipping(
                 |i| tag[i].wall.then_some(T::of(D as f64)),
                 |_| T::zero(),
-                move |d, _, j, _, r| {
+                |r| sph.grad_factor_w(r),
+                move |d, _, j, _, r, g| {
                     if r > T::zero() {
-                        *d -= sph.grad_factor_w(r) * vol[j] * r * r;
+                        *d -= g * vol[j] * r * r;
                     }
                 },
                 |_, d| d,
@@ -1388,7 +1389,7 @@ where
                 pt
             }
         };
-        let op = sph.sum_skipping(
+        let op = sph.sum_kernel_skipping(
             // The adjoint's momentum needs Q of mirrored walls too, and dynamic walls their rates.
             move |i| {
                 (tag[i].wall && !dynamic && !(adjoint && momentum))
@@ -1406,7 +1407,9 @@ where
                 ufi: u_f[i],
                 ..Pair::default()
             },
-            move |s, i, j, rij, r| {
+            // ∇φ_N's factor, evaluated over a batch of candidates by a Verlet list.
+            |r| sph.grad_factor(r),
+            move |s, i, j, rij, r, g_phi| {
                 // The dissipative pair sums, with gd = ∇-factor × V_j.
                 let dissipate = |s: &mut Pair<T, D>, gd: T| {
                     // A free-slip wall exerts no viscous force (Adami et al. 2012).
@@ -1439,7 +1442,7 @@ where
                         // other pair.
                         let mut buf = [T::zero(); MAX_SIDE];
                         let plain = if r > T::zero() {
-                            rij * (sph.grad_factor(r) * vol[j])
+                            rij * (g_phi * vol[j])
                         } else {
                             zero
                         };
@@ -1466,7 +1469,7 @@ where
                             let gd = if on_w {
                                 sph.grad_factor_w(r) * vol[j]
                             } else {
-                                sph.grad_factor(r) * vol[j]
+                                g_phi * vol[j]
                             };
                             dissipate(s, gd);
                         }
@@ -1478,7 +1481,7 @@ where
                     let gv = if truncated {
                         sph.grad_factor_w(r) * vol[j]
                     } else {
-                        sph.grad_factor(r) * vol[j]
+                        g_phi * vol[j]
                     };
                     // The dissipative pair sums' kernel.
                     let gd = if on_w && !truncated {
@@ -1761,12 +1764,13 @@ where
         let cap = T::of(0.1) * h;
         let (x, vol, tag) = (particles.x(), particles.vol(), particles.extra());
         let sph = &self.sph;
-        let op = sph.sum_skipping(
+        let op = sph.sum_kernel_skipping(
             |i| tag[i].wall.then(SVector::<T, D>::zeros),
             |_| (SVector::<T, D>::zeros(), T::zero()),
-            move |(g, div), _, j, rij, r| {
+            |r| sph.grad_factor_w(r),
+            move |(g, div), _, j, rij, r, gw| {
                 if r > T::zero() {
-                    let gv = sph.grad_factor_w(r) * vol[j];
+                    let gv = gw * vol[j];
                     *g += rij * gv;
                     if P::Shifting::SURFACE {
                         *div -= gv * r * r;

@@ -56,25 +56,33 @@ pub trait Neighbours<T: Real, const D: usize>: Sync {
     /// the first particle that moved too far.
     fn check_positions(&self, x: &[SVector<T, D>], support: T) -> Result<(), Error>;
 
-    /// [`Neighbours::for_each`] for the neighbours with |r_ij|·`scale` < `end` only: the pairs
-    /// within a kernel's support, for `scale` = 1/h and `end` its support in q (the test
+    /// [`Neighbours::for_each`] for the neighbours with |r_ij|·`scale` < `end` only, with a
+    /// radial factor: calls `f(j, r_ij, |r_ij|, g(|r_ij|))`. These are the pairs within a
+    /// kernel's support for `scale` = 1/h and `end` its support in q (the test
     /// [`Sph::gather`](crate::Sph::gather) applies for a
-    /// [`PairSum::WITHIN_SUPPORT`](crate::ops::PairSum::WITHIN_SUPPORT) sum). The same calls
-    /// in the same order as `for_each` followed by that test; a structure may compute the
-    /// separations of a batch of candidates at once (the [`VerletList`] does), which changes
-    /// no bit of them.
+    /// [`PairSum::WITHIN_SUPPORT`](crate::ops::PairSum::WITHIN_SUPPORT) sum), and `g` the
+    /// kernel the pair term reads ([`PairSum::kernel`](crate::ops::PairSum::kernel)). The same
+    /// calls in the same order as `for_each` followed by that test. A structure may compute the
+    /// separations and `g` for a batch of candidates at once (the [`VerletList`] does, and the
+    /// compiler vectorises both), which changes no bit of them: `g` must be a pure function of
+    /// the distance, and may be evaluated for candidates that are not visited.
     #[inline(always)]
-    fn for_each_within<F: FnMut(usize, SVector<T, D>, T)>(
+    fn for_each_within<G, F>(
         &self,
         x: &[SVector<T, D>],
         i: usize,
         scale: T,
         end: T,
+        g: G,
         mut f: F,
-    ) -> Result<(), Error> {
+    ) -> Result<(), Error>
+    where
+        G: Fn(T) -> T,
+        F: FnMut(usize, SVector<T, D>, T, T),
+    {
         self.for_each(x, i, |j, rij, r| {
             if r * scale < end {
-                f(j, rij, r)
+                f(j, rij, r, g(r))
             }
         })
     }

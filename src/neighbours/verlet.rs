@@ -13,6 +13,13 @@ use nalgebra::SVector;
 /// Candidates per batch of [`VerletList`]'s `for_each_within`.
 const LANES: usize = 16;
 
+/// Whether `for_each_within` evaluates the radial factor over a whole batch (vectorised) or per
+/// visited pair. Over a batch it also runs for the lanes that are not visited (the row's tail,
+/// the skin), which only pays where a vector holds four f64 or more: with SSE2's two the
+/// batched kernel measured 0.84-0.92x the per-pair one, with AVX-512 1.2-1.6x
+/// (docs/bench-operators.md). A compile-time choice: no dispatch in the loop.
+const BATCH_KERNEL: bool = cfg!(any(target_feature = "avx2", target_feature = "avx512f"));
+
 /// The neighbour candidates of every particle, found once by another [`Neighbours`] at its
 /// radius and replayed, with the separations recomputed from the current positions, by every
 /// pass until a particle has moved too far (a Verlet list; compressed rows of indices).
@@ -437,23 +444,31 @@ impl<T: Real, const D: usize, S: Store, P: Store> Neighbours<T, D> for VerletLis
 
     /// The candidates in batches of sixteen: their coordinates are loaded lane by lane (a
     /// gather), then the separations, distances and both tests run over the batch with no
-    /// branch, which the compiler vectorises; the kept lanes are then visited in order. The
-    /// separations are `for_each`'s to the bit (the same operations per lane), so the calls
-    /// are the same. Lanes beyond a row's end hold stale finite values and are not visited.
+    /// branch, which the compiler vectorises (and the radial factor `g` with them where the
+    /// target has wide vectors, see `BATCH_KERNEL`); the kept lanes are then visited in order.
+    /// The separations are `for_each`'s to the bit (the same operations per lane), and `g` is
+    /// the same function of the same distance, so the calls are the same. Lanes beyond a
+    /// row's end hold stale finite values and are not visited.
     #[inline(always)]
-    fn for_each_within<F: FnMut(usize, SVector<T, D>, T)>(
+    fn for_each_within<G, F>(
         &self,
         x: &[SVector<T, D>],
         i: usize,
         scale: T,
         end: T,
+        g: G,
         mut f: F,
-    ) -> Result<(), Error> {
+    ) -> Result<(), Error>
+    where
+        G: Fn(T) -> T,
+        F: FnMut(usize, SVector<T, D>, T, T),
+    {
         check_call(self.built_for(), x.len(), i)?;
         let xi = x[i];
         let (lo, hi) = (self.offsets[i] as usize, self.offsets[i + 1] as usize);
         let mut rs = [[T::zero(); LANES]; D];
         let mut rr = [T::zero(); LANES];
+        let mut gs = [T::zero(); LANES];
         let mut keep = [false; LANES];
         for js in self.j[lo..hi].chunks(LANES) {
             for (lane, &j) in js.iter().enumerate() {
@@ -472,11 +487,20 @@ impl<T: Real, const D: usize, S: Store, P: Store> Neighbours<T, D> for VerletLis
                 }
                 let r = r2.sqrt();
                 rr[lane] = r;
+                if BATCH_KERNEL {
+                    gs[lane] = g(r);
+                }
                 keep[lane] = (r2 < self.radius2) & (r * scale < end);
             }
             for (lane, &j) in js.iter().enumerate() {
                 if keep[lane] {
-                    f(j as usize, SVector::from_fn(|a, _| rs[a][lane]), rr[lane]);
+                    let k = if BATCH_KERNEL { gs[lane] } else { g(rr[lane]) };
+                    f(
+                        j as usize,
+                        SVector::from_fn(|a, _| rs[a][lane]),
+                        rr[lane],
+                        k,
+                    );
                 }
             }
         }

@@ -69,11 +69,12 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
             u_f,
             ..
         } = *f;
-        let op = self.sum(
+        let op = self.sum_kernel(
             |_| T::zero(),
-            move |s, i, j, rij, r| {
+            |r| self.grad_factor(r),
+            move |s, i, j, rij, r, g| {
                 if r > T::zero() {
-                    let gv = self.grad_factor(r) * vol[j];
+                    let gv = g * vol[j];
                     *s += divergence_term(u[i], u_f[j], rho_f[j], rij, gv);
                 }
             },
@@ -102,11 +103,12 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
             u_f,
             ..
         } = *f;
-        let op = self.sum(
+        let op = self.sum_kernel(
             |_| SMatrix::<T, D, D>::zeros(),
-            move |s, i, j, rij, r| {
+            |r| self.grad_factor(r),
+            move |s, i, j, rij, r, g| {
                 if r > T::zero() {
-                    let gv = self.grad_factor(r) * vol[j];
+                    let gv = g * vol[j];
                     *s += outer(&(u[i] - u_f[j]), &(rij * (gv * rho_f[j])));
                 }
             },
@@ -132,11 +134,12 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
             rho_f,
             ..
         } = *f;
-        let op = self.sum(
+        let op = self.sum_kernel(
             |i| (SVector::<T, D>::zeros(), p[i] / rho[i]),
-            move |(s, ai), i, j, rij, r| {
+            |r| self.grad_factor(r),
+            move |(s, ai), i, j, rij, r, g| {
                 if r > T::zero() {
-                    let gv = self.grad_factor(r) * vol[j];
+                    let gv = g * vol[j];
                     *s += gradient_term(*ai, rho_f[i], p[j] / rho[j], rho_f[j], rij, gv);
                 }
             },
@@ -159,11 +162,12 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         let Fields {
             x, vol, rho, rho_f, ..
         } = *f;
-        let op = self.sum(
+        let op = self.sum_kernel(
             |i| (SVector::<T, D>::zeros(), sigma[i] / rho[i]),
-            move |(s, si), i, j, rij, r| {
+            |r| self.grad_factor(r),
+            move |(s, si), i, j, rij, r, g| {
                 if r > T::zero() {
-                    let gv = self.grad_factor(r) * vol[j];
+                    let gv = g * vol[j];
                     *s += stress_term(si, rho_f[i], &sigma[j], rho[j], rho_f[j], rij, gv);
                 }
             },
@@ -186,11 +190,12 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         check_len(Quantity::Volume, n, vol.len())?;
         l.check(n)?;
         let half = T::of(0.5);
-        let op = self.sum(
+        let op = self.sum_kernel(
             |_| T::zero(),
-            move |s, i, j, _, r| {
+            |r| self.grad_factor(r),
+            move |s, i, j, _, r, g| {
                 if r > T::zero() {
-                    let gv = self.grad_factor(r) * vol[j];
+                    let gv = g * vol[j];
                     *s += laplacian_pair(l, i, j) * gv;
                 }
             },
@@ -226,7 +231,7 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         } = *f;
         let half = T::of(0.5);
         let zero = SVector::<T, D>::zeros();
-        let op = self.sum(
+        let op = self.sum_kernel(
             |i| {
                 (
                     T::zero(),
@@ -237,9 +242,10 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
                     sigma[i] / rho[i],
                 )
             },
-            move |(sd, sg, ss, sl, ai, si), i, j, rij, r| {
+            |r| self.grad_factor(r),
+            move |(sd, sg, ss, sl, ai, si), i, j, rij, r, g| {
                 if r > T::zero() {
-                    let gv = self.grad_factor(r) * vol[j];
+                    let gv = g * vol[j];
                     let bi = rho_f[i];
                     *sd += divergence_term(u[i], u_f[j], rho_f[j], rij, gv);
                     *sg += gradient_term(*ai, bi, p[j] / rho[j], rho_f[j], rij, gv);

@@ -105,9 +105,10 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         out: FluidOutputs<'_, T, D>,
     ) -> Result<(), Error> {
         let Fields { x, vol, .. } = *f;
-        let op = self.sum(
+        let op = self.sum_kernel(
             |_| (T::zero(), T::zero(), SVector::<T, D>::zeros()),
-            move |acc, i, j, _, r| fit_term::<DIFF, T, D>(f, acc, i, j, self.w(r) * vol[j]),
+            |r| self.w(r),
+            move |acc, i, j, _, _, w| fit_term::<DIFF, T, D>(f, acc, i, j, w * vol[j]),
             |i, acc| fit_finish::<DIFF, T, D>(f, i, acc),
         );
         self.gather(par, nb, x, &op, out.rows())
@@ -197,17 +198,19 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         check_len(Quantity::Coefficient, n, field.len())?;
         match form {
             FitForm::Direct => {
-                let op = self.sum(
+                let op = self.sum_kernel(
                     |_| T::zero(),
-                    move |s, _, j, _, r| *s += field[j] * (self.w(r) * vol[j]),
+                    |r| self.w(r),
+                    move |s, _, j, _, _, w| *s += field[j] * (w * vol[j]),
                     |_, s| s,
                 );
                 self.gather(par, nb, x, &op, out)
             }
             FitForm::Difference => {
-                let op = self.sum(
+                let op = self.sum_kernel(
                     |_| T::zero(),
-                    move |s, i, j, _, r| *s += (field[i] - field[j]) * (self.w(r) * vol[j]),
+                    |r| self.w(r),
+                    move |s, i, j, _, _, w| *s += (field[i] - field[j]) * (w * vol[j]),
                     |i, s| field[i] - s,
                 );
                 self.gather(par, nb, x, &op, out)
@@ -228,9 +231,10 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         let n = x.len();
         check_len(Quantity::Volume, n, vol.len())?;
         check_len(Quantity::Coefficient, n, filtered.len())?;
-        let op = self.sum(
+        let op = self.sum_kernel(
             |_| T::zero(),
-            move |s, _, j, _, r| *s += filtered[j] * self.phi(r) * vol[j],
+            |r| self.phi(r),
+            move |s, _, j, _, _, phi| *s += filtered[j] * phi * vol[j],
             |_, s| s,
         );
         self.gather(par, nb, x, &op, out)
@@ -254,10 +258,11 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
             u_f,
             ..
         } = *f;
-        let op = self.sum(
+        let op = self.sum_kernel(
             |_| (T::zero(), T::zero(), SVector::<T, D>::zeros()),
-            move |(sr, sp, su), _, j, _, r| {
-                let pv = self.phi(r) * vol[j];
+            |r| self.phi(r),
+            move |(sr, sp, su), _, j, _, _, phi| {
+                let pv = phi * vol[j];
                 *sr += rho_f[j] * pv;
                 *sp += p_f[j] * pv;
                 *su += u_f[j] * (rho_f[j] * pv);

@@ -77,6 +77,27 @@ pub trait PairSum<T: Real, const D: usize>: Sync {
     /// first, as the crate's operators do.) `false`, the default, visits every pair within the
     /// structure's radius.
     const WITHIN_SUPPORT: bool = false;
+    /// The radial factor the pair term reads at distance `r` (w(r), φ_N(r) or a gradient
+    /// factor such as [`Sph::grad_factor`]), for a [`PairSum::WITHIN_SUPPORT`] sum: the
+    /// traversal evaluates it for a batch of candidates at once, where the compiler can
+    /// vectorise it (see [`Neighbours::for_each_within`]), and hands it to
+    /// [`PairSum::pair_with`]. It must be a pure function of `r`; it is also evaluated for
+    /// candidates that are not visited (beyond the support, or i itself at r = 0 for a
+    /// gradient factor), whose values are discarded. The default is zero, for a term that
+    /// evaluates its kernel in [`PairSum::pair`].
+    #[inline(always)]
+    fn kernel(&self, _r: T) -> T {
+        T::zero()
+    }
+    /// [`PairSum::pair`] with `k` = [`PairSum::kernel`]`(r)` evaluated by the traversal; the
+    /// default ignores `k` and calls `pair`. An operator that overrides `kernel` computes the
+    /// same term from `k` here as `pair` does from `kernel(r)`, so either path gives its sums to
+    /// the bit.
+    #[inline(always)]
+    fn pair_with(&self, acc: &mut Self::Acc, i: usize, j: usize, rij: &SVector<T, D>, r: T, k: T) {
+        let _ = k;
+        self.pair(acc, i, j, rij, r)
+    }
 }
 
 /// Output buffers written one particle's row at a time: a slice, or a tuple of slices of equal
@@ -151,6 +172,27 @@ rows_tuple!(A 0, B 1);
 rows_tuple!(A 0, B 1, C 2);
 rows_tuple!(A 0, B 1, C 2, E 3);
 
+/// The rows of a [`PairSum`] built from closures: `skip`, `init` and `finish` call its fields
+/// of those names, with accumulator `A` and row `R`.
+macro_rules! closure_rows {
+    () => {
+        type Acc = A;
+        type Row = R;
+        #[inline(always)]
+        fn skip(&self, i: usize) -> Option<R> {
+            (self.skip)(i)
+        }
+        #[inline(always)]
+        fn init(&self, i: usize) -> A {
+            (self.init)(i)
+        }
+        #[inline(always)]
+        fn finish(&self, i: usize, acc: A) -> R {
+            (self.finish)(i, acc)
+        }
+    };
+}
+
 /// A [`PairSum`] from closures (skip, init, pair, finish): how the crate's own operators are
 /// written (see [`Sph::sum`]); `CUT` is its [`PairSum::WITHIN_SUPPORT`].
 pub(crate) struct Sum<K, I, P, F, const CUT: bool = true> {
@@ -189,24 +231,47 @@ where
     P: Fn(&mut A, usize, usize, &SVector<T, D>, T) + Sync,
     F: Fn(usize, A) -> R + Sync,
 {
-    type Acc = A;
-    type Row = R;
+    closure_rows!();
     const WITHIN_SUPPORT: bool = CUT;
-    #[inline(always)]
-    fn skip(&self, i: usize) -> Option<R> {
-        (self.skip)(i)
-    }
-    #[inline(always)]
-    fn init(&self, i: usize) -> A {
-        (self.init)(i)
-    }
     #[inline(always)]
     fn pair(&self, acc: &mut A, i: usize, j: usize, rij: &SVector<T, D>, r: T) {
         (self.pair)(acc, i, j, rij, r)
     }
+}
+
+/// A [`PairSum`] whose pair term reads one radial factor `kernel(r)`, evaluated by the traversal
+/// for a batch of candidates at once ([`PairSum::kernel`]): the closures (skip, init, kernel,
+/// pair, finish), the pair term `pair(acc, i, j, r_ij, r, k)`. Always cut at the support.
+pub(crate) struct KernelSum<K, I, G, P, F> {
+    pub(super) skip: K,
+    pub(super) init: I,
+    pub(super) kernel: G,
+    pub(super) pair: P,
+    pub(super) finish: F,
+}
+
+impl<T, const D: usize, A, R, K, I, G, P, F> PairSum<T, D> for KernelSum<K, I, G, P, F>
+where
+    T: Real,
+    K: Fn(usize) -> Option<R> + Sync,
+    I: Fn(usize) -> A + Sync,
+    G: Fn(T) -> T + Sync,
+    P: Fn(&mut A, usize, usize, &SVector<T, D>, T, T) + Sync,
+    F: Fn(usize, A) -> R + Sync,
+{
+    closure_rows!();
+    const WITHIN_SUPPORT: bool = true;
     #[inline(always)]
-    fn finish(&self, i: usize, acc: A) -> R {
-        (self.finish)(i, acc)
+    fn pair(&self, acc: &mut A, i: usize, j: usize, rij: &SVector<T, D>, r: T) {
+        (self.pair)(acc, i, j, rij, r, (self.kernel)(r))
+    }
+    #[inline(always)]
+    fn kernel(&self, r: T) -> T {
+        (self.kernel)(r)
+    }
+    #[inline(always)]
+    fn pair_with(&self, acc: &mut A, i: usize, j: usize, rij: &SVector<T, D>, r: T, k: T) {
+        (self.pair)(acc, i, j, rij, r, k)
     }
 }
 
@@ -285,6 +350,52 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         self.sum_skipping(|_| None, init, pair, finish)
     }
 
+    /// [`Sph::sum`] with the pair term's radial factor `kernel(r)` passed to it as `k`, so
+    /// that a Verlet list's batched visit can evaluate the kernel over a batch of candidates
+    /// ([`KernelSum`]).
+    #[inline(always)]
+    pub(crate) fn sum_kernel<A, R, I, G, P, Fin>(
+        &self,
+        init: I,
+        kernel: G,
+        pair: P,
+        finish: Fin,
+    ) -> KernelSum<impl Fn(usize) -> Option<R> + Sync, I, G, P, Fin>
+    where
+        I: Fn(usize) -> A + Sync,
+        G: Fn(T) -> T + Sync,
+        P: Fn(&mut A, usize, usize, &SVector<T, D>, T, T) + Sync,
+        Fin: Fn(usize, A) -> R + Sync,
+    {
+        self.sum_kernel_skipping(|_| None, init, kernel, pair, finish)
+    }
+
+    /// [`Sph::sum_kernel`] with `skip(i)` as in [`Sph::sum_skipping`].
+    #[inline(always)]
+    pub(crate) fn sum_kernel_skipping<A, R, K, I, G, P, Fin>(
+        &self,
+        skip: K,
+        init: I,
+        kernel: G,
+        pair: P,
+        finish: Fin,
+    ) -> KernelSum<K, I, G, P, Fin>
+    where
+        K: Fn(usize) -> Option<R> + Sync,
+        I: Fn(usize) -> A + Sync,
+        G: Fn(T) -> T + Sync,
+        P: Fn(&mut A, usize, usize, &SVector<T, D>, T, T) + Sync,
+        Fin: Fn(usize, A) -> R + Sync,
+    {
+        KernelSum {
+            skip,
+            init,
+            kernel,
+            pair,
+            finish,
+        }
+    }
+
     /// [`Sph::sum`] with `skip(i)`: `Some(row)` writes `row` for particle i without visiting
     /// its neighbours (see [`PairSum::skip`]). For a pair term that does not vanish beyond the
     /// support, [`Sum::every_pair`].
@@ -343,8 +454,9 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
             let () = Self::CUT_IS_THE_SUPPORT;
             // The kernels' own test, on the same q = r/h (`Sph::w`): zero from `end` on.
             let (inv_h, end) = (self.inv_h, T::of(F::SUPPORT));
-            nb.for_each_within(x, i, inv_h, end, |j, rij, r| {
-                op.pair(&mut acc, i, j, &rij, r)
+            let kernel = |r| op.kernel(r);
+            nb.for_each_within(x, i, inv_h, end, kernel, |j, rij, r, k| {
+                op.pair_with(&mut acc, i, j, &rij, r, k)
             })
         } else {
             nb.for_each(x, i, |j, rij, r| op.pair(&mut acc, i, j, &rij, r))

@@ -499,11 +499,16 @@ fn cell_ranges_cover_the_particles_once_and_refuse_other_cells() {
 }
 
 /// `for_each_within` makes exactly the calls of `for_each` whose |r_ij|·scale < end, in the
-/// same order and with the same bits (the Verlet list computes a batch of separations at once;
-/// `0.0 == -0.0` would hide a sign, hence the bits), for every particle, at a cut inside the
-/// radius and at one beyond it.
+/// same order and with the same bits (the Verlet list computes a batch of separations and of
+/// the radial factor at once; `0.0 == -0.0` would hide a sign, hence the bits), for every
+/// particle, at a cut inside the radius and at one beyond it. The radial factor is a rational
+/// function with a pole at r = 0 (evaluated there for i itself, as a gradient factor is, and
+/// handed over as ∞), so that a lane mixed up with another shows.
 fn check_within<const D: usize>(nb: &impl Neighbours<f64, D>, x: &[SVector<f64, D>]) {
-    let bits = |(j, r, d): (usize, SVector<f64, D>, f64)| (j, r.map(f64::to_bits), d.to_bits());
+    let g = |d: f64| (1.0 - d) / (d * (3.0 + d));
+    let bits = |(j, r, d): (usize, SVector<f64, D>, f64)| {
+        (j, r.map(f64::to_bits), d.to_bits(), g(d).to_bits())
+    };
     for (scale, end) in [(2.5 / nb.radius(), 2.0), (1.0 / nb.radius(), 1.5)] {
         for i in 0..x.len() {
             let want: Vec<_> = visits(nb, x, i)
@@ -512,8 +517,10 @@ fn check_within<const D: usize>(nb: &impl Neighbours<f64, D>, x: &[SVector<f64, 
                 .map(bits)
                 .collect();
             let mut got = Vec::new();
-            nb.for_each_within(x, i, scale, end, |j, r, d| got.push(bits((j, r, d))))
-                .unwrap();
+            nb.for_each_within(x, i, scale, end, g, |j, r, d, k| {
+                got.push((j, r.map(f64::to_bits), d.to_bits(), k.to_bits()))
+            })
+            .unwrap();
             assert_eq!(got, want, "particle {i}, cut at {end}/{scale}");
         }
     }

@@ -256,18 +256,29 @@ fn operators<F: Filter, const D: usize, const N: usize, T: Real>(
                 .unwrap()
         })
     });
+    // The cell list's candidates replayed (no skin), as in `fit`: the batched visit.
+    let mut verlet = VerletList::<T, D>::new();
+    verlet
+        .rebuild(Par::Seq, &s.cells, s.p.x(), &Domain::unit_periodic())
+        .unwrap();
     for (name, par) in pars() {
-        g.bench_function(BenchmarkId::new("fused", name), |b| {
-            b.iter(|| {
-                let out = OperatorOutputs {
-                    divergence: &mut d,
-                    gradient: &mut gr,
-                    stress_divergence: &mut ds,
-                    laplacian: &mut lp,
-                };
-                sph.operators(par, &s.cells, &f, &s.sigma, &l, out).unwrap()
-            })
-        });
+        for (id, verlet) in [("fused", None), ("fused-verlet", Some(&verlet))] {
+            g.bench_function(BenchmarkId::new(id, name), |b| {
+                b.iter(|| {
+                    let out = OperatorOutputs {
+                        divergence: &mut d,
+                        gradient: &mut gr,
+                        stress_divergence: &mut ds,
+                        laplacian: &mut lp,
+                    };
+                    match verlet {
+                        Some(v) => sph.operators(par, v, &f, &s.sigma, &l, out),
+                        None => sph.operators(par, &s.cells, &f, &s.sigma, &l, out),
+                    }
+                    .unwrap()
+                })
+            });
+        }
     }
     g.finish();
 }

@@ -1066,12 +1066,14 @@ where
         let two = T::of(2.0);
         let adjoint_walls = self.params.walls != Walls::Mirrored;
         let extrapolate = extrapolate || self.params.walls != Walls::Dynamic;
-        let op = sph.sum_kernel_skipping(
+        // w only for the fluid neighbours: a kernel evaluated by the traversal would also run
+        // for the wall-wall pairs this pass discards.
+        let op = sph.sum_skipping(
             |i| (!tag[i].wall).then_some((T::zero(), zero, zero)),
             |_| (T::zero(), T::zero(), zero, zero),
-            |r| sph.w(r),
-            move |(sw, sp, su, sr), _, j, rij, _, wv| {
+            move |(sw, sp, su, sr), _, j, rij, r| {
                 if !tag[j].wall {
+                    let wv = sph.w(r);
                     *sw += wv;
                     *sp += p[j] * wv;
                     *su += u[j] * wv;

@@ -563,7 +563,7 @@ fn dynamic_walls(quick: bool) -> Result<String, sphi::Error> {
             },
         ),
         (
-            "SPH-i n = 1, dynamic walls, cap 2 (the driver's default)",
+            "SPH-i n = 1, dynamic walls, cap 2, δ = 0.1 (the driver's default before)",
             Kind::Adjoint1,
             capped,
         ),
@@ -571,6 +571,23 @@ fn dynamic_walls(quick: bool) -> Result<String, sphi::Error> {
             "SPH-i n = 1, dynamic walls, cap 2, h/Δx 2",
             Kind::Adjoint1,
             Variant { hdx: 2.0, ..capped },
+        ),
+        (
+            "SPH-i n = 1, dynamic walls, cap 2, δ = 0 (the driver's default)",
+            Kind::Adjoint1,
+            Variant {
+                delta: 0.0,
+                ..capped
+            },
+        ),
+        (
+            "SPH-i n = 1, dynamic walls, cap 2, δ = 0, CFL 0.3",
+            Kind::Adjoint1,
+            Variant {
+                delta: 0.0,
+                cfl: 0.3,
+                ..capped
+            },
         ),
     ]
     .map(Case::from);
@@ -682,8 +699,9 @@ fn energy_sources(quick: bool) -> Result<String, sphi::Error> {
     let _ = writeln!(
         md,
         "\nThe dam break to T = {t_full} with the adjoint walls (`sphi::model::Walls::Adjoint`, \
-         the driver's default for SPH-i on this scene), the columns of section 2, and textbook \
-         SPH's rows of section 2 again for the cost in the same run.\n\n| variant | N | \
+         the driver's SPH-i default here before section 7's dynamic walls), the columns of \
+         section 2, and textbook SPH's rows of section 2 again for the cost in the same \
+         run.\n\n| variant | N | \
          particles | T reached | z/L at 1 | 1.5 | 2 | 2.5 | max ΔE | s | particle-steps/s \
          |\n|---|---|---|---|---|---|---|---|---|---|---|"
     );

@@ -99,6 +99,21 @@ fn defaults_are_the_documented_ones() {
             Some(2.0)
         )
     );
+    // With dynamic walls no thermal diffusion (it parts ρ from p and a droplet collapses at
+    // N = 40: docs/dam_break.md, section 7); the other walls keep the scene's δ = 0.1.
+    assert_eq!((c.diffusion, c.cfl), (0.0, 0.2));
+    assert_eq!(
+        parse("dam-break --order 1 --walls adjoint")
+            .unwrap()
+            .diffusion,
+        0.1
+    );
+    assert_eq!(
+        parse("dam-break --order 1 --diffusion 0.3")
+            .unwrap()
+            .diffusion,
+        0.3
+    );
     // SPH-i's walls at n ≥ 1: dynamic (capped) on the dam break, adjoint on Poiseuille, where
     // each was measured to win; mirrored elsewhere.
     assert_eq!(parse("dam-break").unwrap().walls, WallsName::Mirrored);

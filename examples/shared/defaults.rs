@@ -24,10 +24,10 @@ pub fn default_cfl(scene: &str) -> f64 {
 }
 
 /// The dynamic walls' pressure cap κ (`sphi::model::Params::wall_cap`) where a run does not
-/// give one: on the dam break it puts SPH-i n = 1's front closer to the experiments than textbook
-/// SPH's at N = 10 and 20 and runs to T = 3.2 there; at N = 40 the capped runs are marginal (κ = 2
-/// stops at T = 2.70 at CFL 0.2, κ = 1.5 at 2.90 at the former step: `docs/dam_break.md`,
-/// section 7 and its notes).
+/// give one: on the dam break, without the thermal diffusion ([`diffusion`]), it puts SPH-i
+/// n = 1's front closer to the experiments than textbook SPH's at N = 20 and 40 and runs to
+/// T = 3.2 at N = 10, 20 and 40 (with δ = 0.1 it stops at T = 2.70 at N = 40:
+/// `docs/dam_break.md`, section 7 and its notes).
 pub const WALL_CAP: f64 = 2.0;
 
 /// SPH-i's walls in the scene named `scene` (its `SceneInfo::name`) at order `order`, with the
@@ -44,6 +44,21 @@ pub fn sph_i_walls(scene: &str, order: usize) -> sphi::model::Walls {
         ("dam-break", _) => sphi::model::Walls::Dynamic,
         ("poiseuille", _) => sphi::model::Walls::Adjoint,
         _ => sphi::model::Walls::Mirrored,
+    }
+}
+
+/// The thermal diffusion δ where a run does not give one: the scene's own (`SceneInfo::diffusion`),
+/// except for SPH-i with dynamic walls on the dam break, where it is 0. There the diffusion acts
+/// on p alone and lets ρ and p part; at N = 40 a droplet of six particles ahead of the tongue
+/// then collapses, ρ rising to 2 ρ₀ while p stays near the hydrostatic scale, and the run stops
+/// at T = 2.70. With δ = 0, ρ = ρ(p) to round-off and the runs reach T = 3.2 at N = 10, 20 and
+/// 40 with the front closer to the experiments and the resting tank closer to hydrostatic
+/// (`docs/dam_break.md`, section 7 and its notes).
+pub fn diffusion(scene: &str, walls: sphi::model::Walls, scene_default: f64) -> f64 {
+    if scene == "dam-break" && walls == sphi::model::Walls::Dynamic {
+        0.0
+    } else {
+        scene_default
     }
 }
 

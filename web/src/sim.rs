@@ -91,7 +91,7 @@ type Remeshed = Terms<LaplacianViscosity<f64>, NoDiffusion, UniformBody<f64, 2>,
 type Shifted =
     Terms<LaplacianViscosity<f64>, NoDiffusion, UniformBody<f64, 2>, FickianShifting<f64>>;
 /// The driver's physics for a free surface: the artificial (Laplacian) viscosity, δ-SPH's
-/// diffusion (δ = 0.1, γ = 1.4), gravity, no shifting.
+/// diffusion (the driver's δ, γ = 1.4), gravity, no shifting.
 type Surface =
     Terms<LaplacianViscosity<f64>, ThermalDiffusion<f64>, UniformBody<f64, 2>, NoShifting>;
 
@@ -162,14 +162,20 @@ fn model(cfg: &Config, setup: &Setup) -> Result<Box<dyn Stepper<f64, 2>>, Error>
         ..Params::default()
     };
     if cfg.scene == SceneKind::DamBreak {
-        let diffusion = ThermalDiffusion::from_delta(0.1, h, setup.eos.c0, 1.4);
-        let physics: Surface = Terms::new(LaplacianViscosity { mu }, diffusion, body, NoShifting);
+        let delta = cfg.scene.info().diffusion;
+        let thermal = |delta| ThermalDiffusion::from_delta(delta, h, setup.eos.c0, 1.4);
         if cfg.baseline {
+            let physics: Surface =
+                Terms::new(LaplacianViscosity { mu }, thermal(delta), body, NoShifting);
             return textbook(h, setup, physics, cfl);
         }
         // The truncated support of a free surface wants the FIT exact for constants, and the
-        // walls are the driver's (both defaults are the driver's).
+        // walls and the diffusion are the driver's (all three defaults are the driver's; its
+        // δ = 0 leaves the diffusion's passes out, here they run at α = 0, to the same bits).
         let walls = crate::defaults::sph_i_walls(name, cfg.order);
+        let delta = crate::defaults::diffusion(name, walls, delta);
+        let physics: Surface =
+            Terms::new(LaplacianViscosity { mu }, thermal(delta), body, NoShifting);
         let params = Params {
             fit_form: FitForm::Difference,
             walls,

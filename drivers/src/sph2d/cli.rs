@@ -214,7 +214,7 @@ pub struct Cli {
     /// End time (for the cavity: the longest time to wait for a steady state).
     #[arg(long)]
     t_end: Option<f64>,
-    /// CFL number of the acoustic time-step limit, in (0, 1].
+    /// CFL number of the acoustic time-step limit, in (0, 1] (default 0.25; 0.2 on the dam break).
     #[arg(long)]
     cfl: Option<f64>,
     /// Smoothing length over particle spacing h/Δx.
@@ -225,7 +225,8 @@ pub struct Cli {
     shifting: Option<f64>,
     /// Thermal diffusion of (4.7) as δ-SPH's δ: α = δ h c₀/(γ − 1) with γ = 1.4, so that the net
     /// density diffusion is δ h c₀ ∇²ρ (0 turns the terms off; 0.1–1 damps pressure noise, at a
-    /// smaller time step). Default 0.1 for the dam break, 0 elsewhere.
+    /// smaller time step). Default 0.1 for the dam break (0 for SPH-i there with dynamic walls, which
+    /// stops at N = 40 with it), 0 elsewhere.
     #[arg(long)]
     diffusion: Option<f64>,
     /// Tensile-instability treatment of a free-surface scene (default none).
@@ -428,12 +429,6 @@ pub fn config(cli: Cli) -> Result<Config, String> {
     if !(t_end.is_finite() && t_end > 0.0) {
         return Err(format!("--t-end {t_end} must be finite and positive"));
     }
-    let cfl = cli
-        .cfl
-        .unwrap_or_else(|| crate::defaults::default_cfl(scene.info().name));
-    if !(cfl > 0.0 && cfl <= 1.0) {
-        return Err(format!("--cfl {cfl} must be in (0, 1]"));
-    }
     // The cavity is remeshed whatever the scheme (with the Shepard density, below: the
     // mass-conserving one fails at its lid's corners, docs/boundaries.md).
     let remesh = cli.remesh.unwrap_or(usize::from(
@@ -465,10 +460,6 @@ pub fn config(cli: Cli) -> Result<Config, String> {
         return Err(format!(
             "--shifting {shifting} must be finite and non-negative"
         ));
-    }
-    let diffusion = cli.diffusion.unwrap_or(scene.info().diffusion);
-    if !(diffusion.is_finite() && (0.0..=10.0).contains(&diffusion)) {
-        return Err(format!("--diffusion {diffusion} must be in [0, 10]"));
     }
     let tensile = match cli.tensile {
         Some(TensileName::Floor) if !free_surface => {
@@ -526,6 +517,18 @@ pub fn config(cli: Cli) -> Result<Config, String> {
             return Err(format!("--wall-cap {k} needs --walls dynamic"));
         }
     };
+    let diffusion = cli.diffusion.unwrap_or_else(|| {
+        crate::defaults::diffusion(scene.info().name, walls.into(), scene.info().diffusion)
+    });
+    if !(diffusion.is_finite() && (0.0..=10.0).contains(&diffusion)) {
+        return Err(format!("--diffusion {diffusion} must be in [0, 10]"));
+    }
+    let cfl = cli
+        .cfl
+        .unwrap_or_else(|| crate::defaults::default_cfl(scene.info().name));
+    if !(cfl > 0.0 && cfl <= 1.0) {
+        return Err(format!("--cfl {cfl} must be in (0, 1]"));
+    }
     let outputs = cli.outputs.unwrap_or(scene.info().outputs);
     if outputs == 0 || outputs > 10_000 {
         return Err(format!("--outputs {outputs} must be in 1..=10000"));

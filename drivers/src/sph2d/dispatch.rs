@@ -113,8 +113,9 @@ fn terms<F: Filter, const N: usize, S: Scheme<f64> + Default>(
         };
     }
     if cfg.scene.scene(cfg.mach, cfg.tensile).info().free_surface {
-        // A free surface: Laplacian (artificial) viscosity and the diffusion type always (δ = 0
-        // is α = 0); the projected shifting and the pressure floor are variants.
+        // A free surface: Laplacian (artificial) viscosity; the diffusion unless δ = 0 (SPH-i's
+        // default with dynamic walls); the projected shifting and the pressure floor are
+        // variants, with the diffusion type always (δ = 0 is α = 0 there).
         #[cfg(feature = "all-terms")]
         {
             use sphi::model::{PressureFloor, SurfaceShifting};
@@ -125,11 +126,17 @@ fn terms<F: Filter, const N: usize, S: Scheme<f64> + Default>(
                 (false, TensileName::Floor) => {
                     run::<F, N, S, L, H, NoShifting, PressureFloor>(cfg, backend)
                 }
+                (false, TensileName::None) if cfg.diffusion == 0.0 => {
+                    run::<F, N, S, L, NoDiffusion, NoShifting, Nt>(cfg, backend)
+                }
                 (false, TensileName::None) => run::<F, N, S, L, H, NoShifting, Nt>(cfg, backend),
             };
         }
         #[cfg(not(feature = "all-terms"))]
         return match (cfg.shifting > 0.0, cfg.tensile) {
+            (false, TensileName::None) if cfg.diffusion == 0.0 => {
+                run::<F, N, S, L, NoDiffusion, NoShifting, Nt>(cfg, backend)
+            }
             (false, TensileName::None) => run::<F, N, S, L, H, NoShifting, Nt>(cfg, backend),
             (true, _) => Err(not_compiled("--shifting on a free surface")),
             (false, TensileName::Floor) => Err(not_compiled("--tensile floor")),

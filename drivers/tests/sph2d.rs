@@ -177,6 +177,16 @@ fn configurations_that_cannot_run_are_refused_before_the_run() {
     refused("dam-break --viscosity stress", "dam break");
     refused("dam-break --tensile nope", "floor");
     refused("dam-break --fit nope", "difference");
+    // The barotropic form needs a diffusion to act through, on a free surface.
+    refused(
+        "taylor-green --diffusion 0.1 --diffusion-form barotropic",
+        "for the dam break",
+    );
+    refused(
+        "dam-break --order 1 --diffusion-form barotropic",
+        "--diffusion > 0",
+    );
+    refused("dam-break --diffusion-form nope", "barotropic");
     refused("dam-break --walls adjoint", "adjoint scheme");
     refused(
         "dam-break --walls dynamic",
@@ -241,6 +251,7 @@ fn a_term_that_is_not_compiled_in_names_its_feature() {
         "taylor-green --viscosity stress",
         "dam-break --tensile floor",
         "dam-break --shifting 0.1",
+        "dam-break --order 1 --diffusion 0.1 --diffusion-form barotropic",
     ] {
         let cfg = parse(args).unwrap();
         let e = sph2d::run(&cfg).unwrap_err();

@@ -91,10 +91,10 @@ pub use scheme::{
 pub use stepper::{Diagnostics, MAX_CFL, Model, Rates, SphI, TimeStepLimits, Wcsph};
 pub use stepping::Stepper;
 pub use terms::{
-    BodyForce, Diffusion, Driven, Euler, FickianShifting, FreeSurface, Inviscid,
-    LaplacianViscosity, Newtonian, NoBodyForce, NoDiffusion, NoShifting, NoTensileTreatment,
-    Physics, PressureFloor, ShiftedViscous, Shifting, SurfaceShifting, Tensile, Terms,
-    ThermalDiffusion, UniformBody, Viscosity, Viscous,
+    BarotropicDiffusion, BodyForce, Diffusion, Driven, Euler, FickianShifting, FreeSurface,
+    Inviscid, LaplacianViscosity, Newtonian, NoBodyForce, NoDiffusion, NoShifting,
+    NoTensileTreatment, Physics, PressureFloor, ShiftedViscous, Shifting, SurfaceShifting, Tensile,
+    Terms, ThermalDiffusion, UniformBody, Viscosity, Viscous,
 };
 
 use crate::error::Error;

@@ -1534,11 +1534,15 @@ where
                 } else {
                     -s.div / rho[i]
                 };
-                let drho = -rho[i] * div;
                 let mut pr = -div;
                 if P::Diffusion::ON {
                     pr += gamma * alpha * half * s.lap_p - alpha * half * s.lap_rho;
                 }
+                let drho = if P::Diffusion::BAROTROPIC {
+                    rho[i] * pr
+                } else {
+                    -rho[i] * div
+                };
                 let dp = rho[i] * c2 * pr;
                 if tag[i].wall {
                     // Its ũ is a FIT of its neighbours' u, so its Q is in ⟨Q⟩.

@@ -84,6 +84,10 @@ impl<T: Real> Viscosity<T> for LaplacianViscosity<T> {
 pub trait Diffusion<T: Real>: Copy + Send + Sync {
     /// Whether the terms are present.
     const ON: bool;
+    /// Whether the continuity equation carries the same terms (over ρc², as dρ = dp/c²), so that
+    /// ρ = ρ(p) stays exact: [`BarotropicDiffusion`]. Otherwise they change p alone, and ρ and p
+    /// part where they act.
+    const BAROTROPIC: bool = false;
     /// Thermal diffusivity α.
     fn alpha(&self) -> T;
     /// Adiabatic index γ.
@@ -119,30 +123,52 @@ impl<T: Real> Diffusion<T> for NoDiffusion {
     }
 }
 
-/// Thermal diffusion with diffusivity `alpha` and adiabatic index `gamma`.
-///
-/// With the weakly compressible κ_s = 1/(ρc₀²) these terms diffuse pressure and density
-/// noise, in the spirit of δ-SPH or EDAC pressure diffusion.
-#[derive(Clone, Copy, Debug)]
-pub struct ThermalDiffusion<T> {
-    /// Thermal diffusivity α.
-    pub alpha: T,
-    /// Adiabatic index γ.
-    pub gamma: T,
+/// A diffusion with diffusivity `alpha` and adiabatic index `gamma`, its `BAROTROPIC` flag given.
+macro_rules! diffusion {
+    ($(#[$doc:meta])* $name:ident, $barotropic:literal) => {
+        $(#[$doc])*
+        #[derive(Clone, Copy, Debug)]
+        pub struct $name<T> {
+            /// Thermal diffusivity α.
+            pub alpha: T,
+            /// Adiabatic index γ.
+            pub gamma: T,
+        }
+
+        impl<T: Real> Diffusion<T> for $name<T> {
+            const ON: bool = true;
+            const BAROTROPIC: bool = $barotropic;
+            fn alpha(&self) -> T {
+                self.alpha
+            }
+            fn gamma(&self) -> T {
+                self.gamma
+            }
+            fn with_alpha(alpha: T, gamma: T) -> Self {
+                $name { alpha, gamma }
+            }
+        }
+    };
 }
 
-impl<T: Real> Diffusion<T> for ThermalDiffusion<T> {
-    const ON: bool = true;
-    fn alpha(&self) -> T {
-        self.alpha
-    }
-    fn gamma(&self) -> T {
-        self.gamma
-    }
-    fn with_alpha(alpha: T, gamma: T) -> Self {
-        ThermalDiffusion { alpha, gamma }
-    }
-}
+diffusion!(
+    /// Thermal diffusion with diffusivity `alpha` and adiabatic index `gamma`.
+    ///
+    /// With the weakly compressible κ_s = 1/(ρc₀²) these terms diffuse pressure and density
+    /// noise, in the spirit of δ-SPH or EDAC pressure diffusion. They change p alone.
+    ThermalDiffusion,
+    false
+);
+
+diffusion!(
+    /// The terms of [`ThermalDiffusion`] in the continuity equation too, so that ρ = ρ(p) to
+    /// round-off: δ-SPH's density diffusion with the equation of state kept. Where the thermal
+    /// form lets ρ run ahead of ρ(p), a group of particles can be squeezed without the pressure
+    /// its density says it has (a droplet at the dam break's tongue, `docs/dam_break.md`,
+    /// section 7 and its notes).
+    BarotropicDiffusion,
+    true
+);
 
 /// A body force per unit mass b.
 pub trait BodyForce<T: Real, const D: usize>: Copy + Send + Sync {

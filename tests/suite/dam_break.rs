@@ -856,3 +856,54 @@ fn start_walls_extrapolates_the_dynamic_walls_and_leaves_the_others_alone() {
         }
     }
 }
+
+/// The largest |ρ − ρ(p)|/ρ₀ over t = 0.2 of the jittered blob of [`blob_about`] (SPH-i n = 1,
+/// adjoint, difference FIT) with the diffusion `H` at δ = 0.1, against the equation of state's
+/// closed form ρ(p) = ρ₀ + (p − p_b)/c₀².
+fn blob_apart<H: sphi::model::Diffusion<f64>>() -> f64 {
+    use sphi::model::{Inviscid, NoBodyForce, Terms};
+    let eos = Eos {
+        rho0: 1.0,
+        c0: 5.0,
+        p_background: 0.0,
+    };
+    let h = 3.0 / 20.0;
+    let physics = Terms::new(
+        Inviscid,
+        H::from_delta(0.1, h, eos.c0, 1.4),
+        NoBodyForce,
+        NoShifting,
+    );
+    let domain = Domain::new([-2.0, -2.0], [3.0, 3.0], [false, false]).unwrap();
+    let params = Params {
+        fit_form: FitForm::Difference,
+        integrator: Integrator::Symplectic,
+        ..Params::default()
+    };
+    let mut m =
+        Model::<W6, 2, 1, f64, _, Adjoint>::new(h, eos, physics, params, domain, Par::Seq).unwrap();
+    let mut p = blob_about(Vector2::new(0.5, 0.5), 0.25);
+    let mut apart: f64 = 0.0;
+    while m.time() < 0.2 * (1.0 - 1e-12) {
+        let dt = m.dt(&p).unwrap().min(0.2 - m.time());
+        m.step(&mut p, dt).unwrap();
+        for (rho, pr) in p.rho().iter().zip(p.p()) {
+            apart = apart.max((rho - eos.density(*pr)).abs() / eos.rho0);
+        }
+    }
+    apart
+}
+
+#[test]
+fn the_barotropic_diffusion_keeps_the_density_on_the_pressure_and_the_thermal_one_does_not() {
+    // The thermal form (4.7) changes p alone, so on a free, disordered blob ρ leaves ρ(p); the
+    // barotropic one puts the same terms into the continuity equation and keeps ρ = ρ(p).
+    use sphi::model::{BarotropicDiffusion, ThermalDiffusion};
+    let (barotropic, thermal) = (
+        blob_apart::<BarotropicDiffusion<f64>>(),
+        blob_apart::<ThermalDiffusion<f64>>(),
+    );
+    eprintln!("max |ρ − ρ(p)|/ρ₀: barotropic {barotropic:.1e}, thermal {thermal:.1e}");
+    assert!(barotropic < 1e-12, "barotropic {barotropic:.2e}");
+    assert!(thermal > 1e-5, "thermal {thermal:.2e}");
+}

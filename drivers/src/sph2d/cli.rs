@@ -142,6 +142,15 @@ pub enum TensileName {
     Floor,
 }
 
+/// What the thermal diffusion changes (`sphi::model::Diffusion::BAROTROPIC`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum DiffusionForm {
+    /// The pressure alone, as (4.7) writes it (`ThermalDiffusion`): ρ and p part where it acts.
+    Thermal,
+    /// The density as well, by the same terms over c₀² (`BarotropicDiffusion`): ρ = ρ(p) kept.
+    Barotropic,
+}
+
 impl SceneName {
     /// The scene, with its default parameters and the Mach number `mach` where given (and the
     /// tensile treatment, which the dam break's energy accounting follows).
@@ -229,6 +238,12 @@ pub struct Cli {
     /// stops at N = 40 with it), 0 elsewhere.
     #[arg(long)]
     diffusion: Option<f64>,
+    /// What the diffusion changes: thermal (p alone, as (4.7)) or barotropic (ρ too, so that
+    /// ρ = ρ(p) stays; the dam break's front within 0.06 L of the experiments, its resting tank
+    /// three times further from hydrostatic than without diffusion: docs/dam_break.md, notes).
+    /// Offered on the dam break with --features all-terms.
+    #[arg(long, value_enum, default_value_t = DiffusionForm::Thermal)]
+    diffusion_form: DiffusionForm,
     /// Tensile-instability treatment of a free-surface scene (default none).
     #[arg(long, value_enum)]
     tensile: Option<TensileName>,
@@ -319,6 +334,8 @@ pub struct Config {
     pub shifting: f64,
     /// Thermal diffusion as δ-SPH's δ (0: off).
     pub diffusion: f64,
+    /// What the diffusion changes.
+    pub diffusion_form: DiffusionForm,
     /// Tensile-instability treatment.
     pub tensile: TensileName,
     /// Form of the viscous term.
@@ -523,6 +540,12 @@ pub fn config(cli: Cli) -> Result<Config, String> {
     if !(diffusion.is_finite() && (0.0..=10.0).contains(&diffusion)) {
         return Err(format!("--diffusion {diffusion} must be in [0, 10]"));
     }
+    if cli.diffusion_form == DiffusionForm::Barotropic && !(free_surface && diffusion > 0.0) {
+        return Err(format!(
+            "--diffusion-form barotropic is for the dam break with a diffusion (--diffusion > 0), not {} at δ = {diffusion}",
+            scene.info().name
+        ));
+    }
     let cfl = cli
         .cfl
         .unwrap_or_else(|| crate::defaults::default_cfl(scene.info().name));
@@ -560,6 +583,7 @@ pub fn config(cli: Cli) -> Result<Config, String> {
         hdx,
         shifting,
         diffusion,
+        diffusion_form: cli.diffusion_form,
         tensile,
         viscosity: cli.viscosity,
         scheme,

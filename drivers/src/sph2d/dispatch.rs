@@ -9,7 +9,7 @@
 //! and `--features all-terms` every physics bundle. A configuration that is not compiled in is
 //! refused before the run with the feature that enables it.
 
-use super::cli::{Config, SchemeName, TensileName, ViscousForm};
+use super::cli::{Config, DiffusionForm, SchemeName, TensileName, ViscousForm};
 use super::report::{self, Summary};
 use crate::backend::{Backend, Serial};
 use sphi::Filter;
@@ -118,8 +118,20 @@ fn terms<F: Filter, const N: usize, S: Scheme<f64> + Default>(
         // variants, with the diffusion type always (δ = 0 is α = 0 there).
         #[cfg(feature = "all-terms")]
         {
-            use sphi::model::{PressureFloor, SurfaceShifting};
+            use sphi::model::{BarotropicDiffusion, PressureFloor, SurfaceShifting};
             type Sh = SurfaceShifting<f64>;
+            type Hb = BarotropicDiffusion<f64>;
+            if cfg.diffusion_form == DiffusionForm::Barotropic {
+                return match (cfg.shifting > 0.0, cfg.tensile) {
+                    (false, TensileName::None) => {
+                        run::<F, N, S, L, Hb, NoShifting, Nt>(cfg, backend)
+                    }
+                    _ => Err(
+                        "--diffusion-form barotropic is offered without --shifting and --tensile"
+                            .into(),
+                    ),
+                };
+            }
             return match (cfg.shifting > 0.0, cfg.tensile) {
                 (true, TensileName::Floor) => run::<F, N, S, L, H, Sh, PressureFloor>(cfg, backend),
                 (true, TensileName::None) => run::<F, N, S, L, H, Sh, Nt>(cfg, backend),
@@ -131,6 +143,10 @@ fn terms<F: Filter, const N: usize, S: Scheme<f64> + Default>(
                 }
                 (false, TensileName::None) => run::<F, N, S, L, H, NoShifting, Nt>(cfg, backend),
             };
+        }
+        #[cfg(not(feature = "all-terms"))]
+        if cfg.diffusion_form == DiffusionForm::Barotropic {
+            return Err(not_compiled("--diffusion-form barotropic"));
         }
         #[cfg(not(feature = "all-terms"))]
         return match (cfg.shifting > 0.0, cfg.tensile) {

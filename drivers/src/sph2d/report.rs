@@ -264,7 +264,13 @@ fn report(
         cfg.shifting,
         cfg.diffusion,
         if scene.info().free_surface {
-            format!(" tensile={:?}", cfg.tensile).to_lowercase()
+            // The barotropic form named after its δ; the thermal one is the default.
+            let form = if cfg.diffusion_form == super::cli::DiffusionForm::Barotropic {
+                "/barotropic"
+            } else {
+                ""
+            };
+            format!("{form} tensile={:?}", cfg.tensile).to_lowercase()
         } else {
             String::new()
         },

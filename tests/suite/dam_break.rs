@@ -456,6 +456,17 @@ fn blob_about(centre: Vector2<f64>, jitter: f64) -> ModelParticles<f64, 2> {
     p
 }
 
+/// The blob's equation of state (ρ₀ = 1, c₀ = 5) and its open domain, far from every side.
+fn blob_space() -> (Eos<f64>, Domain<f64, 2>) {
+    let eos = Eos {
+        rho0: 1.0,
+        c0: 5.0,
+        p_background: 0.0,
+    };
+    let domain = Domain::new([-2.0, -2.0], [3.0, 3.0], [false, false]).unwrap();
+    (eos, domain)
+}
+
 /// The relative change of kinetic + internal energy of the inviscid blob over t = 0.2 (about
 /// three rotations of a particle across the support), symplectic, at the CFL number `cfl`.
 fn blob_energy<const N: usize, S: sphi::model::Scheme<f64> + Default>(
@@ -473,12 +484,7 @@ fn blob_run<const N: usize, S: sphi::model::Scheme<f64> + Default>(
     centre: Vector2<f64>,
     jitter: f64,
 ) -> (f64, f64) {
-    let eos = Eos {
-        rho0: 1.0,
-        c0: 5.0,
-        p_background: 0.0,
-    };
-    let domain = Domain::new([-2.0, -2.0], [3.0, 3.0], [false, false]).unwrap();
+    let (eos, domain) = blob_space();
     let params = Params {
         fit_form: fit,
         integrator: Integrator::Symplectic,
@@ -862,11 +868,7 @@ fn start_walls_extrapolates_the_dynamic_walls_and_leaves_the_others_alone() {
 /// closed form ρ(p) = ρ₀ + (p − p_b)/c₀².
 fn blob_apart<H: sphi::model::Diffusion<f64>>() -> f64 {
     use sphi::model::{Inviscid, NoBodyForce, Terms};
-    let eos = Eos {
-        rho0: 1.0,
-        c0: 5.0,
-        p_background: 0.0,
-    };
+    let (eos, domain) = blob_space();
     let h = 3.0 / 20.0;
     let physics = Terms::new(
         Inviscid,
@@ -874,7 +876,6 @@ fn blob_apart<H: sphi::model::Diffusion<f64>>() -> f64 {
         NoBodyForce,
         NoShifting,
     );
-    let domain = Domain::new([-2.0, -2.0], [3.0, 3.0], [false, false]).unwrap();
     let params = Params {
         fit_form: FitForm::Difference,
         integrator: Integrator::Symplectic,

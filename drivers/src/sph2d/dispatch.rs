@@ -113,50 +113,48 @@ fn terms<F: Filter, const N: usize, S: Scheme<f64> + Default>(
         };
     }
     if cfg.scene.scene(cfg.mach, cfg.tensile).info().free_surface {
-        // A free surface: Laplacian (artificial) viscosity; the diffusion unless δ = 0 (SPH-i's
-        // default with dynamic walls); the projected shifting and the pressure floor are
-        // variants, with the diffusion type always (δ = 0 is α = 0 there).
+        // A free surface: Laplacian (artificial) viscosity; the plain set first (the diffusion,
+        // left out at δ = 0, SPH-i's default with dynamic walls), then the variants, with the
+        // thermal diffusion type always (δ = 0 is α = 0 there).
+        let plain = cfg.shifting == 0.0 && cfg.tensile == TensileName::None;
+        if plain {
+            return match (cfg.diffusion_form, cfg.diffusion == 0.0) {
+                #[cfg(feature = "all-terms")]
+                (DiffusionForm::Barotropic, _) => {
+                    use sphi::model::BarotropicDiffusion as Hb;
+                    run::<F, N, S, L, Hb<f64>, NoShifting, Nt>(cfg, backend)
+                }
+                #[cfg(not(feature = "all-terms"))]
+                (DiffusionForm::Barotropic, _) => Err(not_compiled("--diffusion-form barotropic")),
+                (DiffusionForm::Thermal, true) => {
+                    run::<F, N, S, L, NoDiffusion, NoShifting, Nt>(cfg, backend)
+                }
+                (DiffusionForm::Thermal, false) => {
+                    run::<F, N, S, L, H, NoShifting, Nt>(cfg, backend)
+                }
+            };
+        }
+        if cfg.diffusion_form == DiffusionForm::Barotropic {
+            return Err(
+                "--diffusion-form barotropic is offered without --shifting and --tensile".into(),
+            );
+        }
         #[cfg(feature = "all-terms")]
         {
-            use sphi::model::{BarotropicDiffusion, PressureFloor, SurfaceShifting};
+            use sphi::model::{PressureFloor, SurfaceShifting};
             type Sh = SurfaceShifting<f64>;
-            type Hb = BarotropicDiffusion<f64>;
-            if cfg.diffusion_form == DiffusionForm::Barotropic {
-                return match (cfg.shifting > 0.0, cfg.tensile) {
-                    (false, TensileName::None) => {
-                        run::<F, N, S, L, Hb, NoShifting, Nt>(cfg, backend)
-                    }
-                    _ => Err(
-                        "--diffusion-form barotropic is offered without --shifting and --tensile"
-                            .into(),
-                    ),
-                };
-            }
             return match (cfg.shifting > 0.0, cfg.tensile) {
                 (true, TensileName::Floor) => run::<F, N, S, L, H, Sh, PressureFloor>(cfg, backend),
                 (true, TensileName::None) => run::<F, N, S, L, H, Sh, Nt>(cfg, backend),
-                (false, TensileName::Floor) => {
-                    run::<F, N, S, L, H, NoShifting, PressureFloor>(cfg, backend)
-                }
-                (false, TensileName::None) if cfg.diffusion == 0.0 => {
-                    run::<F, N, S, L, NoDiffusion, NoShifting, Nt>(cfg, backend)
-                }
-                (false, TensileName::None) => run::<F, N, S, L, H, NoShifting, Nt>(cfg, backend),
+                (false, _) => run::<F, N, S, L, H, NoShifting, PressureFloor>(cfg, backend),
             };
         }
         #[cfg(not(feature = "all-terms"))]
-        if cfg.diffusion_form == DiffusionForm::Barotropic {
-            return Err(not_compiled("--diffusion-form barotropic"));
-        }
-        #[cfg(not(feature = "all-terms"))]
-        return match (cfg.shifting > 0.0, cfg.tensile) {
-            (false, TensileName::None) if cfg.diffusion == 0.0 => {
-                run::<F, N, S, L, NoDiffusion, NoShifting, Nt>(cfg, backend)
-            }
-            (false, TensileName::None) => run::<F, N, S, L, H, NoShifting, Nt>(cfg, backend),
-            (true, _) => Err(not_compiled("--shifting on a free surface")),
-            (false, TensileName::Floor) => Err(not_compiled("--tensile floor")),
-        };
+        return Err(not_compiled(if cfg.shifting > 0.0 {
+            "--shifting on a free surface"
+        } else {
+            "--tensile floor"
+        }));
     }
     match cfg.viscosity {
         ViscousForm::Laplacian => with_terms!(L),

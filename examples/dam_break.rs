@@ -33,6 +33,8 @@ use std::fmt::Write as _;
 use std::process::ExitCode;
 
 type W6 = WendlandC6;
+type Hb = sphi::model::BarotropicDiffusion<f64>;
+type Hh = sphi::model::HydrostaticDiffusion<f64>;
 
 fn par() -> Par {
     #[cfg(feature = "rayon")]
@@ -72,6 +74,11 @@ enum Kind {
     Surface1,
     Corrected1,
     Consistent1,
+    /// SPH-i n = 1, adjoint, the barotropic and the hydrostatic diffusion; textbook SPH with the
+    /// hydrostatic one.
+    Barotropic1,
+    Hydrostatic1,
+    TextbookHydrostatic,
 }
 
 fn run_case(c: &Case, n: usize, t_end: f64) -> Result<Run, sphi::Error> {
@@ -89,7 +96,7 @@ fn run_scene(c: &Case, s: &DamBreak, n: usize, t_end: f64) -> Result<Run, sphi::
         t: f64,
         out: usize,
     ) -> Result<Run, sphi::Error> {
-        dam::run::<W6, N, S, Sh, W>(s, n, v, t, out, par())
+        dam::run::<W6, N, S, Sh, W, dam::Thermal>(s, n, v, t, out, par())
     }
     match c.kind {
         Kind::Textbook => go::<0, Paper, NoShifting, NoTensileTreatment>(&s, n, v, t_end, out),
@@ -115,6 +122,30 @@ fn run_scene(c: &Case, s: &DamBreak, n: usize, t_end: f64) -> Result<Run, sphi::
         Kind::Consistent1 => {
             go::<1, Consistent, NoShifting, NoTensileTreatment>(&s, n, v, t_end, out)
         }
+        Kind::Barotropic1 => dam::run::<W6, 1, Adjoint, NoShifting, NoTensileTreatment, Hb>(
+            &s,
+            n,
+            v,
+            t_end,
+            out,
+            par(),
+        ),
+        Kind::Hydrostatic1 => dam::run::<W6, 1, Adjoint, NoShifting, NoTensileTreatment, Hh>(
+            &s,
+            n,
+            v,
+            t_end,
+            out,
+            par(),
+        ),
+        Kind::TextbookHydrostatic => dam::run::<W6, 0, Paper, NoShifting, NoTensileTreatment, Hh>(
+            &s,
+            n,
+            v,
+            t_end,
+            out,
+            par(),
+        ),
     }
 }
 
@@ -589,6 +620,21 @@ fn dynamic_walls(quick: bool) -> Result<String, sphi::Error> {
                 ..capped
             },
         ),
+        (
+            "SPH-i n = 1, dynamic walls, cap 2, δ = 0.1 barotropic",
+            Kind::Barotropic1,
+            capped,
+        ),
+        (
+            "SPH-i n = 1, dynamic walls, cap 2, δ = 0.1 hydrostatic",
+            Kind::Hydrostatic1,
+            capped,
+        ),
+        (
+            "textbook, h/Δx 1.5, δ = 0.1 hydrostatic",
+            Kind::TextbookHydrostatic,
+            tb,
+        ),
     ]
     .map(Case::from);
     let t_tank = if quick { 0.5 } else { 3.0 };
@@ -600,7 +646,7 @@ fn dynamic_walls(quick: bool) -> Result<String, sphi::Error> {
          the FIT over its neighbours), its density and pressure its own, extrapolated from the \
          fluid at the start and then evolved by its own continuity equation, its p/ρ and Q \
          pushing the fluid as a fluid particle's do; the walls' e(ρ) is part of the energy \
-         balance. With a cap κ (`Params::wall_cap`, the driver's `--wall-cap`, default 2) each \
+         balance, and a wall's own rates carry no diffusion. With a cap κ (`Params::wall_cap`, the driver's `--wall-cap`, default 2) each \
          wall's density is kept after every update between that of zero pressure and κ times \
          what Adami's extrapolation from the fluid beside it gives, which only removes energy. \
          The resting tank of \

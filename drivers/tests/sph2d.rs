@@ -187,6 +187,19 @@ fn configurations_that_cannot_run_are_refused_before_the_run() {
         "--diffusion > 0",
     );
     refused("dam-break --diffusion-form nope", "barotropic");
+    refused(
+        "dam-break --order 1 --diffusion-form hydrostatic",
+        "--diffusion > 0",
+    );
+    // The other forms are offered on the plain free-surface set, refused before any step.
+    refused(
+        "dam-break --diffusion-form hydrostatic --shifting 0.1",
+        "without --shifting and --tensile",
+    );
+    refused(
+        "dam-break --diffusion-form barotropic --tensile floor",
+        "without --shifting and --tensile",
+    );
     refused("dam-break --walls adjoint", "adjoint scheme");
     refused(
         "dam-break --walls dynamic",
@@ -252,6 +265,7 @@ fn a_term_that_is_not_compiled_in_names_its_feature() {
         "dam-break --tensile floor",
         "dam-break --shifting 0.1",
         "dam-break --order 1 --diffusion 0.1 --diffusion-form barotropic",
+        "dam-break --order 1 --diffusion 0.1 --diffusion-form hydrostatic",
     ] {
         let cfg = parse(args).unwrap();
         let e = sph2d::run(&cfg).unwrap_err();

@@ -138,9 +138,13 @@ impl Run {
     }
 }
 
+/// The thermal diffusion of (4.7), the dam break's default form.
+pub type Thermal = ThermalDiffusion<f64>;
+
 /// Runs `scene` at resolution `n` to T = `t_end` (in units of √(L/2g)) with `outputs` output
-/// times: filter `F`, order `N`, scheme `S`, shifting `Sh`, tensile treatment `W`.
-pub fn run<F, const N: usize, S, Sh, W>(
+/// times: filter `F`, order `N`, scheme `S`, shifting `Sh`, tensile treatment `W`, diffusion `H`
+/// at δ = `v.delta`.
+pub fn run<F, const N: usize, S, Sh, W, H>(
     scene: &DamBreak,
     n: usize,
     v: Variant,
@@ -153,13 +157,14 @@ where
     S: Scheme<f64> + Default,
     Sh: Shifting<f64>,
     W: Tensile + Default,
+    H: Diffusion<f64>,
 {
     let layers = wall_layers(v.hdx * F::SUPPORT)?;
     let setup = scene.setup(n, layers)?;
     let h = v.hdx * setup.dx;
     let physics = Terms::new(
         LaplacianViscosity { mu: setup.mu },
-        ThermalDiffusion::from_delta(v.delta, h, setup.eos.c0, GAMMA),
+        H::from_delta(v.delta, h, setup.eos.c0, GAMMA),
         UniformBody { b: setup.body },
         Sh::with_coefficient(v.shifting),
     )

@@ -92,9 +92,9 @@ pub use stepper::{Diagnostics, MAX_CFL, Model, Rates, SphI, TimeStepLimits, Wcsp
 pub use stepping::Stepper;
 pub use terms::{
     BarotropicDiffusion, BodyForce, Diffusion, Driven, Euler, FickianShifting, FreeSurface,
-    Inviscid, LaplacianViscosity, Newtonian, NoBodyForce, NoDiffusion, NoShifting,
-    NoTensileTreatment, Physics, PressureFloor, ShiftedViscous, Shifting, SurfaceShifting, Tensile,
-    Terms, ThermalDiffusion, UniformBody, Viscosity, Viscous,
+    HydrostaticDiffusion, Inviscid, LaplacianViscosity, Newtonian, NoBodyForce, NoDiffusion,
+    NoShifting, NoTensileTreatment, Physics, PressureFloor, ShiftedViscous, Shifting,
+    SurfaceShifting, Tensile, Terms, ThermalDiffusion, UniformBody, Viscosity, Viscous,
 };
 
 use crate::error::Error;
@@ -278,7 +278,9 @@ pub enum Walls {
     /// balance: K + Σ m e(ρ) over fluid *and* walls is conserved ([`Model::diagnostics`] counts
     /// the walls' e(ρ) in its internal energy), and the second sum of the adjoint momentum is
     /// whole at a wall, which [`Walls::Adjoint`] cuts. Start the walls' ρ and p from the fluid
-    /// ([`Model::start_walls`]) or the scene's own values. Requires the adjoint scheme.
+    /// ([`Model::start_walls`]) or the scene's own values. A wall's own rates carry no
+    /// diffusion ([`Diffusion`]); the fluid's diffusion sees the walls as neighbours. Requires
+    /// the adjoint scheme.
     Dynamic,
 }
 

@@ -11,7 +11,9 @@ use crate::math::small::mat_vec;
 use crate::neighbours::{CellList, Neighbours, OwnRows, VerletList};
 #[cfg(feature = "alloc")]
 use crate::ops::corrected::{Corrections, MAX_SIDE, Targets};
-use crate::ops::defiltered::{divergence_term, gradient_term, laplacian_pair, stress_term};
+use crate::ops::defiltered::{
+    divergence_term, gradient_term, laplacian_pair, laplacian_pair_less, stress_term,
+};
 use crate::ops::{FitForm, FluidOutputs, LaplacianInputs, Sph, Weights};
 use crate::par::Par;
 use crate::particles::{Column, DefaultModelStore, Domain, Fields, ModelStore, Store};
@@ -1358,6 +1360,8 @@ where
             p: rho,
             p_f: rho_f,
         };
+        // ρ₀ b and 1/c₀², read by `Diffusion::HYDROSTATIC` alone.
+        let (rho_b, inv_c2) = (b * self.eos.rho0, c2.recip());
         let zero = SVector::<T, D>::zeros();
         let adjoint = S::ADJOINT;
         let on_w = S::DISSIPATION_ON_W;
@@ -1429,7 +1433,12 @@ where
                         };
                         s.lap_u += ((s.ui - u[j]) + (s.ufi - ufj)) * gd;
                     }
-                    if P::Diffusion::ON {
+                    if P::Diffusion::ON && P::Diffusion::HYDROSTATIC {
+                        // The resting column's pair difference ρ₀ b·r_ij, and ρ's by the EOS.
+                        let dq = rho_b.dot(rij);
+                        s.lap_p += laplacian_pair_less(&l_p, i, j, dq) * gd;
+                        s.lap_rho += laplacian_pair_less(&l_rho, i, j, dq * inv_c2) * gd;
+                    } else if P::Diffusion::ON {
                         s.lap_p += laplacian_pair(&l_p, i, j) * gd;
                         s.lap_rho += laplacian_pair(&l_rho, i, j) * gd;
                     }
@@ -1535,7 +1544,10 @@ where
                     -s.div / rho[i]
                 };
                 let mut pr = -div;
-                if P::Diffusion::ON {
+                // A (dynamic) wall's own rates carry no diffusion: its support is cut by the
+                // wall's outer side, where the diffusion of its hydrostatic density has nothing to
+                // balance it, and a resting tank moves (`docs/dam_break.md`, section 7).
+                if P::Diffusion::ON && !tag[i].wall {
                     pr += gamma * alpha * half * s.lap_p - alpha * half * s.lap_rho;
                 }
                 let drho = if P::Diffusion::BAROTROPIC {

@@ -88,6 +88,11 @@ pub trait Diffusion<T: Real>: Copy + Send + Sync {
     /// ρ = ρ(p) stays exact: [`BarotropicDiffusion`]. Otherwise they change p alone, and ρ and p
     /// part where they act.
     const BAROTROPIC: bool = false;
+    /// Whether the resting column's part is taken out of the diffused fields: each pair's
+    /// difference p_i − p_j less ρ₀ b·r_ij (and ρ's less that over c₀²), with b the body force,
+    /// so that a column in hydrostatic equilibrium is not diffused where its support is cut
+    /// ([`HydrostaticDiffusion`]).
+    const HYDROSTATIC: bool = false;
     /// Thermal diffusivity α.
     fn alpha(&self) -> T;
     /// Adiabatic index γ.
@@ -123,9 +128,10 @@ impl<T: Real> Diffusion<T> for NoDiffusion {
     }
 }
 
-/// A diffusion with diffusivity `alpha` and adiabatic index `gamma`, its `BAROTROPIC` flag given.
+/// A diffusion with diffusivity `alpha` and adiabatic index `gamma`, its `BAROTROPIC` and
+/// `HYDROSTATIC` flags given.
 macro_rules! diffusion {
-    ($(#[$doc:meta])* $name:ident, $barotropic:literal) => {
+    ($(#[$doc:meta])* $name:ident, $barotropic:literal, $hydrostatic:literal) => {
         $(#[$doc])*
         #[derive(Clone, Copy, Debug)]
         pub struct $name<T> {
@@ -138,6 +144,7 @@ macro_rules! diffusion {
         impl<T: Real> Diffusion<T> for $name<T> {
             const ON: bool = true;
             const BAROTROPIC: bool = $barotropic;
+            const HYDROSTATIC: bool = $hydrostatic;
             fn alpha(&self) -> T {
                 self.alpha
             }
@@ -157,6 +164,7 @@ diffusion!(
     /// With the weakly compressible κ_s = 1/(ρc₀²) these terms diffuse pressure and density
     /// noise, in the spirit of δ-SPH or EDAC pressure diffusion. They change p alone.
     ThermalDiffusion,
+    false,
     false
 );
 
@@ -167,6 +175,19 @@ diffusion!(
     /// its density says it has (a droplet at the dam break's tongue, `docs/dam_break.md`,
     /// section 7 and its notes).
     BarotropicDiffusion,
+    true,
+    false
+);
+
+diffusion!(
+    /// [`BarotropicDiffusion`] with the resting column's part taken out: each pair diffuses
+    /// p_i − p_j − ρ₀ b·r_ij, not p_i − p_j, so that a column in hydrostatic equilibrium under
+    /// the body force b has no diffusion, whether or not its support is cut (Fourtakas,
+    /// Domínguez, Vacondio & Rogers, Comput. Fluids 190 (2019) 346–361, for δ-SPH's density
+    /// diffusion; the plain form diffuses the hydrostatic density where the support is cut, so
+    /// that a resting tank moves: Antuono et al., Comput. Phys. Commun. 183 (2012) 2570–2580).
+    HydrostaticDiffusion,
+    true,
     true
 );
 

@@ -273,6 +273,14 @@ pub fn laplacian_pair<T: Real>(l: &LaplacianInputs<'_, T>, i: usize, j: usize) -
         + (l.kappa[i] + l.kappa[j]) * (l.p_f[i] - l.p_f[j])
 }
 
+/// [`laplacian_pair`] of p − q for a field q known only by its pair difference `dq` = q_i − q_j
+/// (the same in p and ⟨p⟩: q linear, as a resting column's pressure is).
+#[inline(always)]
+pub fn laplacian_pair_less<T: Real>(l: &LaplacianInputs<'_, T>, i: usize, j: usize, dq: T) -> T {
+    (l.kappa_f[i] + l.kappa_f[j]) * (l.p[i] - l.p[j] - dq)
+        + (l.kappa[i] + l.kappa[j]) * (l.p_f[i] - l.p_f[j] - dq)
+}
+
 // The pair terms of (3.24)–(3.26). `gv` is g V_j with ∇φ_ij = g r_ij (see
 // [`Sph::grad_factor`]).
 

@@ -8,7 +8,7 @@ mod dam;
 #[path = "../../examples/shared/defaults.rs"]
 mod defaults;
 
-use dam::{Run, Variant, hydrostatic_error, run};
+use dam::{Run, Thermal, Variant, hydrostatic_error, run};
 use nalgebra::Vector2;
 use sphi::model::{
     Adjoint, AdjointSurfaceCorrected, ConsistentSurface, Eos, Euler, Integrator, Model,
@@ -23,7 +23,7 @@ type W6 = WendlandC6;
 /// SPH-i n = 1 (Wendland C6, adjoint) in `scene` at N = 10 to T = `t_end` with `outputs`
 /// samples, which must not stop.
 fn order_1(scene: &DamBreak, v: Variant, t_end: f64, outputs: usize) -> Run {
-    let r = run::<W6, 1, Adjoint, NoShifting, NoTensileTreatment>(
+    let r = run::<W6, 1, Adjoint, NoShifting, NoTensileTreatment, Thermal>(
         scene,
         10,
         v,
@@ -49,9 +49,15 @@ fn the_hydrostatic_tank_stays_at_rest() {
         ("SPH-i n = 0", Variant::sph_i(1.5, FitForm::Difference)),
     ];
     for (name, v) in cases {
-        let r =
-            run::<W6, 0, Adjoint, NoShifting, NoTensileTreatment>(&scene, 10, v, 3.0, 3, Par::Seq)
-                .unwrap();
+        let r = run::<W6, 0, Adjoint, NoShifting, NoTensileTreatment, Thermal>(
+            &scene,
+            10,
+            v,
+            3.0,
+            3,
+            Par::Seq,
+        )
+        .unwrap();
         assert!(r.stopped.is_none(), "{name}: {:?}", r.stopped);
         // Measured (T = 3, N = 10): textbook mean 1.7e-3, max 1.1e-2 of ρ₀gH; SPH-i n = 0 with
         // the difference FIT 6.7e-3, 2.5e-2; kinetic energy 5e-7 and 1.5e-6 M g L.
@@ -81,7 +87,7 @@ fn the_hydrostatic_tank_stays_at_rest() {
 
 #[test]
 fn the_tank_at_order_1_holds_its_pressure_with_dynamic_walls_and_not_with_adjoint_ones() {
-    // Measured (N = 10, T = 3, docs/dam_break.md section 7): |p − ρ₀gd| 9.6e-3 mean, 4.4e-2 max
+    // Measured (N = 10, T = 3, docs/dam_break.md section 7): |p − ρ₀gd| 7.9e-3 mean, 3.8e-2 max
     // of ρ₀gH with dynamic walls; the adjoint walls cut the second sum of the momentum at the
     // wall: 0.26 and 2.2. Textbook SPH: 1.7e-3, 1.1e-2.
     let scene = DamBreak::hydrostatic();
@@ -100,10 +106,10 @@ fn the_tank_at_order_1_holds_its_pressure_with_dynamic_walls_and_not_with_adjoin
          {:.2e}; adjoint {:.2e}, {:.2e}",
         dynamic.0, dynamic.1, capped.0, capped.1, adjoint.0, adjoint.1
     );
-    // The cap's clamp at zero pressure biases the walls by the free surface (measured 1.9e-2,
-    // 0.20): worse than the plain dynamic walls, still ten times better than the adjoint ones.
+    // The cap's clamp at zero pressure costs little (measured 8.2e-3, 4.7e-2) now that a wall's
+    // own rates carry no diffusion: with them, 1.9e-2 and 0.20.
     assert!(
-        capped.0 < 3e-2 && capped.1 < 0.3 && capped.0 < 0.1 * adjoint.0,
+        capped.0 < 1.5 * dynamic.0 && capped.1 < 0.1 && capped.0 < 0.1 * adjoint.0,
         "capped dynamic walls: {:.2e}, {:.2e}",
         capped.0,
         capped.1
@@ -124,7 +130,7 @@ fn the_dam_break_never_gains_energy() {
     // meets the right wall) the change falls to −3.4e-2 M g L and is at most −5.5e-5 after the
     // start; the bound allows 1e-6 (far above the sums' round-off).
     let scene = DamBreak::default();
-    let r = run::<W6, 0, Paper, NoShifting, NoTensileTreatment>(
+    let r = run::<W6, 0, Paper, NoShifting, NoTensileTreatment, Thermal>(
         &scene,
         10,
         Variant::textbook(1.5),
@@ -146,7 +152,7 @@ fn sph_i_at_order_0_never_gains_energy_either() {
     // dissipation makes the sign): measured (N = 10, to T = 2.5) at most −3.5e-5 M g L after
     // the start, −5.4e-2 at T = 2.5. The same bound as textbook SPH's.
     let scene = DamBreak::default();
-    let r = run::<W6, 0, Adjoint, NoShifting, NoTensileTreatment>(
+    let r = run::<W6, 0, Adjoint, NoShifting, NoTensileTreatment, Thermal>(
         &scene,
         10,
         Variant::sph_i(1.5, FitForm::Difference),
@@ -167,7 +173,7 @@ fn sph_i_at_order_0_never_gains_energy_either() {
 #[test]
 fn the_surge_front_follows_the_experiments() {
     let scene = DamBreak::default();
-    let r = run::<W6, 0, Paper, NoShifting, NoTensileTreatment>(
+    let r = run::<W6, 0, Paper, NoShifting, NoTensileTreatment, Thermal>(
         &scene,
         16,
         Variant::textbook(1.5),
@@ -274,7 +280,7 @@ fn no_slip_walls_hold_the_surge_back() {
         "a no-slip scene tags no wall free-slip"
     );
     let front = |scene: &DamBreak| {
-        let r = run::<W6, 0, Paper, NoShifting, NoTensileTreatment>(
+        let r = run::<W6, 0, Paper, NoShifting, NoTensileTreatment, Thermal>(
             scene,
             10,
             Variant::textbook(1.5),
@@ -391,7 +397,7 @@ fn a_wall_cap_is_refused_without_dynamic_walls_and_below_one() {
             wall_cap: Some(cap),
             ..v
         };
-        match run::<W6, 1, Adjoint, NoShifting, NoTensileTreatment>(
+        match run::<W6, 1, Adjoint, NoShifting, NoTensileTreatment, Thermal>(
             &scene,
             10,
             variant,
@@ -907,4 +913,109 @@ fn the_barotropic_diffusion_keeps_the_density_on_the_pressure_and_the_thermal_on
     eprintln!("max |ρ − ρ(p)|/ρ₀: barotropic {barotropic:.1e}, thermal {thermal:.1e}");
     assert!(barotropic < 1e-12, "barotropic {barotropic:.2e}");
     assert!(thermal > 1e-5, "thermal {thermal:.2e}");
+}
+
+/// The density and pressure rates, and which particles are walls, of the resting tank at N = 10
+/// as it starts: SPH-i n = 1 with the capped dynamic walls (the driver's dam-break setting) and
+/// the diffusion `H` at δ = 0.1.
+fn tank_rates<H: sphi::model::Diffusion<f64>>() -> (Vec<f64>, Vec<f64>, Vec<bool>) {
+    use sphi::model::{LaplacianViscosity, Terms, UniformBody};
+    use sphi::scene::wall_layers;
+    let scene = DamBreak::hydrostatic();
+    let setup = scene
+        .setup(
+            10,
+            wall_layers(3.0 * <W6 as sphi::Filter>::SUPPORT).unwrap(),
+        )
+        .unwrap();
+    let h = 3.0 * setup.dx;
+    let physics = Terms::new(
+        LaplacianViscosity { mu: setup.mu },
+        H::from_delta(0.1, h, setup.eos.c0, dam::GAMMA),
+        UniformBody { b: setup.body },
+        NoShifting,
+    );
+    let params = Params {
+        fit_form: FitForm::Difference,
+        integrator: Integrator::Symplectic,
+        walls: Walls::Dynamic,
+        wall_cap: Some(defaults::WALL_CAP),
+        ..Params::default()
+    };
+    let mut m = Model::<W6, 2, 1, f64, _, Adjoint>::new(
+        h,
+        setup.eos,
+        physics,
+        params,
+        setup.domain,
+        Par::Seq,
+    )
+    .unwrap();
+    let mut p = setup.particles;
+    m.start_walls(&mut p).unwrap();
+    let r = m.rates(&mut p).unwrap();
+    let (drho, dp) = (r.density.to_vec(), r.pressure.to_vec());
+    let walls = p.extra().iter().map(|t| t.wall).collect();
+    (drho, dp, walls)
+}
+
+#[test]
+fn the_hydrostatic_diffusion_leaves_a_resting_column_alone_and_no_diffusion_reaches_the_walls() {
+    // A column at rest has p − ρ₀ g d = 0, so the hydrostatic form's pair differences
+    // p_i − p_j − ρ₀ b·r_ij vanish; the barotropic form diffuses the whole hydrostatic density
+    // where the free surface cuts the support. Against the rates without diffusion, as the
+    // column starts. Measured: 46.8 and 6.9 (ρ₀c₀/L), both at the top layer. What the
+    // subtraction leaves is the FIT's: ⟨p⟩ of a linear p is not linear where the support is cut,
+    // and its differences are not ρ₀ b·r_ij (2.5 Δx below the surface the two forms change dρ/dt
+    // alike, by 4.5); a sign error in the subtraction would double the barotropic change.
+    use sphi::model::{BarotropicDiffusion, HydrostaticDiffusion, NoDiffusion, ThermalDiffusion};
+    let (rho0, p0, walls) = tank_rates::<NoDiffusion>();
+    let fluid_change = |rho: &[f64]| {
+        (0..rho.len())
+            .filter(|&i| !walls[i])
+            .map(|i| (rho[i] - rho0[i]).abs())
+            .fold(0.0, f64::max)
+    };
+    let (rho_b, p_b, _) = tank_rates::<BarotropicDiffusion<f64>>();
+    let (rho_h, p_h, _) = tank_rates::<HydrostaticDiffusion<f64>>();
+    let (rho_t, p_t, _) = tank_rates::<ThermalDiffusion<f64>>();
+    let (barotropic, hydrostatic) = (fluid_change(&rho_b), fluid_change(&rho_h));
+    assert!(barotropic > 0.0, "the barotropic form did not act");
+    assert!(
+        hydrostatic < 0.2 * barotropic,
+        "hydrostatic {hydrostatic:.2e} against barotropic {barotropic:.2e}"
+    );
+    // A dynamic wall's own ρ and p follow its continuity equation alone, in every form.
+    for i in (0..walls.len()).filter(|&i| walls[i]) {
+        for (rho, p) in [(&rho_b, &p_b), (&rho_h, &p_h), (&rho_t, &p_t)] {
+            assert_eq!((rho[i], p[i]), (rho0[i], p0[i]), "wall {i}");
+        }
+    }
+}
+
+#[test]
+fn the_tank_with_the_hydrostatic_diffusion_at_order_1_is_near_textbook_sph() {
+    // Measured (N = 10, T = 3, docs/dam_break.md section 7): |p − ρ₀gd| 1.9e-3 mean, 1.8e-2 max
+    // of ρ₀gH (textbook SPH 1.75e-3, 1.14e-2; SPH-i without diffusion, the driver's default
+    // before, 9.3e-3, 4.6e-2; the barotropic form with the walls' own rates diffused 3.0e-2).
+    use sphi::model::HydrostaticDiffusion;
+    let scene = DamBreak::hydrostatic();
+    let v = Variant {
+        walls: Walls::Dynamic,
+        wall_cap: Some(defaults::WALL_CAP),
+        ..Variant::sph_i(3.0, FitForm::Difference)
+    };
+    let r = dam::run::<W6, 1, Adjoint, NoShifting, NoTensileTreatment, HydrostaticDiffusion<f64>>(
+        &scene,
+        10,
+        v,
+        3.0,
+        3,
+        Par::Seq,
+    )
+    .unwrap();
+    assert!(r.stopped.is_none(), "{:?}", r.stopped);
+    let (mean, max) = hydrostatic_error(&scene, &r.particles, 0.1);
+    eprintln!("p − ρ₀gd mean {mean:.2e}, max {max:.2e} of ρ₀gH");
+    assert!(mean < 3e-3 && max < 3e-2, "mean {mean:.2e}, max {max:.2e}");
 }

@@ -149,6 +149,20 @@ pub enum DiffusionForm {
     Thermal,
     /// The density as well, by the same terms over c₀² (`BarotropicDiffusion`): ρ = ρ(p) kept.
     Barotropic,
+    /// Barotropic, with the resting column's part ρ₀ b·r_ij taken out of every pair's difference
+    /// (`HydrostaticDiffusion`): a column at rest is not diffused where its support is cut.
+    Hydrostatic,
+}
+
+impl DiffusionForm {
+    /// The form's name on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            DiffusionForm::Thermal => "thermal",
+            DiffusionForm::Barotropic => "barotropic",
+            DiffusionForm::Hydrostatic => "hydrostatic",
+        }
+    }
 }
 
 impl SceneName {
@@ -238,10 +252,11 @@ pub struct Cli {
     /// stops at N = 40 with it), 0 elsewhere.
     #[arg(long)]
     diffusion: Option<f64>,
-    /// What the diffusion changes: thermal (p alone, as (4.7)) or barotropic (ρ too, so that
+    /// What the diffusion changes: thermal (p alone, as (4.7)), barotropic (ρ too, so that
     /// ρ = ρ(p) stays; the dam break's front within 0.06 L of the experiments, its resting tank
-    /// three times further from hydrostatic than without diffusion: docs/dam_break.md, notes).
-    /// Offered on the dam break with --features all-terms.
+    /// three times further from hydrostatic than without diffusion: docs/dam_break.md, notes) or
+    /// hydrostatic (barotropic, the resting column's part taken out). Offered on the dam break
+    /// with --features all-terms.
     #[arg(long, value_enum, default_value_t = DiffusionForm::Thermal)]
     diffusion_form: DiffusionForm,
     /// Tensile-instability treatment of a free-surface scene (default none).
@@ -540,10 +555,18 @@ pub fn config(cli: Cli) -> Result<Config, String> {
     if !(diffusion.is_finite() && (0.0..=10.0).contains(&diffusion)) {
         return Err(format!("--diffusion {diffusion} must be in [0, 10]"));
     }
-    if cli.diffusion_form == DiffusionForm::Barotropic && !(free_surface && diffusion > 0.0) {
+    let form = cli.diffusion_form;
+    if form != DiffusionForm::Thermal && !(free_surface && diffusion > 0.0) {
         return Err(format!(
-            "--diffusion-form barotropic is for the dam break with a diffusion (--diffusion > 0), not {} at δ = {diffusion}",
+            "--diffusion-form {} is for the dam break with a diffusion (--diffusion > 0), not {} at δ = {diffusion}",
+            form.name(),
             scene.info().name
+        ));
+    }
+    if form != DiffusionForm::Thermal && (shifting > 0.0 || tensile != TensileName::None) {
+        return Err(format!(
+            "--diffusion-form {} is offered without --shifting and --tensile",
+            form.name()
         ));
     }
     let cfl = cli

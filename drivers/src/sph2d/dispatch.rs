@@ -124,8 +124,15 @@ fn terms<F: Filter, const N: usize, S: Scheme<f64> + Default>(
                     use sphi::model::BarotropicDiffusion as Hb;
                     run::<F, N, S, L, Hb<f64>, NoShifting, Nt>(cfg, backend)
                 }
+                #[cfg(feature = "all-terms")]
+                (DiffusionForm::Hydrostatic, _) => {
+                    use sphi::model::HydrostaticDiffusion as Hh;
+                    run::<F, N, S, L, Hh<f64>, NoShifting, Nt>(cfg, backend)
+                }
                 #[cfg(not(feature = "all-terms"))]
-                (DiffusionForm::Barotropic, _) => Err(not_compiled("--diffusion-form barotropic")),
+                (f @ (DiffusionForm::Barotropic | DiffusionForm::Hydrostatic), _) => {
+                    Err(not_compiled(&format!("--diffusion-form {}", f.name())))
+                }
                 (DiffusionForm::Thermal, true) => {
                     run::<F, N, S, L, NoDiffusion, NoShifting, Nt>(cfg, backend)
                 }
@@ -134,10 +141,12 @@ fn terms<F: Filter, const N: usize, S: Scheme<f64> + Default>(
                 }
             };
         }
-        if cfg.diffusion_form == DiffusionForm::Barotropic {
-            return Err(
-                "--diffusion-form barotropic is offered without --shifting and --tensile".into(),
-            );
+        // `cli::config` refuses the other forms with the variants already (for `--dry-run`).
+        if cfg.diffusion_form != DiffusionForm::Thermal {
+            return Err(format!(
+                "--diffusion-form {} is offered without --shifting and --tensile",
+                cfg.diffusion_form.name()
+            ));
         }
         #[cfg(feature = "all-terms")]
         {

@@ -264,11 +264,10 @@ fn report(
         cfg.shifting,
         cfg.diffusion,
         if scene.info().free_surface {
-            // The barotropic form named after its δ; the thermal one is the default.
-            let form = if cfg.diffusion_form == super::cli::DiffusionForm::Barotropic {
-                "/barotropic"
-            } else {
-                ""
+            // A form other than the default (thermal) named after its δ.
+            let form = match cfg.diffusion_form {
+                super::cli::DiffusionForm::Thermal => String::new(),
+                f => format!("/{}", f.name()),
             };
             format!("{form} tensile={:?}", cfg.tensile).to_lowercase()
         } else {

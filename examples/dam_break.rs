@@ -594,7 +594,7 @@ fn dynamic_walls(quick: bool) -> Result<String, sphi::Error> {
             },
         ),
         (
-            "SPH-i n = 1, dynamic walls, cap 2, δ = 0.1 (the driver's default before)",
+            "SPH-i n = 1, dynamic walls, cap 2, δ = 0.1 thermal",
             Kind::Adjoint1,
             capped,
         ),
@@ -604,7 +604,7 @@ fn dynamic_walls(quick: bool) -> Result<String, sphi::Error> {
             Variant { hdx: 2.0, ..capped },
         ),
         (
-            "SPH-i n = 1, dynamic walls, cap 2, δ = 0 (the driver's default)",
+            "SPH-i n = 1, dynamic walls, cap 2, δ = 0 (the driver's default before)",
             Kind::Adjoint1,
             Variant {
                 delta: 0.0,
@@ -626,7 +626,7 @@ fn dynamic_walls(quick: bool) -> Result<String, sphi::Error> {
             capped,
         ),
         (
-            "SPH-i n = 1, dynamic walls, cap 2, δ = 0.1 hydrostatic",
+            "SPH-i n = 1, dynamic walls, cap 2, δ = 0.1 hydrostatic (the driver's default)",
             Kind::Hydrostatic1,
             capped,
         ),

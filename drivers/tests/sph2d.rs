@@ -2,7 +2,8 @@
 //! the `sph2d` executable runs.
 
 use sphi_drivers::sph2d::cli::{
-    FitName, IntegratorName, RemeshDensityName, RemeshWallsName, SchemeName, TensileName, WallsName,
+    DiffusionForm, FitName, IntegratorName, RemeshDensityName, RemeshWallsName, SchemeName,
+    TensileName, WallsName,
 };
 use sphi_drivers::sph2d::{self, Config};
 
@@ -99,21 +100,26 @@ fn defaults_are_the_documented_ones() {
             Some(2.0)
         )
     );
-    // With dynamic walls no thermal diffusion (it parts ρ from p and a droplet collapses at
-    // N = 40: docs/dam_break.md, section 7); the other walls keep the scene's δ = 0.1.
-    assert_eq!((c.diffusion, c.cfl), (0.0, 0.2));
-    assert_eq!(
-        parse("dam-break --order 1 --walls adjoint")
-            .unwrap()
-            .diffusion,
-        0.1
-    );
-    assert_eq!(
-        parse("dam-break --order 1 --diffusion 0.3")
-            .unwrap()
-            .diffusion,
-        0.3
-    );
+    // With dynamic walls the hydrostatic form of the scene's δ = 0.1 (the tank near textbook
+    // SPH's, the front near the experiments: docs/dam_break.md, section 7); the other walls, a
+    // variant it is not offered with, or δ = 0 keep the thermal form.
+    assert_eq!(c.cfl, 0.2);
+    use DiffusionForm::{Hydrostatic, Thermal};
+    for (args, expected) in [
+        ("dam-break --order 1", (0.1, Hydrostatic)),
+        ("dam-break --order 1 --diffusion 0.3", (0.3, Hydrostatic)),
+        ("dam-break --order 1 --walls adjoint", (0.1, Thermal)),
+        ("dam-break --order 1 --shifting 0.1", (0.1, Thermal)),
+        ("dam-break --order 1 --diffusion 0", (0.0, Thermal)),
+        (
+            "dam-break --order 1 --diffusion-form thermal",
+            (0.1, Thermal),
+        ),
+        ("dam-break", (0.1, Thermal)),
+    ] {
+        let c = parse(args).unwrap();
+        assert_eq!((c.diffusion, c.diffusion_form), expected, "{args}");
+    }
     // SPH-i's walls at n ≥ 1: dynamic (capped) on the dam break, adjoint on Poiseuille, where
     // each was measured to win; mirrored elsewhere.
     assert_eq!(parse("dam-break").unwrap().walls, WallsName::Mirrored);
@@ -183,12 +189,12 @@ fn configurations_that_cannot_run_are_refused_before_the_run() {
         "for the dam break",
     );
     refused(
-        "dam-break --order 1 --diffusion-form barotropic",
+        "dam-break --order 1 --diffusion 0 --diffusion-form barotropic",
         "--diffusion > 0",
     );
     refused("dam-break --diffusion-form nope", "barotropic");
     refused(
-        "dam-break --order 1 --diffusion-form hydrostatic",
+        "dam-break --order 1 --diffusion 0 --diffusion-form hydrostatic",
         "--diffusion > 0",
     );
     // The other forms are offered on the plain free-surface set, refused before any step.
@@ -265,7 +271,6 @@ fn a_term_that_is_not_compiled_in_names_its_feature() {
         "dam-break --tensile floor",
         "dam-break --shifting 0.1",
         "dam-break --order 1 --diffusion 0.1 --diffusion-form barotropic",
-        "dam-break --order 1 --diffusion 0.1 --diffusion-form hydrostatic",
     ] {
         let cfg = parse(args).unwrap();
         let e = sph2d::run(&cfg).unwrap_err();

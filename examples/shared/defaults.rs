@@ -24,10 +24,9 @@ pub fn default_cfl(scene: &str) -> f64 {
 }
 
 /// The dynamic walls' pressure cap κ (`sphi::model::Params::wall_cap`) where a run does not
-/// give one: on the dam break, without the thermal diffusion ([`diffusion`]), it puts SPH-i
-/// n = 1's front closer to the experiments than textbook SPH's at N = 20 and 40 and runs to
-/// T = 3.2 at N = 10, 20 and 40 (with δ = 0.1 it stops at T = 2.70 at N = 40:
-/// `docs/dam_break.md`, section 7 and its notes).
+/// give one: on the dam break, with the hydrostatic diffusion ([`hydrostatic_diffusion`]), it
+/// puts SPH-i n = 1's front closer to the experiments than textbook SPH's at N = 10, 20 and 40
+/// and runs to T = 3.2 at each (`docs/dam_break.md`, section 7 and its notes).
 pub const WALL_CAP: f64 = 2.0;
 
 /// SPH-i's walls in the scene named `scene` (its `SceneInfo::name`) at order `order`, with the
@@ -47,19 +46,27 @@ pub fn sph_i_walls(scene: &str, order: usize) -> sphi::model::Walls {
     }
 }
 
-/// The thermal diffusion δ where a run does not give one: the scene's own (`SceneInfo::diffusion`),
-/// except for SPH-i with dynamic walls on the dam break, where it is 0. There the diffusion acts
-/// on p alone and lets ρ and p part; at N = 40 a droplet of six particles ahead of the tongue
-/// then collapses, ρ rising to 2 ρ₀ while p stays near the hydrostatic scale, and the run stops
-/// at T = 2.70. With δ = 0, ρ = ρ(p) to round-off and the runs reach T = 3.2 at N = 10, 20 and
-/// 40 with the front closer to the experiments and the resting tank closer to hydrostatic
+/// Whether the diffusion takes the hydrostatic form (`sphi::model::HydrostaticDiffusion`) where
+/// a run does not give its form: for SPH-i with dynamic walls on the dam break, with a diffusion
+/// (δ > 0) and none of the variants the form is not offered with (`shifting`, the tensile
+/// treatment `tensile`). There the thermal form, which acts on p alone, lets ρ and p part (at
+/// N = 40 a droplet ahead of the tongue collapsed with it, ρ at 2 ρ₀ and p near the hydrostatic
+/// scale), and without diffusion the resting tank is five times further from hydrostatic than
+/// textbook SPH's; the hydrostatic form keeps ρ = ρ(p), runs to T = 3.2 at N = 10, 20 and 40 with
+/// the front within 0.1 L of the experiments and the tank 1.07 times textbook SPH's mean error
 /// (`docs/dam_break.md`, section 7 and its notes).
-pub fn diffusion(scene: &str, walls: sphi::model::Walls, scene_default: f64) -> f64 {
-    if scene == "dam-break" && walls == sphi::model::Walls::Dynamic {
-        0.0
-    } else {
-        scene_default
-    }
+pub fn hydrostatic_diffusion(
+    scene: &str,
+    walls: sphi::model::Walls,
+    delta: f64,
+    shifting: f64,
+    tensile: bool,
+) -> bool {
+    scene == "dam-break"
+        && walls == sphi::model::Walls::Dynamic
+        && delta > 0.0
+        && shifting == 0.0
+        && !tensile
 }
 
 /// The pressure cap that goes with `walls` (`sphi::model::Params::wall_cap`): [`WALL_CAP`] for

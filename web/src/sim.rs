@@ -3,9 +3,10 @@
 //! page's numbers are the driver's to the bit.
 
 use sphi::model::{
-    Adjoint, AtWalls, BodyForce, Diffusion, FickianShifting, Integrator, Lambda42,
-    LaplacianViscosity, Lattice, Model, ModelParticles, NoDiffusion, NoShifting, NodeDensity,
-    Paper, Params, Physics, Stepper, Terms, ThermalDiffusion, UniformBody, remesh_at_walls,
+    Adjoint, AtWalls, BodyForce, Diffusion, FickianShifting, HydrostaticDiffusion, Integrator,
+    Lambda42, LaplacianViscosity, Lattice, Model, ModelParticles, NoDiffusion, NoShifting,
+    NodeDensity, Paper, Params, Physics, Stepper, Terms, ThermalDiffusion, UniformBody,
+    remesh_at_walls,
 };
 use sphi::ops::FitForm;
 use sphi::scene::{
@@ -94,6 +95,9 @@ type Shifted =
 /// diffusion (the driver's δ, γ = 1.4), gravity, no shifting.
 type Surface =
     Terms<LaplacianViscosity<f64>, ThermalDiffusion<f64>, UniformBody<f64, 2>, NoShifting>;
+/// The same with the diffusion's hydrostatic form, SPH-i's with dynamic walls.
+type SurfaceHydrostatic =
+    Terms<LaplacianViscosity<f64>, HydrostaticDiffusion<f64>, UniformBody<f64, 2>, NoShifting>;
 
 /// SPH-i at the configuration's filter and order with `physics` and `params`, the adjoint
 /// scheme; `h` the smoothing length.
@@ -170,18 +174,22 @@ fn model(cfg: &Config, setup: &Setup) -> Result<Box<dyn Stepper<f64, 2>>, Error>
             return textbook(h, setup, physics, cfl);
         }
         // The truncated support of a free surface wants the FIT exact for constants, and the
-        // walls and the diffusion are the driver's (all three defaults are the driver's; its
-        // δ = 0 leaves the diffusion's passes out, here they run at α = 0, to the same bits).
+        // walls and the diffusion's form are the driver's (all three defaults are the driver's).
         let walls = crate::defaults::sph_i_walls(name, cfg.order);
-        let delta = crate::defaults::diffusion(name, walls, delta);
-        let physics: Surface =
-            Terms::new(LaplacianViscosity { mu }, thermal(delta), body, NoShifting);
         let params = Params {
             fit_form: FitForm::Difference,
             walls,
             wall_cap: crate::defaults::wall_cap(walls),
             ..symplectic
         };
+        if crate::defaults::hydrostatic_diffusion(name, walls, delta, 0.0, false) {
+            let diffusion = HydrostaticDiffusion::from_delta(delta, h, setup.eos.c0, 1.4);
+            let physics: SurfaceHydrostatic =
+                Terms::new(LaplacianViscosity { mu }, diffusion, body, NoShifting);
+            return sph_i(cfg, h, setup, physics, params);
+        }
+        let physics: Surface =
+            Terms::new(LaplacianViscosity { mu }, thermal(delta), body, NoShifting);
         return sph_i(cfg, h, setup, physics, params);
     }
     if cfg.baseline {

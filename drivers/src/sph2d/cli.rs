@@ -248,17 +248,17 @@ pub struct Cli {
     shifting: Option<f64>,
     /// Thermal diffusion of (4.7) as δ-SPH's δ: α = δ h c₀/(γ − 1) with γ = 1.4, so that the net
     /// density diffusion is δ h c₀ ∇²ρ (0 turns the terms off; 0.1–1 damps pressure noise, at a
-    /// smaller time step). Default 0.1 for the dam break (0 for SPH-i there with dynamic walls, which
-    /// stops at N = 40 with it), 0 elsewhere.
+    /// smaller time step). Default 0.1 for the dam break, 0 elsewhere.
     #[arg(long)]
     diffusion: Option<f64>,
     /// What the diffusion changes: thermal (p alone, as (4.7)), barotropic (ρ too, so that
-    /// ρ = ρ(p) stays; the dam break's front within 0.06 L of the experiments, its resting tank
-    /// three times further from hydrostatic than without diffusion: docs/dam_break.md, notes) or
-    /// hydrostatic (barotropic, the resting column's part taken out). Offered on the dam break
-    /// with --features all-terms.
-    #[arg(long, value_enum, default_value_t = DiffusionForm::Thermal)]
-    diffusion_form: DiffusionForm,
+    /// ρ = ρ(p) stays; with --features all-terms) or hydrostatic (barotropic, each pair's
+    /// resting-column difference taken out: the tank near textbook SPH's, the front near the
+    /// experiments; docs/dam_break.md, section 7). The other forms are for the dam break without
+    /// --shifting and --tensile. Default hydrostatic for SPH-i with dynamic walls on the dam
+    /// break, thermal elsewhere.
+    #[arg(long, value_enum)]
+    diffusion_form: Option<DiffusionForm>,
     /// Tensile-instability treatment of a free-surface scene (default none).
     #[arg(long, value_enum)]
     tensile: Option<TensileName>,
@@ -549,13 +549,24 @@ pub fn config(cli: Cli) -> Result<Config, String> {
             return Err(format!("--wall-cap {k} needs --walls dynamic"));
         }
     };
-    let diffusion = cli.diffusion.unwrap_or_else(|| {
-        crate::defaults::diffusion(scene.info().name, walls.into(), scene.info().diffusion)
-    });
+    let diffusion = cli.diffusion.unwrap_or(scene.info().diffusion);
     if !(diffusion.is_finite() && (0.0..=10.0).contains(&diffusion)) {
         return Err(format!("--diffusion {diffusion} must be in [0, 10]"));
     }
-    let form = cli.diffusion_form;
+    let form = cli.diffusion_form.unwrap_or_else(|| {
+        let hydrostatic = crate::defaults::hydrostatic_diffusion(
+            scene.info().name,
+            walls.into(),
+            diffusion,
+            shifting,
+            tensile != TensileName::None,
+        );
+        if hydrostatic {
+            DiffusionForm::Hydrostatic
+        } else {
+            DiffusionForm::Thermal
+        }
+    });
     if form != DiffusionForm::Thermal && !(free_surface && diffusion > 0.0) {
         return Err(format!(
             "--diffusion-form {} is for the dam break with a diffusion (--diffusion > 0), not {} at δ = {diffusion}",
@@ -606,7 +617,7 @@ pub fn config(cli: Cli) -> Result<Config, String> {
         hdx,
         shifting,
         diffusion,
-        diffusion_form: cli.diffusion_form,
+        diffusion_form: form,
         tensile,
         viscosity: cli.viscosity,
         scheme,

@@ -113,9 +113,9 @@ fn terms<F: Filter, const N: usize, S: Scheme<f64> + Default>(
         };
     }
     if cfg.scene.scene(cfg.mach, cfg.tensile).info().free_surface {
-        // A free surface: Laplacian (artificial) viscosity; the plain set first (the diffusion,
-        // left out at δ = 0, SPH-i's default with dynamic walls), then the variants, with the
-        // thermal diffusion type always (δ = 0 is α = 0 there).
+        // A free surface: Laplacian (artificial) viscosity; the plain set first (the diffusion
+        // left out at δ = 0; its hydrostatic form SPH-i's default with dynamic walls), then the
+        // variants, with the thermal diffusion type always (δ = 0 is α = 0 there).
         let plain = cfg.shifting == 0.0 && cfg.tensile == TensileName::None;
         if plain {
             return match (cfg.diffusion_form, cfg.diffusion == 0.0) {
@@ -124,15 +124,12 @@ fn terms<F: Filter, const N: usize, S: Scheme<f64> + Default>(
                     use sphi::model::BarotropicDiffusion as Hb;
                     run::<F, N, S, L, Hb<f64>, NoShifting, Nt>(cfg, backend)
                 }
-                #[cfg(feature = "all-terms")]
                 (DiffusionForm::Hydrostatic, _) => {
                     use sphi::model::HydrostaticDiffusion as Hh;
                     run::<F, N, S, L, Hh<f64>, NoShifting, Nt>(cfg, backend)
                 }
                 #[cfg(not(feature = "all-terms"))]
-                (f @ (DiffusionForm::Barotropic | DiffusionForm::Hydrostatic), _) => {
-                    Err(not_compiled(&format!("--diffusion-form {}", f.name())))
-                }
+                (DiffusionForm::Barotropic, _) => Err(not_compiled("--diffusion-form barotropic")),
                 (DiffusionForm::Thermal, true) => {
                     run::<F, N, S, L, NoDiffusion, NoShifting, Nt>(cfg, backend)
                 }

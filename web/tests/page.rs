@@ -119,16 +119,25 @@ fn free_port() -> u16 {
 
 /// One HTTP/1.1 request to 127.0.0.1:`port`; the status and the body.
 fn http(port: u16, method: &str, path: &str, body: Option<&Value>) -> (u16, String) {
-    let mut stream = std::net::TcpStream::connect(("127.0.0.1", port)).unwrap();
-    stream
-        .set_read_timeout(Some(Duration::from_secs(90)))
-        .unwrap();
+    try_http(port, method, path, body).unwrap_or_else(|e| panic!("{method} {path}: {e}"))
+}
+
+/// [`http`], the connection's errors returned (a server that listens but is not ready yet
+/// resets it).
+fn try_http(
+    port: u16,
+    method: &str,
+    path: &str,
+    body: Option<&Value>,
+) -> std::io::Result<(u16, String)> {
+    let mut stream = std::net::TcpStream::connect(("127.0.0.1", port))?;
+    stream.set_read_timeout(Some(Duration::from_secs(90)))?;
     let body = body.map(|b| b.to_string()).unwrap_or_default();
     let request = format!(
         "{method} {path} HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\nContent-Type: application/json\r\nContent-Length: {}\r\nConnection: close\r\n\r\n{body}",
         body.len()
     );
-    stream.write_all(request.as_bytes()).unwrap();
+    stream.write_all(request.as_bytes())?;
     // Read the head, then exactly the body it announces (the server may keep the connection).
     let mut raw = Vec::new();
     let mut byte = [0u8; 4096];
@@ -136,8 +145,10 @@ fn http(port: u16, method: &str, path: &str, body: Option<&Value>) -> (u16, Stri
         if let Some(k) = raw.windows(4).position(|w| w == b"\r\n\r\n") {
             break k;
         }
-        let n = stream.read(&mut byte).unwrap();
-        assert!(n > 0, "{method} {path}: connection closed in the head");
+        let n = stream.read(&mut byte)?;
+        if n == 0 {
+            return Err(std::io::Error::other("connection closed in the head"));
+        }
         raw.extend_from_slice(&byte[..n]);
     };
     let head = String::from_utf8_lossy(&raw[..split]).to_ascii_lowercase();
@@ -158,7 +169,7 @@ fn http(port: u16, method: &str, path: &str, body: Option<&Value>) -> (u16, Stri
         None => false,
     };
     while !complete(&body) {
-        let n = stream.read(&mut byte).unwrap();
+        let n = stream.read(&mut byte)?;
         if n == 0 {
             break;
         }
@@ -166,7 +177,7 @@ fn http(port: u16, method: &str, path: &str, body: Option<&Value>) -> (u16, Stri
     }
     let text = String::from_utf8_lossy(&body).into_owned();
     if !chunked {
-        return (status, text);
+        return Ok((status, text));
     }
     let (mut out, mut rest) = (String::new(), text.as_str());
     while let Some((size, tail)) = rest.split_once("\r\n") {
@@ -177,7 +188,7 @@ fn http(port: u16, method: &str, path: &str, body: Option<&Value>) -> (u16, Stri
         out.push_str(&tail[..n]);
         rest = tail[n..].trim_start_matches("\r\n");
     }
-    (status, out)
+    Ok((status, out))
 }
 
 impl Browser {
@@ -191,11 +202,18 @@ impl Browser {
             .stderr(Stdio::null())
             .spawn()
             .unwrap_or_else(|e| panic!("cannot start {program:?} (Debian's chromium-driver): {e}"));
+        // Listening is not ready: a session requested too early can be reset (seen in CI), so
+        // wait for the W3C status to say ready.
         let start = Instant::now();
-        while std::net::TcpStream::connect(("127.0.0.1", port)).is_err() {
+        let ready = || match try_http(port, "GET", "/status", None) {
+            Ok((200, text)) => serde_json::from_str::<Value>(&text)
+                .is_ok_and(|v| v["value"]["ready"] == Value::Bool(true)),
+            _ => false,
+        };
+        while !ready() {
             assert!(
                 start.elapsed() < Duration::from_secs(20),
-                "chromedriver did not listen"
+                "chromedriver did not become ready"
             );
             std::thread::sleep(Duration::from_millis(50));
         }

@@ -33,6 +33,7 @@ use std::fmt::Write as _;
 use std::process::ExitCode;
 
 type W6 = WendlandC6;
+type Th = dam::Thermal;
 type Hb = sphi::model::BarotropicDiffusion<f64>;
 type Hh = sphi::model::HydrostaticDiffusion<f64>;
 
@@ -89,63 +90,60 @@ fn run_case(c: &Case, n: usize, t_end: f64) -> Result<Run, sphi::Error> {
 fn run_scene(c: &Case, s: &DamBreak, n: usize, t_end: f64) -> Result<Run, sphi::Error> {
     let s = *s;
     let (v, out) = (c.variant, (t_end / 0.05).round() as usize);
-    fn go<const N: usize, S: Scheme<f64> + Default, Sh: Shifting<f64>, W: Tensile + Default>(
+    fn go<const N: usize, S, Sh, W, H>(
         s: &DamBreak,
         n: usize,
         v: Variant,
         t: f64,
         out: usize,
-    ) -> Result<Run, sphi::Error> {
-        dam::run::<W6, N, S, Sh, W, dam::Thermal>(s, n, v, t, out, par())
+    ) -> Result<Run, sphi::Error>
+    where
+        S: Scheme<f64> + Default,
+        Sh: Shifting<f64>,
+        W: Tensile + Default,
+        H: sphi::model::Diffusion<f64>,
+    {
+        dam::run::<W6, N, S, Sh, W, H>(s, n, v, t, out, par())
     }
     match c.kind {
-        Kind::Textbook => go::<0, Paper, NoShifting, NoTensileTreatment>(&s, n, v, t_end, out),
+        Kind::Textbook => go::<0, Paper, NoShifting, NoTensileTreatment, Th>(&s, n, v, t_end, out),
         Kind::TextbookFloor => {
             let s = DamBreak {
                 pressure_floor: true,
                 ..s
             };
-            go::<0, Paper, NoShifting, PressureFloor>(&s, n, v, t_end, out)
+            go::<0, Paper, NoShifting, PressureFloor, Th>(&s, n, v, t_end, out)
         }
         Kind::TextbookShifted => {
-            go::<0, Paper, SurfaceShifting<f64>, NoTensileTreatment>(&s, n, v, t_end, out)
+            go::<0, Paper, SurfaceShifting<f64>, NoTensileTreatment, Th>(&s, n, v, t_end, out)
         }
-        Kind::Adjoint0 => go::<0, Adjoint, NoShifting, NoTensileTreatment>(&s, n, v, t_end, out),
-        Kind::Adjoint1 => go::<1, Adjoint, NoShifting, NoTensileTreatment>(&s, n, v, t_end, out),
-        Kind::Adjoint2 => go::<2, Adjoint, NoShifting, NoTensileTreatment>(&s, n, v, t_end, out),
+        Kind::Adjoint0 => {
+            go::<0, Adjoint, NoShifting, NoTensileTreatment, Th>(&s, n, v, t_end, out)
+        }
+        Kind::Adjoint1 => {
+            go::<1, Adjoint, NoShifting, NoTensileTreatment, Th>(&s, n, v, t_end, out)
+        }
+        Kind::Adjoint2 => {
+            go::<2, Adjoint, NoShifting, NoTensileTreatment, Th>(&s, n, v, t_end, out)
+        }
         Kind::Surface1 => {
-            go::<1, AdjointSurfaceOnW, NoShifting, NoTensileTreatment>(&s, n, v, t_end, out)
+            go::<1, AdjointSurfaceOnW, NoShifting, NoTensileTreatment, Th>(&s, n, v, t_end, out)
         }
-        Kind::Corrected1 => {
-            go::<1, AdjointSurfaceCorrected, NoShifting, NoTensileTreatment>(&s, n, v, t_end, out)
-        }
+        Kind::Corrected1 => go::<1, AdjointSurfaceCorrected, NoShifting, NoTensileTreatment, Th>(
+            &s, n, v, t_end, out,
+        ),
         Kind::Consistent1 => {
-            go::<1, Consistent, NoShifting, NoTensileTreatment>(&s, n, v, t_end, out)
+            go::<1, Consistent, NoShifting, NoTensileTreatment, Th>(&s, n, v, t_end, out)
         }
-        Kind::Barotropic1 => dam::run::<W6, 1, Adjoint, NoShifting, NoTensileTreatment, Hb>(
-            &s,
-            n,
-            v,
-            t_end,
-            out,
-            par(),
-        ),
-        Kind::Hydrostatic1 => dam::run::<W6, 1, Adjoint, NoShifting, NoTensileTreatment, Hh>(
-            &s,
-            n,
-            v,
-            t_end,
-            out,
-            par(),
-        ),
-        Kind::TextbookHydrostatic => dam::run::<W6, 0, Paper, NoShifting, NoTensileTreatment, Hh>(
-            &s,
-            n,
-            v,
-            t_end,
-            out,
-            par(),
-        ),
+        Kind::Barotropic1 => {
+            go::<1, Adjoint, NoShifting, NoTensileTreatment, Hb>(&s, n, v, t_end, out)
+        }
+        Kind::Hydrostatic1 => {
+            go::<1, Adjoint, NoShifting, NoTensileTreatment, Hh>(&s, n, v, t_end, out)
+        }
+        Kind::TextbookHydrostatic => {
+            go::<0, Paper, NoShifting, NoTensileTreatment, Hh>(&s, n, v, t_end, out)
+        }
     }
 }
 

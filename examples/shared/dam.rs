@@ -141,17 +141,26 @@ impl Run {
 /// The thermal diffusion of (4.7), the dam break's default form.
 pub type Thermal = ThermalDiffusion<f64>;
 
-/// Runs `scene` at resolution `n` to T = `t_end` (in units of √(L/2g)) with `outputs` output
-/// times: filter `F`, order `N`, scheme `S`, shifting `Sh`, tensile treatment `W`, diffusion `H`
-/// at δ = `v.delta`.
-pub fn run<F, const N: usize, S, Sh, W, H>(
+/// The dam break's physics: Laplacian (artificial) viscosity, diffusion `H`, gravity, shifting
+/// `Sh`, tensile treatment `W`.
+pub type Physics<H, Sh, W> = Terms<LaplacianViscosity<f64>, H, UniformBody<f64, 2>, Sh, W>;
+
+/// A dam-break model (filter `F`, order `N`, scheme `S`, the physics [`Physics`]) and its
+/// particles, as [`model`] starts them.
+pub type Started<F, const N: usize, S, H, Sh, W> = (
+    Model<F, 2, N, f64, Physics<H, Sh, W>, S>,
+    ModelParticles<f64, 2>,
+);
+
+/// The model of a run of `scene` at resolution `n` in the variant `v` (filter `F`, order `N`,
+/// scheme `S`, shifting `Sh`, tensile treatment `W`, diffusion `H` at δ = `v.delta`), with its
+/// particles, the walls started ([`Model::start_walls`]).
+pub fn model<F, const N: usize, S, Sh, W, H>(
     scene: &DamBreak,
     n: usize,
     v: Variant,
-    t_end: f64,
-    outputs: usize,
     par: Par,
-) -> Result<Run, Error>
+) -> Result<Started<F, N, S, H, Sh, W>, Error>
 where
     F: Filter,
     S: Scheme<f64> + Default,
@@ -181,13 +190,34 @@ where
     let mut model =
         Model::<F, 2, N, f64, _, S>::new(h, setup.eos, physics, params, setup.domain, par)?;
     let mut p = setup.particles;
+    model.start_walls(&mut p)?;
+    Ok((model, p))
+}
+
+/// Runs `scene` at resolution `n` to T = `t_end` (in units of √(L/2g)) with `outputs` output
+/// times, the model of [`model`].
+pub fn run<F, const N: usize, S, Sh, W, H>(
+    scene: &DamBreak,
+    n: usize,
+    v: Variant,
+    t_end: f64,
+    outputs: usize,
+    par: Par,
+) -> Result<Run, Error>
+where
+    F: Filter,
+    S: Scheme<f64> + Default,
+    Sh: Shifting<f64>,
+    W: Tensile + Default,
+    H: Diffusion<f64>,
+{
+    let (mut model, mut p) = model::<F, N, S, Sh, W, H>(scene, n, v, par)?;
     let scale = scene.time_scale();
     let mass: f64 = (0..p.len())
         .filter(|&i| !p.extra()[i].wall)
         .map(|i| p.m()[i])
         .sum();
     let unit = mass * scene.g * scene.column;
-    model.start_walls(&mut p)?;
     let now = |model: &Model<F, 2, N, f64, _, S>, p: &ModelParticles<f64, 2>| {
         let d = model.diagnostics(p)?;
         Ok::<_, Error>(sphi::scene::Sample {

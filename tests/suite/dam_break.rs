@@ -919,44 +919,27 @@ fn the_barotropic_diffusion_keeps_the_density_on_the_pressure_and_the_thermal_on
 /// as it starts: SPH-i n = 1 with the capped dynamic walls (the driver's dam-break setting) and
 /// the diffusion `H` at δ = 0.1.
 fn tank_rates<H: sphi::model::Diffusion<f64>>() -> (Vec<f64>, Vec<f64>, Vec<bool>) {
-    use sphi::model::{LaplacianViscosity, Terms, UniformBody};
-    use sphi::scene::wall_layers;
-    let scene = DamBreak::hydrostatic();
-    let setup = scene
-        .setup(
-            10,
-            wall_layers(3.0 * <W6 as sphi::Filter>::SUPPORT).unwrap(),
-        )
-        .unwrap();
-    let h = 3.0 * setup.dx;
-    let physics = Terms::new(
-        LaplacianViscosity { mu: setup.mu },
-        H::from_delta(0.1, h, setup.eos.c0, dam::GAMMA),
-        UniformBody { b: setup.body },
-        NoShifting,
-    );
-    let params = Params {
-        fit_form: FitForm::Difference,
-        integrator: Integrator::Symplectic,
-        walls: Walls::Dynamic,
-        wall_cap: Some(defaults::WALL_CAP),
-        ..Params::default()
-    };
-    let mut m = Model::<W6, 2, 1, f64, _, Adjoint>::new(
-        h,
-        setup.eos,
-        physics,
-        params,
-        setup.domain,
+    let (mut m, mut p) = dam::model::<W6, 1, Adjoint, NoShifting, NoTensileTreatment, H>(
+        &DamBreak::hydrostatic(),
+        10,
+        capped_sph_i(),
         Par::Seq,
     )
     .unwrap();
-    let mut p = setup.particles;
-    m.start_walls(&mut p).unwrap();
     let r = m.rates(&mut p).unwrap();
     let (drho, dp) = (r.density.to_vec(), r.pressure.to_vec());
     let walls = p.extra().iter().map(|t| t.wall).collect();
     (drho, dp, walls)
+}
+
+/// SPH-i n = 1 at h/Δx 3 with the capped dynamic walls, δ = 0.1 (the driver's dam-break
+/// setting at n = 1).
+fn capped_sph_i() -> Variant {
+    Variant {
+        walls: Walls::Dynamic,
+        wall_cap: Some(defaults::WALL_CAP),
+        ..Variant::sph_i(3.0, FitForm::Difference)
+    }
 }
 
 #[test]
@@ -980,6 +963,9 @@ fn the_hydrostatic_diffusion_leaves_a_resting_column_alone_and_no_diffusion_reac
     let (rho_h, p_h, _) = tank_rates::<HydrostaticDiffusion<f64>>();
     let (rho_t, p_t, _) = tank_rates::<ThermalDiffusion<f64>>();
     let (barotropic, hydrostatic) = (fluid_change(&rho_b), fluid_change(&rho_h));
+    eprintln!(
+        "largest |Δ dρ/dt| of the fluid: barotropic {barotropic:.2e}, hydrostatic {hydrostatic:.2e}"
+    );
     assert!(barotropic > 0.0, "the barotropic form did not act");
     assert!(
         hydrostatic < 0.2 * barotropic,
@@ -1000,15 +986,10 @@ fn the_tank_with_the_hydrostatic_diffusion_at_order_1_is_near_textbook_sph() {
     // before, 9.3e-3, 4.6e-2; the barotropic form with the walls' own rates diffused 3.0e-2).
     use sphi::model::HydrostaticDiffusion;
     let scene = DamBreak::hydrostatic();
-    let v = Variant {
-        walls: Walls::Dynamic,
-        wall_cap: Some(defaults::WALL_CAP),
-        ..Variant::sph_i(3.0, FitForm::Difference)
-    };
     let r = dam::run::<W6, 1, Adjoint, NoShifting, NoTensileTreatment, HydrostaticDiffusion<f64>>(
         &scene,
         10,
-        v,
+        capped_sph_i(),
         3.0,
         3,
         Par::Seq,

@@ -163,6 +163,14 @@ impl DiffusionForm {
             DiffusionForm::Hydrostatic => "hydrostatic",
         }
     }
+
+    /// The refusal of a form other than thermal with `--shifting` or `--tensile`.
+    pub fn refused_with_variants(self) -> String {
+        format!(
+            "--diffusion-form {} is offered without --shifting and --tensile",
+            self.name()
+        )
+    }
 }
 
 impl SceneName {
@@ -575,10 +583,7 @@ pub fn config(cli: Cli) -> Result<Config, String> {
         ));
     }
     if form != DiffusionForm::Thermal && (shifting > 0.0 || tensile != TensileName::None) {
-        return Err(format!(
-            "--diffusion-form {} is offered without --shifting and --tensile",
-            form.name()
-        ));
+        return Err(form.refused_with_variants());
     }
     let cfl = cli
         .cfl

@@ -140,10 +140,7 @@ fn terms<F: Filter, const N: usize, S: Scheme<f64> + Default>(
         }
         // `cli::config` refuses the other forms with the variants already (for `--dry-run`).
         if cfg.diffusion_form != DiffusionForm::Thermal {
-            return Err(format!(
-                "--diffusion-form {} is offered without --shifting and --tensile",
-                cfg.diffusion_form.name()
-            ));
+            return Err(cfg.diffusion_form.refused_with_variants());
         }
         #[cfg(feature = "all-terms")]
         {

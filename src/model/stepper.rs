@@ -554,7 +554,8 @@ where
     /// The viscous and diffusive limits bound the spectral radius of the dissipative pair sums:
     /// μΔu/ρ and the γα L(κ_s, p|φ) of (4.7) both read Σ_j [(f_i − f_j) + (f̃_i − f̃_j)] g_ij V_j
     /// times a diffusivity (ν, or γα for p: the −α L(1/ρ, ρ|φ) term is driven by ρ, which the
-    /// diffusion does not move). The first half's radius scales with
+    /// thermal diffusion does not move; (γ − 1)α in the barotropic forms, whose one term is
+    /// L(κ_s, p|φ)). The first half's radius scales with
     /// Γ/h² ([`Adf::abs_gradient_integral`](crate::Adf::abs_gradient_integral), of ∇φ_n, or of ∇w
     /// for the sums on w), whose Gershgorin bound is 2Γ/h²; the second half reads f̃ = ⟨f⟩,
     /// filtered by w, which barely moves at the grid scale where the radius sits, except in
@@ -619,7 +620,13 @@ where
                     Integrator::Midpoint => two,
                     Integrator::Symplectic => two * two,
                 };
-                limits.diffusion = Some(z / (self.laplacian_radius * gamma * alpha));
+                // p's own diffusivity: γα in the thermal form, (γ − 1)α in the barotropic ones.
+                let own = if P::Diffusion::BAROTROPIC {
+                    gamma - T::one()
+                } else {
+                    gamma
+                };
+                limits.diffusion = Some(z / (self.laplacian_radius * own * alpha));
             }
         }
         if P::Body::ON {
@@ -1010,6 +1017,8 @@ where
         if P::Diffusion::ON {
             fit(&mut w.kappa, n, zt)?;
             fit(&mut w.kappa_f, n, zt)?;
+        }
+        if P::Diffusion::ON && !P::Diffusion::BAROTROPIC {
             fit(&mut w.inv_rho, n, zt)?;
             fit(&mut w.inv_rho_f, n, zt)?;
         }
@@ -1279,9 +1288,13 @@ where
         let w = &mut self.work;
         let fields = particles.fields();
         if P::Diffusion::ON {
+            // The barotropic forms need κ_s alone: their net term is L(κ_s, p|φ) (`Diffusion`).
+            let thermal = !P::Diffusion::BAROTROPIC;
             for i in 0..fields.len() {
                 w.kappa[i] = (fields.rho[i] * c2).recip();
-                w.inv_rho[i] = fields.rho[i].recip();
+                if thermal {
+                    w.inv_rho[i] = fields.rho[i].recip();
+                }
             }
             if self.params.textbook {
                 w.kappa_f.copy_from_slice(&w.kappa);
@@ -1290,11 +1303,15 @@ where
                 let form = self.params.fit_form;
                 let ws = &w.weights;
                 sph.fit_scalar_weighted(par, nb, ws, form, &w.kappa, &mut w.kappa_f)?;
-                sph.fit_scalar_weighted(par, nb, ws, form, &w.inv_rho, &mut w.inv_rho_f)?;
-                halo.exchange(&mut [
-                    HaloColumn::Scalar(&mut w.kappa_f),
-                    HaloColumn::Scalar(&mut w.inv_rho_f),
-                ])?;
+                if thermal {
+                    sph.fit_scalar_weighted(par, nb, ws, form, &w.inv_rho, &mut w.inv_rho_f)?;
+                    halo.exchange(&mut [
+                        HaloColumn::Scalar(&mut w.kappa_f),
+                        HaloColumn::Scalar(&mut w.inv_rho_f),
+                    ])?;
+                } else {
+                    halo.exchange(&mut [HaloColumn::Scalar(&mut w.kappa_f)])?;
+                }
             }
         }
         if P::Viscosity::ON && !P::Viscosity::LAPLACIAN && momentum {
@@ -1360,8 +1377,8 @@ where
             p: rho,
             p_f: rho_f,
         };
-        // ρ₀ b and 1/c₀², read by `Diffusion::HYDROSTATIC` alone.
-        let (rho_b, inv_c2) = (b * self.eos.rho0, c2.recip());
+        // ρ₀ b, read by `Diffusion::HYDROSTATIC` alone.
+        let rho_b = b * self.eos.rho0;
         let zero = SVector::<T, D>::zeros();
         let adjoint = S::ADJOINT;
         let on_w = S::DISSIPATION_ON_W;
@@ -1434,10 +1451,10 @@ where
                         s.lap_u += ((s.ui - u[j]) + (s.ufi - ufj)) * gd;
                     }
                     if P::Diffusion::ON && P::Diffusion::HYDROSTATIC {
-                        // The resting column's pair difference ρ₀ b·r_ij, and ρ's by the EOS.
-                        let dq = rho_b.dot(rij);
-                        s.lap_p += laplacian_pair_less(&l_p, i, j, dq) * gd;
-                        s.lap_rho += laplacian_pair_less(&l_rho, i, j, dq * inv_c2) * gd;
+                        // Less the resting column's pair difference ρ₀ b·r_ij.
+                        s.lap_p += laplacian_pair_less(&l_p, i, j, rho_b.dot(rij)) * gd;
+                    } else if P::Diffusion::BAROTROPIC {
+                        s.lap_p += laplacian_pair(&l_p, i, j) * gd;
                     } else if P::Diffusion::ON {
                         s.lap_p += laplacian_pair(&l_p, i, j) * gd;
                         s.lap_rho += laplacian_pair(&l_rho, i, j) * gd;
@@ -1547,7 +1564,9 @@ where
                 // A (dynamic) wall's own rates carry no diffusion: its support is cut by the
                 // wall's outer side, where the diffusion of its hydrostatic density has nothing to
                 // balance it, and a resting tank moves (`docs/dam_break.md`, section 7).
-                if P::Diffusion::ON && !tag[i].wall {
+                if P::Diffusion::BAROTROPIC && !tag[i].wall {
+                    pr += (gamma - T::one()) * alpha * half * s.lap_p;
+                } else if P::Diffusion::ON && !tag[i].wall {
                     pr += gamma * alpha * half * s.lap_p - alpha * half * s.lap_rho;
                 }
                 let drho = if P::Diffusion::BAROTROPIC {

@@ -86,7 +86,12 @@ pub trait Diffusion<T: Real>: Copy + Send + Sync {
     const ON: bool;
     /// Whether the continuity equation carries the same terms (over ρc², as dρ = dp/c²), so that
     /// ρ = ρ(p) stays exact: [`BarotropicDiffusion`]. Otherwise they change p alone, and ρ and p
-    /// part where they act.
+    /// part where they act. With ρ = ρ(p) and the linear [`Eos`](crate::model::Eos), 1/ρ = c₀²κ_s
+    /// and ρ's differences are p's over c₀² (the FIT's too: it is linear, and
+    /// [`FitForm::Difference`](crate::ops::FitForm::Difference) keeps constants; with `Direct`
+    /// the two differ by the FIT's error on a constant), so the two terms are one: the
+    /// barotropic forms evaluate (γ − 1)α L(κ_s, p|φ), one FIT and one pair sum fewer than the
+    /// thermal form, and their time-step limit reads (γ − 1)α.
     const BAROTROPIC: bool = false;
     /// Whether the resting column's part is taken out of the diffused fields: each pair's
     /// difference p_i − p_j less ρ₀ b·r_ij (and ρ's less that over c₀²), with b the body force,

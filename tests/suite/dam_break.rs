@@ -932,6 +932,25 @@ fn tank_rates<H: sphi::model::Diffusion<f64>>() -> (Vec<f64>, Vec<f64>, Vec<bool
     (drho, dp, walls)
 }
 
+#[test]
+fn the_barotropic_forms_one_term_is_the_thermal_forms_two_where_the_density_is_the_pressures() {
+    // With ρ = ρ(p) and the linear equation of state, (4.7)'s γα L(κ_s, p|φ) − α L(1/ρ, ρ|φ) is
+    // (γ − 1)α L(κ_s, p|φ), which the barotropic form evaluates alone. The thermal form still
+    // evaluates both terms, so on the resting tank as it starts (ρ = ρ(p) everywhere) their
+    // dp/dt agree to round-off, and a wrong factor (γ for γ − 1, a lost half) would show at the
+    // size of the diffusion's own change.
+    use sphi::model::{BarotropicDiffusion, NoDiffusion, ThermalDiffusion};
+    let (_, p0, walls) = tank_rates::<NoDiffusion>();
+    let (_, p_b, _) = tank_rates::<BarotropicDiffusion<f64>>();
+    let (_, p_t, _) = tank_rates::<ThermalDiffusion<f64>>();
+    let fluid = || (0..walls.len()).filter(|&i| !walls[i]);
+    let acted = fluid().map(|i| (p_t[i] - p0[i]).abs()).fold(0.0, f64::max);
+    let apart = fluid().map(|i| (p_b[i] - p_t[i]).abs()).fold(0.0, f64::max);
+    eprintln!("largest dp/dt of the diffusion {acted:.3e}, barotropic − thermal {apart:.1e}");
+    assert!(acted > 0.0, "the diffusion did not act");
+    assert!(apart < 1e-9 * acted, "{apart:.2e} against {acted:.2e}");
+}
+
 /// SPH-i n = 1 at h/Δx 3 with the capped dynamic walls, δ = 0.1 (the driver's dam-break
 /// setting at n = 1).
 fn capped_sph_i() -> Variant {

@@ -625,7 +625,7 @@ where
 /// the limit, at the particles `p` of the periodic box from `lo` of side `side`, spacing `dx`,
 /// jittered by ±`jitter`·dx.
 #[allow(clippy::too_many_arguments)]
-fn spectral_steps<F: Filter, const D: usize, const N: usize, S>(
+fn spectral_steps<F: Filter, const D: usize, const N: usize, S, Dif>(
     mut p: ModelParticles<f64, D>,
     domain: sphi::Domain<f64, D>,
     eos: Eos<f64>,
@@ -636,15 +636,12 @@ fn spectral_steps<F: Filter, const D: usize, const N: usize, S>(
 ) -> [f64; 2]
 where
     S: sphi::model::Scheme<f64> + Default,
+    Dif: sphi::model::Diffusion<f64>,
 {
     let h = hdx * dx;
-    let gamma = 1.4;
     let terms = Terms {
         viscosity: LaplacianViscosity { mu: 1e-2 },
-        diffusion: ThermalDiffusion {
-            alpha: 0.1 * h * eos.c0 / (gamma - 1.0),
-            gamma,
-        },
+        diffusion: Dif::from_delta(0.1, h, eos.c0, 1.4),
         body: NoBodyForce,
         shifting: NoShifting,
         tensile: NoTensileTreatment,
@@ -706,20 +703,25 @@ where
 #[test]
 fn the_dissipative_time_step_limits_follow_the_operators_spectral_radius() {
     use sphi::Rational;
+    use sphi::model::BarotropicDiffusion;
     use sphi::model::{AdjointOnW, Paper};
     use sphi::scene::TaylorGreen3d;
-    fn flat<F: Filter, const N: usize, S>(hdx: f64, textbook: bool, jitter: f64) -> [f64; 2]
+    type Th = ThermalDiffusion<f64>;
+    type Ba = BarotropicDiffusion<f64>;
+    fn flat<F: Filter, const N: usize, S, Dif>(hdx: f64, textbook: bool, jitter: f64) -> [f64; 2]
     where
         S: sphi::model::Scheme<f64> + Default,
+        Dif: sphi::model::Diffusion<f64>,
     {
         let (tg, n) = (TaylorGreen::default(), 16);
         let p = tg.particles(n).unwrap();
         let box_ = (0.0, 1.0, 1.0 / n as f64);
-        spectral_steps::<F, 2, N, S>(p, tg.domain(), tg.eos(), box_, hdx, textbook, jitter)
+        spectral_steps::<F, 2, N, S, Dif>(p, tg.domain(), tg.eos(), box_, hdx, textbook, jitter)
     }
-    fn solid<F: Filter, const N: usize, S>(hdx: f64, textbook: bool, jitter: f64) -> [f64; 2]
+    fn solid<F: Filter, const N: usize, S, Dif>(hdx: f64, textbook: bool, jitter: f64) -> [f64; 2]
     where
         S: sphi::model::Scheme<f64> + Default,
+        Dif: sphi::model::Diffusion<f64>,
     {
         // At least two supports across the box: 2 · 2h < n Δx.
         let (tg, n) = (TaylorGreen3d::default(), (4.0 * hdx).ceil() as usize + 2);
@@ -727,32 +729,49 @@ fn the_dissipative_time_step_limits_follow_the_operators_spectral_radius() {
         let pi = core::f64::consts::PI;
         let box_ = (-pi, 2.0 * pi, 2.0 * pi / n as f64);
         let domain = tg.domain().unwrap();
-        spectral_steps::<F, 3, N, S>(p, domain, tg.eos(), box_, hdx, textbook, jitter)
+        spectral_steps::<F, 3, N, S, Dif>(p, domain, tg.eos(), box_, hdx, textbook, jitter)
     }
     type Case = (&'static str, fn(f64) -> [f64; 2]);
-    let cases: [Case; 11] = [
+    let cases: [Case; 13] = [
         ("textbook C6, h/dx 1.5", |j| {
-            flat::<WendlandC6, 0, Paper>(1.5, true, j)
+            flat::<WendlandC6, 0, Paper, Th>(1.5, true, j)
         }),
         ("textbook G9, h/dx 3", |j| {
-            flat::<Rational<9>, 0, Paper>(3.0, true, j)
+            flat::<Rational<9>, 0, Paper, Th>(3.0, true, j)
         }),
-        ("C6 n = 0", |j| flat::<WendlandC6, 0, Paper>(3.0, false, j)),
-        ("C6 n = 1", |j| flat::<WendlandC6, 1, Paper>(3.0, false, j)),
-        ("C6 n = 2", |j| flat::<WendlandC6, 2, Paper>(3.0, false, j)),
+        ("C6 n = 0", |j| {
+            flat::<WendlandC6, 0, Paper, Th>(3.0, false, j)
+        }),
+        ("C6 n = 1", |j| {
+            flat::<WendlandC6, 1, Paper, Th>(3.0, false, j)
+        }),
+        ("C6 n = 2", |j| {
+            flat::<WendlandC6, 2, Paper, Th>(3.0, false, j)
+        }),
         ("C6 n = 1 on w", |j| {
-            flat::<WendlandC6, 1, AdjointOnW>(3.0, false, j)
+            flat::<WendlandC6, 1, AdjointOnW, Th>(3.0, false, j)
         }),
-        ("G9 n = 1", |j| flat::<Rational<9>, 1, Paper>(3.0, false, j)),
-        ("G9 n = 2", |j| flat::<Rational<9>, 2, Paper>(3.0, false, j)),
+        ("G9 n = 1", |j| {
+            flat::<Rational<9>, 1, Paper, Th>(3.0, false, j)
+        }),
+        ("G9 n = 2", |j| {
+            flat::<Rational<9>, 2, Paper, Th>(3.0, false, j)
+        }),
         ("G9 n = 2 on w", |j| {
-            flat::<Rational<9>, 2, AdjointOnW>(3.0, false, j)
+            flat::<Rational<9>, 2, AdjointOnW, Th>(3.0, false, j)
         }),
         ("3D textbook C6, h/dx 1.5", |j| {
-            solid::<WendlandC6, 0, Paper>(1.5, true, j)
+            solid::<WendlandC6, 0, Paper, Th>(1.5, true, j)
         }),
         ("3D G9 n = 1, h/dx 2", |j| {
-            solid::<Rational<9>, 1, Paper>(2.0, false, j)
+            solid::<Rational<9>, 1, Paper, Th>(2.0, false, j)
+        }),
+        // The barotropic forms' own diffusivity of p is (γ − 1)α, not γα (`Diffusion`).
+        ("textbook C6, h/dx 1.5, barotropic", |j| {
+            flat::<WendlandC6, 0, Paper, Ba>(1.5, true, j)
+        }),
+        ("C6 n = 1, barotropic", |j| {
+            flat::<WendlandC6, 1, Paper, Ba>(3.0, false, j)
         }),
     ];
     for (name, case) in cases {

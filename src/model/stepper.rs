@@ -141,6 +141,8 @@ struct Pair<T: Real, const D: usize> {
     /// u_i and ũ_i.
     ui: SVector<T, D>,
     ufi: SVector<T, D>,
+    /// A wall's row: its continuity and Q alone are read, so it skips the other sums.
+    wall: bool,
 }
 
 impl<T: Real, const D: usize> Default for Pair<T, D> {
@@ -157,6 +159,7 @@ impl<T: Real, const D: usize> Default for Pair<T, D> {
             bi: T::zero(),
             ui: SVector::zeros(),
             ufi: SVector::zeros(),
+            wall: false,
         }
     }
 }
@@ -1428,13 +1431,17 @@ where
                     u[i]
                 },
                 ufi: u_f[i],
+                wall: tag[i].wall,
                 ..Pair::default()
             },
             // ∇φ_N's factor, evaluated over a batch of candidates by a Verlet list.
             |r| sph.grad_factor(r),
             move |s, i, j, rij, r, g_phi| {
-                // The dissipative pair sums, with gd = ∇-factor × V_j.
+                // The dissipative pair sums, with gd = ∇-factor × V_j (none in a wall's rates).
                 let dissipate = |s: &mut Pair<T, D>, gd: T| {
+                    if s.wall {
+                        return;
+                    }
                     // A free-slip wall exerts no viscous force (Adami et al. 2012).
                     if P::Viscosity::ON
                         && P::Viscosity::LAPLACIAN
@@ -1521,7 +1528,9 @@ where
                     if !momentum {
                         // dρ/dt and dp/dt only.
                     } else if adjoint {
-                        s.grad += rij * (gv * rho_f[j]);
+                        if !s.wall {
+                            s.grad += rij * (gv * rho_f[j]);
+                        }
                         if !wall_q(j) {
                             // A wall's Q is not summed (`Walls::Adjoint`).
                         } else if P::Viscosity::ON && !P::Viscosity::LAPLACIAN {
@@ -1529,7 +1538,7 @@ where
                         } else {
                             s.q += rij * (gv * a_col[j]);
                         }
-                    } else {
+                    } else if !s.wall {
                         s.grad += gradient_term(s.ai, s.bi, a_col[j], rho_f[j], rij, gv);
                         if P::Viscosity::ON && !P::Viscosity::LAPLACIAN {
                             s.stress += stress_term(

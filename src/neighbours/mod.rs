@@ -14,6 +14,7 @@ mod verlet;
 pub use cell::CellList;
 pub use pairs::PairList;
 pub(crate) use pairs::check_source;
+pub(crate) use verlet::LANES;
 pub(crate) use verlet::SlotRows;
 pub use verlet::VerletList;
 

@@ -10,8 +10,8 @@ use crate::par::{Par, Split, for_blocks};
 use crate::particles::{Column, DefaultStore, Domain, Store};
 use nalgebra::SVector;
 
-/// Candidates per batch of [`VerletList`]'s `for_each_within`.
-const LANES: usize = 16;
+/// Candidates per batch of [`VerletList::batches`].
+pub(crate) const LANES: usize = 16;
 
 /// Whether `for_each_within` evaluates the radial factor over a whole batch (vectorised) or per
 /// visited pair. Over a batch it also runs for the lanes that are not visited (the row's tail,
@@ -162,6 +162,41 @@ impl<T: Real, const D: usize, S: Store, P: Store> VerletList<T, D, S, P> {
         let up = if r > half { l } else { T::zero() };
         let down = if r < -half { -l } else { T::zero() };
         r - up - down
+    }
+
+    /// Row `i`'s candidates in batches of [`LANES`]: `f(js, r, r2)` with the batch's indices,
+    /// the separations r_ij axis by axis (`r[a][lane]`, to the nearest image) and r·r. The
+    /// coordinates are loaded lane by lane (a gather), then the separations run over the whole
+    /// batch with no branch, which the compiler vectorises; r·r is summed axis by axis from
+    /// zero, as `SVector::dot` sums it, so both are `for_each`'s to the bit. Lanes beyond
+    /// `js.len()` hold stale finite values. The caller checks the list against `x`.
+    #[inline(always)]
+    pub(crate) fn batches<F>(&self, x: &[SVector<T, D>], i: usize, mut f: F)
+    where
+        F: FnMut(&[u32], &[[T; LANES]; D], &[T; LANES]),
+    {
+        let xi = x[i];
+        let (lo, hi) = (self.offsets[i] as usize, self.offsets[i + 1] as usize);
+        let mut rs = [[T::zero(); LANES]; D];
+        let mut r2 = [T::zero(); LANES];
+        for js in self.j[lo..hi].chunks(LANES) {
+            for (lane, &j) in js.iter().enumerate() {
+                let xj = &x[j as usize];
+                for a in 0..D {
+                    rs[a][lane] = xj[a];
+                }
+            }
+            for lane in 0..LANES {
+                let mut s = T::zero();
+                for a in 0..D {
+                    let r = self.wrap(a, xi[a] - rs[a][lane]);
+                    rs[a][lane] = r;
+                    s += r * r;
+                }
+                r2[lane] = s;
+            }
+            f(js, &rs, &r2);
+        }
     }
 
     /// The rows' offsets into [`VerletList::candidates`] (one more than the particles).
@@ -442,13 +477,10 @@ impl<T: Real, const D: usize, S: Store, P: Store> Neighbours<T, D> for VerletLis
         Ok(())
     }
 
-    /// The candidates in batches of sixteen: their coordinates are loaded lane by lane (a
-    /// gather), then the separations, distances and both tests run over the batch with no
-    /// branch, which the compiler vectorises (and the radial factor `g` with them where the
-    /// target has wide vectors, see `BATCH_KERNEL`); the kept lanes are then visited in order.
-    /// The separations are `for_each`'s to the bit (the same operations per lane), and `g` is
-    /// the same function of the same distance, so the calls are the same. Lanes beyond a
-    /// row's end hold stale finite values and are not visited.
+    /// [`VerletList::batches`] with the distances, both tests and (where the target has wide
+    /// vectors, see `BATCH_KERNEL`) the radial factor `g` over the batch too; the kept lanes are
+    /// then visited in order. `g` is the same function of the same distance, so the calls are
+    /// `for_each`'s followed by the support test.
     #[inline(always)]
     fn for_each_within<G, F>(
         &self,
@@ -464,33 +496,17 @@ impl<T: Real, const D: usize, S: Store, P: Store> Neighbours<T, D> for VerletLis
         F: FnMut(usize, SVector<T, D>, T, T),
     {
         check_call(self.built_for(), x.len(), i)?;
-        let xi = x[i];
-        let (lo, hi) = (self.offsets[i] as usize, self.offsets[i + 1] as usize);
-        let mut rs = [[T::zero(); LANES]; D];
         let mut rr = [T::zero(); LANES];
         let mut gs = [T::zero(); LANES];
         let mut keep = [false; LANES];
-        for js in self.j[lo..hi].chunks(LANES) {
-            for (lane, &j) in js.iter().enumerate() {
-                let xj = &x[j as usize];
-                for a in 0..D {
-                    rs[a][lane] = xj[a];
-                }
-            }
+        self.batches(x, i, |js, rs, r2| {
             for lane in 0..LANES {
-                // r·r summed axis by axis from zero, as `SVector::dot` sums it.
-                let mut r2 = T::zero();
-                for a in 0..D {
-                    let r = self.wrap(a, xi[a] - rs[a][lane]);
-                    rs[a][lane] = r;
-                    r2 += r * r;
-                }
-                let r = r2.sqrt();
+                let r = r2[lane].sqrt();
                 rr[lane] = r;
                 if BATCH_KERNEL {
                     gs[lane] = g(r);
                 }
-                keep[lane] = (r2 < self.radius2) & (r * scale < end);
+                keep[lane] = (r2[lane] < self.radius2) & (r * scale < end);
             }
             for (lane, &j) in js.iter().enumerate() {
                 if keep[lane] {
@@ -503,7 +519,7 @@ impl<T: Real, const D: usize, S: Store, P: Store> Neighbours<T, D> for VerletLis
                     );
                 }
             }
-        }
+        });
         Ok(())
     }
 

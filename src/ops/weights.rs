@@ -12,13 +12,10 @@ use crate::error::Storage;
 use crate::error::{Error, Quantity};
 use crate::kernel::Filter;
 use crate::math::real::Real;
-use crate::neighbours::{SlotRows, VerletList};
+use crate::neighbours::{LANES, SlotRows, VerletList};
 use crate::par::{Par, for_blocks};
 use crate::particles::{Column, DefaultStore, Store, check_len};
 use nalgebra::SVector;
-
-/// Slots per kernel batch of [`Sph::weigh`].
-const LANES: usize = 16;
 
 /// w_ij V_j for every candidate slot of a [`VerletList`], in its order: zero for a candidate
 /// beyond the list's radius (and w itself is zero beyond the support), whose term then adds an
@@ -61,47 +58,34 @@ impl<F: Filter, const D: usize, const N: usize, T: Real> Sph<F, D, N, T> {
         out.w.resize_in(Storage::Pairs, nb.pairs(), T::zero())?;
         out.built_for = x.len();
         out.generation = nb.generation();
-        let (cand, radius2) = (nb.candidates(), nb.radius2());
+        let radius2 = nb.radius2();
         let rows = SlotRows {
             offsets: nb.offsets(),
             slots: &mut out.w[..],
         };
         for_blocks(par, rows, |start, rows: SlotRows<'_, T>| {
             let base = rows.offsets[0] as usize;
-            // The neighbours' coordinates and volumes are loaded lane by lane (a gather), then
-            // the separations and the kernel run over the whole batch of lanes with no branch,
-            // which the compiler vectorises; lanes beyond the row's end hold stale finite
-            // values and are not stored.
-            let mut xs = [[T::zero(); LANES]; D];
+            // The separations come a batch at a time (`VerletList::batches`); the volumes are
+            // gathered and the kernel runs over the whole batch with no branch, which the
+            // compiler vectorises. Lanes beyond the row's end are not stored.
             let mut v = [T::zero(); LANES];
             let mut w = [T::zero(); LANES];
             for k in 0..rows.offsets.len() - 1 {
-                let xi = x[start + k];
                 let (lo, hi) = (rows.offsets[k] as usize, rows.offsets[k + 1] as usize);
-                for (slots, js) in rows.slots[lo - base..hi - base]
-                    .chunks_mut(LANES)
-                    .zip(cand[lo..hi].chunks(LANES))
-                {
+                let mut slots = &mut rows.slots[lo - base..hi - base];
+                nb.batches(x, start + k, |js, _, r2| {
                     for (lane, &j) in js.iter().enumerate() {
-                        let j = j as usize;
-                        for a in 0..D {
-                            xs[a][lane] = x[j][a];
-                        }
-                        v[lane] = vol[j];
+                        v[lane] = vol[j as usize];
                     }
                     for lane in 0..LANES {
-                        // r·r summed axis by axis from zero, as `SVector::dot` sums it.
-                        let mut r2 = T::zero();
-                        for a in 0..D {
-                            let r = nb.wrap(a, xi[a] - xs[a][lane]);
-                            r2 += r * r;
-                        }
                         // What the gather's `self.w(r) * vol[j]` is, for the pairs it visits.
-                        let wv = self.w(r2.sqrt()) * v[lane];
-                        w[lane] = if r2 < radius2 { wv } else { T::zero() };
+                        let wv = self.w(r2[lane].sqrt()) * v[lane];
+                        w[lane] = if r2[lane] < radius2 { wv } else { T::zero() };
                     }
-                    slots.copy_from_slice(&w[..slots.len()]);
-                }
+                    let (now, rest) = core::mem::take(&mut slots).split_at_mut(js.len());
+                    now.copy_from_slice(&w[..js.len()]);
+                    slots = rest;
+                });
             }
         });
         Ok(())

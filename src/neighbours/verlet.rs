@@ -477,10 +477,12 @@ impl<T: Real, const D: usize, S: Store, P: Store> Neighbours<T, D> for VerletLis
         Ok(())
     }
 
-    /// [`VerletList::batches`] with the distances, both tests and (where the target has wide
-    /// vectors, see `BATCH_KERNEL`) the radial factor `g` over the batch too; the kept lanes are
-    /// then visited in order. `g` is the same function of the same distance, so the calls are
-    /// `for_each`'s followed by the support test.
+    /// The candidates in batches of sixteen, their separations, distances, both tests and
+    /// (where the target has wide vectors, see `BATCH_KERNEL`) the radial factor `g` computed
+    /// over the batch with no branch, which the compiler vectorises; the kept lanes are then
+    /// visited in order. The separations are `for_each`'s to the bit and `g` is the same
+    /// function of the same distance, so the calls are `for_each`'s followed by the support
+    /// test.
     #[inline(always)]
     fn for_each_within<G, F>(
         &self,

@@ -2,15 +2,15 @@
 //! truncated support (the hydrostatic balance of the resting column, per depth), and the dam
 //! break's surge front against Martin & Moyce (1952) and Koshizuka & Oka (1996) at three
 //! resolutions, for textbook SPH and the SPH-i variants, with the cost; why the front runs ahead
-//! of the experiments; where SPH-i's energy comes from (the walls), with the adjoint walls; and
-//! the dynamic walls.
+//! of the experiments; where SPH-i's energy comes from (the walls), with the adjoint walls; the
+//! dynamic walls; and the resting tank at three resolutions.
 //!
 //! ```text
 //! cargo run --release --features rayon --example dam_break -- --out docs/dam_break.md
 //! ```
 //!
 //! `--quick` runs N = 10 to T = 1 only (a check that the study still runs). `--balance`,
-//! `--front`, `--energy` and `--dynamic` print section 1, 5, 6 or 7 alone.
+//! `--front`, `--energy`, `--dynamic` and `--tank` print section 1, 5, 6, 7 or 8 alone.
 
 #[path = "shared/dam.rs"]
 mod dam;
@@ -256,15 +256,17 @@ fn main() -> ExitCode {
     // `--front`: section 5 alone, to standard output (minutes).
     // `--energy`: section 6 alone, to standard output (a minute).
     // `--dynamic`: section 7 alone, to standard output (minutes).
+    // `--tank`: section 8 alone, to standard output (minutes).
     Study::main(
         "dam_break",
         "docs/dam_break.md",
-        &["--balance", "--front", "--energy", "--dynamic"],
+        &["--balance", "--front", "--energy", "--dynamic", "--tank"],
         |a| {
             for (flag, section) in [
                 ("--front", why_ahead as Section),
                 ("--energy", energy_sources),
                 ("--dynamic", dynamic_walls),
+                ("--tank", tank_resolutions),
             ] {
                 if a.has(flag) {
                     print!("{}", section(a.quick).map_err(|e| e.to_string())?);
@@ -504,6 +506,7 @@ fn study(out: &std::path::Path, quick: bool, balance_only: bool) -> Result<(), S
     }
     md.push_str(&energy_sources(quick).map_err(|e| e.to_string())?);
     md.push_str(&dynamic_walls(quick).map_err(|e| e.to_string())?);
+    md.push_str(&tank_resolutions(quick).map_err(|e| e.to_string())?);
     let notes = include_str!("dam_break_notes.md");
     let _ = write!(md, "\n{notes}");
     if let Some(dir) = out.parent() {
@@ -660,6 +663,77 @@ fn dynamic_walls(quick: bool) -> Result<String, sphi::Error> {
          2.5 | max ΔE | s | particle-steps/s |\n|---|---|---|---|---|---|---|---|---|---|---|"
     );
     front_rows(&mut md, &rows, sizes, t_full)?;
+    Ok(md)
+}
+
+/// Section 8: the resting tank of section 4 at N = 10, 20 and 40, textbook SPH with either
+/// diffusion against SPH-i n = 1's default (the capped dynamic walls, the hydrostatic form) at
+/// three δ.
+fn tank_resolutions(quick: bool) -> Result<String, sphi::Error> {
+    let mut md = String::new();
+    let (sizes, t_end): (&[usize], f64) = if quick {
+        (&[10], 0.5)
+    } else {
+        (&[10, 20, 40], 3.0)
+    };
+    let _ = writeln!(
+        md,
+        "\n## 8. The resting tank at three resolutions\n\nThe tank of section 4 to T = {t_end}, the \
+         columns of its table (|p − ρ₀ g d| over ρ₀ g H below the top tenth of the column), at \
+         N = 10, 20 and 40; SPH-i n = 1 with the capped dynamic walls and the hydrostatic \
+         diffusion (the driver's SPH-i default at δ = 0.1) at three δ.\n\n| variant | N | T \
+         reached | mean | max | kinetic | s |\n|---|---|---|---|---|---|---|"
+    );
+    let tb = Variant::textbook(1.5);
+    let capped = Variant {
+        walls: Walls::Dynamic,
+        wall_cap: Some(defaults::WALL_CAP),
+        ..Variant::sph_i(3.0, FitForm::Difference)
+    };
+    let rows = [
+        (
+            "textbook, h/Δx 1.5 (the driver's default)",
+            Kind::Textbook,
+            tb,
+        ),
+        (
+            "textbook, h/Δx 1.5, δ = 0.1 hydrostatic",
+            Kind::TextbookHydrostatic,
+            tb,
+        ),
+        (
+            "SPH-i n = 1, hydrostatic, δ = 0.05",
+            Kind::Hydrostatic1,
+            Variant {
+                delta: 0.05,
+                ..capped
+            },
+        ),
+        (
+            "SPH-i n = 1, hydrostatic, δ = 0.1 (the driver's default)",
+            Kind::Hydrostatic1,
+            capped,
+        ),
+        (
+            "SPH-i n = 1, hydrostatic, δ = 0.2",
+            Kind::Hydrostatic1,
+            Variant {
+                delta: 0.2,
+                ..capped
+            },
+        ),
+    ]
+    .map(Case::from);
+    let tank = DamBreak::hydrostatic();
+    for c in &rows {
+        for &n in sizes {
+            let row = tank_row(c.label, &tank, &run_scene(c, &tank, n, t_end)?);
+            // tank_row's cells after the label, with N between.
+            let line = row.replacen(" | ", &format!(" | {n} | "), 1);
+            eprintln!("{line}");
+            let _ = writeln!(md, "{line}");
+        }
+    }
     Ok(md)
 }
 

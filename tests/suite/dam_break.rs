@@ -999,6 +999,56 @@ fn the_hydrostatic_diffusion_leaves_a_resting_column_alone_and_no_diffusion_reac
 }
 
 #[test]
+fn at_n_20_the_tank_at_order_1_is_closer_to_hydrostatic_than_textbook_sph_with_either_diffusion() {
+    // Goal 4d at the next resolution: N = 20, T = 3 (docs/dam_break.md, section 8). Measured:
+    // SPH-i n = 1's default 4.8e-4 mean, 2.2e-3 max of ρ₀gH; textbook SPH 3.2e-3 and 3.4e-2
+    // with the thermal diffusion (its default), 2.7e-3 and 2.2e-2 with the hydrostatic one. At
+    // N = 10 SPH-i is 1.07 times textbook's mean and 1.6 times its max (the test above).
+    use sphi::model::HydrostaticDiffusion;
+    type Hh = HydrostaticDiffusion<f64>;
+    let scene = DamBreak::hydrostatic();
+    let error = |r: Run| {
+        assert!(r.stopped.is_none(), "{:?}", r.stopped);
+        hydrostatic_error(&scene, &r.particles, 0.1)
+    };
+    let tb = Variant::textbook(1.5);
+    let go = |r: Result<Run, Error>| error(r.unwrap());
+    let sph_i = go(run::<W6, 1, Adjoint, NoShifting, NoTensileTreatment, Hh>(
+        &scene,
+        20,
+        capped_sph_i(),
+        3.0,
+        3,
+        Par::Seq,
+    ));
+    let thermal = go(
+        run::<W6, 0, Paper, NoShifting, NoTensileTreatment, Thermal>(
+            &scene,
+            20,
+            tb,
+            3.0,
+            3,
+            Par::Seq,
+        ),
+    );
+    let hydrostatic = go(run::<W6, 0, Paper, NoShifting, NoTensileTreatment, Hh>(
+        &scene,
+        20,
+        tb,
+        3.0,
+        3,
+        Par::Seq,
+    ));
+    eprintln!("mean, max of rho0 g H: SPH-i {sph_i:?}, textbook {thermal:?}, {hydrostatic:?}");
+    for (name, t) in [("thermal", thermal), ("hydrostatic", hydrostatic)] {
+        assert!(
+            sph_i.0 < 0.5 * t.0 && sph_i.1 < 0.5 * t.1,
+            "SPH-i {sph_i:?} against textbook {name} {t:?}"
+        );
+    }
+}
+
+#[test]
 fn the_tank_with_the_hydrostatic_diffusion_at_order_1_is_near_textbook_sph() {
     // Measured (N = 10, T = 3, docs/dam_break.md section 7): |p − ρ₀gd| 1.9e-3 mean, 1.8e-2 max
     // of ρ₀gH (textbook SPH 1.75e-3, 1.14e-2; SPH-i without diffusion, the driver's default

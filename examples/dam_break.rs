@@ -562,11 +562,7 @@ fn dynamic_walls(quick: bool) -> Result<String, sphi::Error> {
     let mut md = String::new();
     let tb = Variant::textbook(1.5);
     let i1 = Variant::sph_i(3.0, FitForm::Difference);
-    let capped = Variant {
-        walls: Walls::Dynamic,
-        wall_cap: Some(defaults::WALL_CAP),
-        ..i1
-    };
+    let capped = Variant::capped_sph_i();
     let rows = [
         ("textbook, h/Δx 1.5", Kind::Textbook, tb),
         (
@@ -685,11 +681,7 @@ fn tank_resolutions(quick: bool) -> Result<String, sphi::Error> {
          reached | mean | max | kinetic | s |\n|---|---|---|---|---|---|---|"
     );
     let tb = Variant::textbook(1.5);
-    let capped = Variant {
-        walls: Walls::Dynamic,
-        wall_cap: Some(defaults::WALL_CAP),
-        ..Variant::sph_i(3.0, FitForm::Difference)
-    };
+    let capped = Variant::capped_sph_i();
     let rows = [
         (
             "textbook, h/Δx 1.5 (the driver's default)",
@@ -727,9 +719,8 @@ fn tank_resolutions(quick: bool) -> Result<String, sphi::Error> {
     let tank = DamBreak::hydrostatic();
     for c in &rows {
         for &n in sizes {
-            let row = tank_row(c.label, &tank, &run_scene(c, &tank, n, t_end)?);
-            // tank_row's cells after the label, with N between.
-            let line = row.replacen(" | ", &format!(" | {n} | "), 1);
+            let label = format!("{} | {n}", c.label);
+            let line = tank_row(&label, &tank, &run_scene(c, &tank, n, t_end)?);
             eprintln!("{line}");
             let _ = writeln!(md, "{line}");
         }

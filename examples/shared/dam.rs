@@ -53,6 +53,16 @@ impl Variant {
         }
     }
 
+    /// SPH-i n = 1's dam-break setting: h/Δx 3, the difference FIT, the dynamic walls capped at
+    /// `defaults::WALL_CAP`, δ = 0.1.
+    pub fn capped_sph_i() -> Self {
+        Variant {
+            walls: Walls::Dynamic,
+            wall_cap: Some(super::defaults::WALL_CAP),
+            ..Variant::sph_i(3.0, FitForm::Difference)
+        }
+    }
+
     /// SPH-i at h/Δx = `hdx` with the FIT `fit`: symplectic, δ = 0.1.
     pub fn sph_i(hdx: f64, fit: FitForm) -> Self {
         Variant {

@@ -1308,13 +1308,12 @@ where
                 sph.fit_scalar_weighted(par, nb, ws, form, &w.kappa, &mut w.kappa_f)?;
                 if thermal {
                     sph.fit_scalar_weighted(par, nb, ws, form, &w.inv_rho, &mut w.inv_rho_f)?;
-                    halo.exchange(&mut [
-                        HaloColumn::Scalar(&mut w.kappa_f),
-                        HaloColumn::Scalar(&mut w.inv_rho_f),
-                    ])?;
-                } else {
-                    halo.exchange(&mut [HaloColumn::Scalar(&mut w.kappa_f)])?;
                 }
+                let mut columns = [
+                    HaloColumn::Scalar(&mut w.kappa_f),
+                    HaloColumn::Scalar(&mut w.inv_rho_f),
+                ];
+                halo.exchange(&mut columns[..if thermal { 2 } else { 1 }])?;
             }
         }
         if P::Viscosity::ON && !P::Viscosity::LAPLACIAN && momentum {
@@ -1460,11 +1459,11 @@ where
                     if P::Diffusion::ON && P::Diffusion::HYDROSTATIC {
                         // Less the resting column's pair difference ρ₀ b·r_ij.
                         s.lap_p += laplacian_pair_less(&l_p, i, j, rho_b.dot(rij)) * gd;
-                    } else if P::Diffusion::BAROTROPIC {
-                        s.lap_p += laplacian_pair(&l_p, i, j) * gd;
                     } else if P::Diffusion::ON {
                         s.lap_p += laplacian_pair(&l_p, i, j) * gd;
-                        s.lap_rho += laplacian_pair(&l_rho, i, j) * gd;
+                        if !P::Diffusion::BAROTROPIC {
+                            s.lap_rho += laplacian_pair(&l_rho, i, j) * gd;
+                        }
                     }
                 };
                 #[cfg(feature = "alloc")]
@@ -1573,10 +1572,12 @@ where
                 // A (dynamic) wall's own rates carry no diffusion: its support is cut by the
                 // wall's outer side, where the diffusion of its hydrostatic density has nothing to
                 // balance it, and a resting tank moves (`docs/dam_break.md`, section 7).
-                if P::Diffusion::BAROTROPIC && !tag[i].wall {
-                    pr += (gamma - T::one()) * alpha * half * s.lap_p;
-                } else if P::Diffusion::ON && !tag[i].wall {
-                    pr += gamma * alpha * half * s.lap_p - alpha * half * s.lap_rho;
+                if P::Diffusion::ON && !tag[i].wall {
+                    pr += if P::Diffusion::BAROTROPIC {
+                        (gamma - T::one()) * alpha * half * s.lap_p
+                    } else {
+                        gamma * alpha * half * s.lap_p - alpha * half * s.lap_rho
+                    };
                 }
                 let drho = if P::Diffusion::BAROTROPIC {
                     rho[i] * pr

@@ -922,7 +922,7 @@ fn tank_rates<H: sphi::model::Diffusion<f64>>() -> (Vec<f64>, Vec<f64>, Vec<bool
     let (mut m, mut p) = dam::model::<W6, 1, Adjoint, NoShifting, NoTensileTreatment, H>(
         &DamBreak::hydrostatic(),
         10,
-        capped_sph_i(),
+        Variant::capped_sph_i(),
         Par::Seq,
     )
     .unwrap();
@@ -949,16 +949,6 @@ fn the_barotropic_forms_one_term_is_the_thermal_forms_two_where_the_density_is_t
     eprintln!("largest dp/dt of the diffusion {acted:.3e}, barotropic − thermal {apart:.1e}");
     assert!(acted > 0.0, "the diffusion did not act");
     assert!(apart < 1e-9 * acted, "{apart:.2e} against {acted:.2e}");
-}
-
-/// SPH-i n = 1 at h/Δx 3 with the capped dynamic walls, δ = 0.1 (the driver's dam-break
-/// setting at n = 1).
-fn capped_sph_i() -> Variant {
-    Variant {
-        walls: Walls::Dynamic,
-        wall_cap: Some(defaults::WALL_CAP),
-        ..Variant::sph_i(3.0, FitForm::Difference)
-    }
 }
 
 #[test]
@@ -1007,16 +997,16 @@ fn at_n_20_the_tank_at_order_1_is_closer_to_hydrostatic_than_textbook_sph_with_e
     use sphi::model::HydrostaticDiffusion;
     type Hh = HydrostaticDiffusion<f64>;
     let scene = DamBreak::hydrostatic();
-    let error = |r: Run| {
+    let tb = Variant::textbook(1.5);
+    let go = |r: Result<Run, Error>| {
+        let r = r.unwrap();
         assert!(r.stopped.is_none(), "{:?}", r.stopped);
         hydrostatic_error(&scene, &r.particles, 0.1)
     };
-    let tb = Variant::textbook(1.5);
-    let go = |r: Result<Run, Error>| error(r.unwrap());
     let sph_i = go(run::<W6, 1, Adjoint, NoShifting, NoTensileTreatment, Hh>(
         &scene,
         20,
-        capped_sph_i(),
+        Variant::capped_sph_i(),
         3.0,
         3,
         Par::Seq,
@@ -1058,7 +1048,7 @@ fn the_tank_with_the_hydrostatic_diffusion_at_order_1_is_near_textbook_sph() {
     let r = dam::run::<W6, 1, Adjoint, NoShifting, NoTensileTreatment, HydrostaticDiffusion<f64>>(
         &scene,
         10,
-        capped_sph_i(),
+        Variant::capped_sph_i(),
         3.0,
         3,
         Par::Seq,
